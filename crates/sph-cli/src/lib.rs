@@ -1,0 +1,7 @@
+//! The `sph` command's library: case parsing, running, and output (HDF5 snapshots, XDMF index,
+//! history).
+#![deny(missing_docs)]
+
+pub mod run;
+pub mod snapshot;
+pub mod xdmf;

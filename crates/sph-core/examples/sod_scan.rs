@@ -1,0 +1,49 @@
+//! Prints Sod L1 errors for quick experiments: `cargo run --release -p sph-core --example sod_scan -- [overrides]`.
+use sph_core::case::Case;
+use sph_core::exact::riemann::RiemannProblem;
+use sph_core::scene;
+
+fn main() {
+    let text = std::fs::read_to_string("cases/sod.toml").unwrap();
+    let overrides: Vec<String> = std::env::args().skip(1).collect();
+    let exact = RiemannProblem::sod().solve().unwrap();
+    for f in ["conventional", "moving-frame-form1", "moving-frame-form2"] {
+        for dx in [0.01f64, 0.005, 0.0025, 0.00125] {
+            let mut o = overrides.clone();
+            o.push(format!("simulation.formulation={f}"));
+            o.push(format!("simulation.spacing={dx}"));
+            let case = Case::from_toml_str(&text, &o).unwrap();
+            let t0 = std::time::Instant::now();
+            let mut s = scene::build(&case).unwrap();
+            let d0 = s.diagnostics();
+            let r = s.advance_to(0.2);
+            let wall = t0.elapsed().as_secs_f64();
+            let st = s.state();
+            let d1 = s.diagnostics();
+            let (mut er, mut eu, mut ep, mut n) = (0.0, 0.0, 0.0, 0);
+            for i in 0..st.active {
+                let x = st.position[i];
+                if x > 0.1 && x < 0.9 {
+                    let e = exact.sample(x, 0.2);
+                    er += (st.density[i] - e.density).abs();
+                    eu += (st.velocity[i] - e.velocity).abs();
+                    ep += (st.pressure[i] - e.pressure).abs();
+                    n += 1;
+                }
+            }
+            let n = n as f64;
+            println!(
+                "{f:20} N={:5} steps={:5} L1 rho={:.5} u={:.5} p={:.5} mom={:.5} dE={:+.2e} wall={:.3}s {:?}",
+                (1.0 / dx).round(),
+                s.steps(),
+                er / n,
+                eu / n,
+                ep / n,
+                d1.momentum[0],
+                (d1.total_energy() - d0.total_energy()) / d0.total_energy(),
+                wall,
+                r.err()
+            );
+        }
+    }
+}

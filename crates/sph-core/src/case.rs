@@ -1,0 +1,568 @@
+//! The case file: a TOML description of a run, parsed with serde (unknown keys are errors) and
+//! then checked for physical sense. The CLI and the Python module read cases through this one
+//! module, so `--set` and `case.set` accept the same keys and give the same messages.
+//!
+//! ```toml
+//! [simulation]
+//! dimension = 1
+//! formulation = "moving-frame-form2"   # or "conventional", "moving-frame-form1"
+//! kernel = "cubic-spline"
+//! spacing = 0.01                       # particle spacing dx of every body
+//! end_time = 0.2
+//!
+//! [[materials]]
+//! name = "air"
+//! eos = { type = "ideal-gas", gamma = 1.4 }
+//!
+//! [[bodies]]
+//! name = "left"
+//! material = "air"
+//! shape = { type = "box", min = [0.0], max = [0.5] }
+//! density = 1.0
+//! pressure = 1.0
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use crate::types::Real;
+
+/// A whole case.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Dimension, formulation, kernel, resolution and time integration.
+    pub simulation: SimulationSection,
+    /// Artificial viscosity.
+    #[serde(default)]
+    pub viscosity: ViscositySection,
+    /// Materials, referred to by name from the bodies.
+    pub materials: Vec<MaterialSection>,
+    /// Bodies of particles.
+    pub bodies: Vec<BodySection>,
+    /// What to write and where.
+    #[serde(default)]
+    pub output: OutputSection,
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// Name of the case (default: the file's stem); names the default output directory.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Spatial dimension: 1, 2 or 3.
+    pub dimension: usize,
+    /// The SPH formulation.
+    #[serde(default)]
+    pub formulation: FormulationName,
+    /// The smoothing kernel.
+    #[serde(default)]
+    pub kernel: KernelName,
+    /// Particle spacing `dx` of every body that does not set its own.
+    pub spacing: Real,
+    /// Smoothing length factor `eta`: `h = eta dx`.
+    #[serde(default = "default_eta")]
+    pub smoothing_length_factor: Real,
+    /// Where the initial densities come from.
+    #[serde(default)]
+    pub initial_density: InitialDensityName,
+    /// How the smoothing length evolves.
+    #[serde(default)]
+    pub smoothing_length: SmoothingLengthName,
+    /// Courant number of the stable step, in (0, 1].
+    #[serde(default = "default_courant")]
+    pub courant: Real,
+    /// End time.
+    pub end_time: Real,
+    /// Stop after this many steps even before `end_time`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
+    /// The discrete energy equation.
+    #[serde(default)]
+    pub energy: EnergyName,
+}
+
+fn default_eta() -> Real {
+    1.3
+}
+
+fn default_courant() -> Real {
+    0.6
+}
+
+/// Formulation names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum FormulationName {
+    /// Conventional SPH (eqs. 3.6, 3.11).
+    #[default]
+    Conventional,
+    /// Moving-frame form 1 (eqs. 4.20, 4.32).
+    #[serde(rename = "moving-frame-form1")]
+    MovingFrameForm1,
+    /// Moving-frame form 2 (eqs. 4.27, 4.32).
+    #[serde(rename = "moving-frame-form2")]
+    MovingFrameForm2,
+}
+
+/// Kernel names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum KernelName {
+    /// Cubic B-spline, support 2h.
+    #[default]
+    CubicSpline,
+    /// Quintic B-spline, support 3h.
+    QuinticSpline,
+    /// Wendland C2, support 2h.
+    #[serde(rename = "wendland-c2")]
+    WendlandC2,
+    /// Wendland C4, support 2h.
+    #[serde(rename = "wendland-c4")]
+    WendlandC4,
+}
+
+/// Initial-density names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialDensityName {
+    /// Each body's `density`, as given.
+    #[default]
+    Given,
+    /// The summation density `sum_j m_j W_ij` of the initial lattice (masses from the given
+    /// densities); the internal energy is then set so that the given pressures hold.
+    Summation,
+}
+
+/// Smoothing-length evolution names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum SmoothingLengthName {
+    /// `h` stays at `eta dx` (the paper's assumption).
+    #[default]
+    Constant,
+    /// `h = eta (m / rho)^(1/D)`, following the density.
+    Adaptive,
+}
+
+/// Energy equation names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum EnergyName {
+    /// `(1/rho) (sigma - q I) : D` with the formulation's own `D`.
+    #[default]
+    Formulation,
+    /// The symmetric conventional pair form.
+    Symmetric,
+}
+
+/// `[viscosity]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ViscositySection {
+    /// The model.
+    #[serde(default)]
+    pub model: ViscosityModel,
+    /// Linear coefficient `C_L` of von Neumann-Richtmyer.
+    #[serde(default = "default_linear")]
+    pub linear: Real,
+    /// Quadratic coefficient `C_Q` of von Neumann-Richtmyer.
+    #[serde(default = "default_quadratic")]
+    pub quadratic: Real,
+    /// Monaghan's `alpha`.
+    #[serde(default = "default_alpha")]
+    pub alpha: Real,
+    /// Monaghan's `beta`.
+    #[serde(default = "default_beta")]
+    pub beta: Real,
+}
+
+impl Default for ViscositySection {
+    fn default() -> Self {
+        Self {
+            model: ViscosityModel::default(),
+            linear: default_linear(),
+            quadratic: default_quadratic(),
+            alpha: default_alpha(),
+            beta: default_beta(),
+        }
+    }
+}
+
+fn default_linear() -> Real {
+    0.06
+}
+fn default_quadratic() -> Real {
+    1.5
+}
+fn default_alpha() -> Real {
+    1.0
+}
+fn default_beta() -> Real {
+    2.0
+}
+
+/// Viscosity model names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityModel {
+    /// Per-particle von Neumann-Richtmyer pressure (the paper's).
+    #[default]
+    VonNeumannRichtmyer,
+    /// Monaghan's pairwise `Pi_ij`.
+    Monaghan,
+    /// No artificial viscosity.
+    None,
+}
+
+/// `[[materials]]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSection {
+    /// Name, referred to by `bodies.material`.
+    pub name: String,
+    /// Equation of state.
+    pub eos: EosSection,
+}
+
+/// `materials.eos`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum EosSection {
+    /// Ideal gas.
+    IdealGas {
+        /// Ratio of specific heats.
+        gamma: Real,
+    },
+    /// `p = K (rho / rho0 - 1)`.
+    Linear {
+        /// Bulk modulus.
+        bulk_modulus: Real,
+        /// Reference density.
+        reference_density: Real,
+    },
+    /// Tait's law.
+    Tait {
+        /// Reference density.
+        reference_density: Real,
+        /// Reference sound speed.
+        sound_speed: Real,
+        /// Exponent.
+        gamma: Real,
+    },
+}
+
+/// `[[bodies]]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BodySection {
+    /// Name, for messages.
+    pub name: String,
+    /// Material name.
+    pub material: String,
+    /// Region filled with particles on a lattice.
+    pub shape: Shape,
+    /// Particle spacing (default `simulation.spacing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<Real>,
+    /// Initial density.
+    pub density: Real,
+    /// Initial pressure (sets the internal energy through the equation of state).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<Real>,
+    /// Initial specific internal energy (instead of `pressure`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub internal_energy: Option<Real>,
+    /// Initial velocity (default zero).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Vec<Real>>,
+    /// Boundary particles: held at their initial state, moving only with their initial velocity.
+    #[serde(default)]
+    pub boundary: bool,
+}
+
+/// `bodies.shape`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Shape {
+    /// Axis-aligned box from `min` to `max`.
+    Box {
+        /// Lower corner.
+        min: Vec<Real>,
+        /// Upper corner.
+        max: Vec<Real>,
+    },
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// Output directory (default `out/<case name>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub directory: Option<String>,
+    /// Output times (the end time is always written).
+    #[serde(default)]
+    pub times: Vec<Real>,
+    /// Write every `interval` in time, in addition to `times`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interval: Option<Real>,
+    /// Gzip-compress the snapshot datasets.
+    #[serde(default)]
+    pub compress: bool,
+}
+
+/// A case that cannot be run, with the key to fix.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{}{}{message}", key.as_ref().map(|k| format!("`{k}`: ")).unwrap_or_default(), line.map(|l| format!("(line {l}) ")).unwrap_or_default())]
+pub struct CaseError {
+    /// The dotted key at fault, where known.
+    pub key: Option<String>,
+    /// The line in the case file, where TOML gives it.
+    pub line: Option<usize>,
+    /// What is wrong and what to change.
+    pub message: String,
+}
+
+impl CaseError {
+    /// An error about `key`.
+    pub fn at(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { key: Some(key.into()), line: None, message: message.into() }
+    }
+}
+
+impl Case {
+    /// Parses a case from TOML text and applies `--set`-style overrides `key=value` (dotted keys,
+    /// array elements by index, e.g. `bodies.0.density=2`), then validates it.
+    pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Self, CaseError> {
+        let case: Case = deserialize_text(text)?;
+        let case = if overrides.is_empty() {
+            case
+        } else {
+            let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(&e, text))?;
+            for o in overrides {
+                apply_override(&mut table, o)?;
+            }
+            deserialize_value(toml::Value::Table(table))?
+        };
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// Applies one `key=value` override to a parsed case (re-validating it).
+    pub fn set(&mut self, assignment: &str) -> Result<(), CaseError> {
+        let toml::Value::Table(mut table) = toml::Value::try_from(&*self).map_err(|e| CaseError {
+            key: None,
+            line: None,
+            message: e.to_string(),
+        })?
+        else {
+            unreachable!("a case serialises to a table")
+        };
+        apply_override(&mut table, assignment)?;
+        let case = deserialize_value(toml::Value::Table(table))?;
+        case.validate()?;
+        *self = case;
+        Ok(())
+    }
+
+    /// The case serialised back to TOML (for `run.toml` and `sph check`).
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Output times in increasing order, ending with the end time.
+    pub fn output_times(&self) -> Vec<Real> {
+        let end = self.simulation.end_time;
+        let mut times: Vec<Real> = self.output.times.iter().copied().filter(|&t| t > 0.0 && t < end).collect();
+        if let Some(dt) = self.output.interval {
+            let n = (end / dt - 1e-9).floor() as u64;
+            times.extend((1..=n).map(|k| k as Real * dt).filter(|&t| t < end * (1.0 - 1e-12)));
+        }
+        times.push(end);
+        times.sort_by(|a, b| a.total_cmp(b));
+        times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end);
+        times
+    }
+
+    /// Checks what serde cannot: ranges, references between sections, overlaps.
+    pub fn validate(&self) -> Result<(), CaseError> {
+        let s = &self.simulation;
+        let d = s.dimension;
+        if !(1..=3).contains(&d) {
+            return Err(CaseError::at("simulation.dimension", format!("must be 1, 2 or 3, not {d}")));
+        }
+        positive("simulation.spacing", s.spacing)?;
+        positive("simulation.smoothing_length_factor", s.smoothing_length_factor)?;
+        positive("simulation.end_time", s.end_time)?;
+        if !(s.courant > 0.0 && s.courant <= 1.0) {
+            return Err(CaseError::at("simulation.courant", format!("must be in (0, 1], not {}", s.courant)));
+        }
+        let v = &self.viscosity;
+        for (key, value) in [("viscosity.linear", v.linear), ("viscosity.quadratic", v.quadratic), ("viscosity.alpha", v.alpha), ("viscosity.beta", v.beta)] {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(CaseError::at(key, format!("must be a non-negative number, not {value}")));
+            }
+        }
+        if self.materials.is_empty() {
+            return Err(CaseError::at("materials", "the case defines no material: add a [[materials]] table"));
+        }
+        for (k, m) in self.materials.iter().enumerate() {
+            if self.materials[..k].iter().any(|o| o.name == m.name) {
+                return Err(CaseError::at(format!("materials[{k}].name"), format!("the name `{}` is used twice", m.name)));
+            }
+            match m.eos {
+                EosSection::IdealGas { gamma } if !(gamma > 1.0) => {
+                    return Err(CaseError::at(format!("materials[{k}].eos.gamma"), format!("must be greater than 1, not {gamma}")));
+                }
+                EosSection::Linear { bulk_modulus, reference_density } => {
+                    positive(&format!("materials[{k}].eos.bulk_modulus"), bulk_modulus)?;
+                    positive(&format!("materials[{k}].eos.reference_density"), reference_density)?;
+                }
+                EosSection::Tait { reference_density, sound_speed, gamma } => {
+                    positive(&format!("materials[{k}].eos.reference_density"), reference_density)?;
+                    positive(&format!("materials[{k}].eos.sound_speed"), sound_speed)?;
+                    positive(&format!("materials[{k}].eos.gamma"), gamma)?;
+                }
+                _ => {}
+            }
+        }
+        if self.bodies.is_empty() {
+            return Err(CaseError::at("bodies", "the case defines no body: add a [[bodies]] table"));
+        }
+        for (k, b) in self.bodies.iter().enumerate() {
+            let key = |field: &str| format!("bodies[{k}].{field}");
+            if !self.materials.iter().any(|m| m.name == b.material) {
+                let names: Vec<&str> = self.materials.iter().map(|m| m.name.as_str()).collect();
+                return Err(CaseError::at(key("material"), format!("no material is named `{}` (defined: {})", b.material, names.join(", "))));
+            }
+            positive(&key("density"), b.density)?;
+            if let Some(dx) = b.spacing {
+                positive(&key("spacing"), dx)?;
+            }
+            match (b.pressure, b.internal_energy) {
+                (Some(_), Some(_)) => return Err(CaseError::at(key("pressure"), "give either `pressure` or `internal_energy`, not both")),
+                (Some(p), None) if !(p.is_finite()) => return Err(CaseError::at(key("pressure"), "must be a number")),
+                (None, Some(e)) if !(e >= 0.0 && e.is_finite()) => return Err(CaseError::at(key("internal_energy"), format!("must be non-negative, not {e}"))),
+                _ => {}
+            }
+            if let Some(vel) = &b.velocity {
+                if vel.len() != d {
+                    return Err(CaseError::at(key("velocity"), format!("has {} components but the case is {d}-dimensional", vel.len())));
+                }
+            }
+            let Shape::Box { min, max } = &b.shape;
+            if min.len() != d || max.len() != d {
+                return Err(CaseError::at(key("shape"), format!("`min` and `max` need {d} components each")));
+            }
+            if min.iter().zip(max).any(|(a, b)| !(b > a)) {
+                return Err(CaseError::at(key("shape.max"), "every component of `max` must exceed the one of `min`"));
+            }
+            for (l, other) in self.bodies[..k].iter().enumerate() {
+                let Shape::Box { min: omin, max: omax } = &other.shape;
+                let overlap = (0..d).all(|a| min[a] < omax[a] && omin[a] < max[a]);
+                if overlap {
+                    return Err(CaseError::at(
+                        key("shape"),
+                        format!("body `{}` overlaps body `{}` (bodies[{l}]): move one of them", b.name, other.name),
+                    ));
+                }
+            }
+        }
+        for (k, &t) in self.output.times.iter().enumerate() {
+            if !(t >= 0.0 && t.is_finite()) {
+                return Err(CaseError::at(format!("output.times[{k}]"), format!("must be a non-negative time, not {t}")));
+            }
+        }
+        if let Some(dt) = self.output.interval {
+            positive("output.interval", dt)?;
+        }
+        Ok(())
+    }
+}
+
+fn positive(key: &str, value: Real) -> Result<(), CaseError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(CaseError::at(key, format!("must be a positive number, not {value}")))
+    }
+}
+
+fn deserialize_text(text: &str) -> Result<Case, CaseError> {
+    let de = toml::Deserializer::new(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let line = inner.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+        CaseError { key: (path != ".").then_some(path), line, message: inner.message().to_string() }
+    })
+}
+
+fn deserialize_value(value: toml::Value) -> Result<Case, CaseError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        CaseError { key: (path != ".").then_some(path), line: None, message: e.into_inner().message().to_string() }
+    })
+}
+
+fn toml_error(e: &toml::de::Error, text: &str) -> CaseError {
+    let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+    CaseError { key: None, line, message: e.message().to_string() }
+}
+
+/// Sets `key=value` in a TOML table; `value` is parsed as TOML (a number, a string, an array...)
+/// and taken as a bare string when it does not parse.
+fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), CaseError> {
+    let Some((key, raw)) = assignment.split_once('=') else {
+        return Err(CaseError { key: None, line: None, message: format!("`{assignment}` is not of the form key=value") });
+    };
+    let key = key.trim();
+    let raw = raw.trim();
+    let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(CaseError::at(key, "is not a dotted key such as `simulation.courant`"));
+    }
+    let mut root = toml::Value::Table(std::mem::take(table));
+    let result = set_path(&mut root, &parts, value, key);
+    if let toml::Value::Table(t) = root {
+        *table = t;
+    }
+    result
+}
+
+fn set_path(root: &mut toml::Value, parts: &[&str], value: toml::Value, key: &str) -> Result<(), CaseError> {
+    let mut node = root;
+    for (depth, part) in parts.iter().enumerate() {
+        let last = depth + 1 == parts.len();
+        node = match node {
+            toml::Value::Table(t) => {
+                if last {
+                    t.insert(part.to_string(), value);
+                    return Ok(());
+                }
+                t.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()))
+            }
+            toml::Value::Array(a) => {
+                let index: usize =
+                    part.parse().map_err(|_| CaseError::at(key, format!("`{part}` should be an array index")))?;
+                let len = a.len();
+                let Some(element) = a.get_mut(index) else {
+                    return Err(CaseError::at(key, format!("index {index} is out of range: there are {len} elements")));
+                };
+                if last {
+                    *element = value;
+                    return Ok(());
+                }
+                element
+            }
+            _ => return Err(CaseError::at(key, format!("`{part}` is inside a value that is not a table"))),
+        };
+    }
+    Ok(())
+}

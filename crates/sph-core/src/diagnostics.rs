@@ -1,0 +1,41 @@
+//! Conserved quantities of the evolving (active) particles; boundary particles are held and
+//! their constant mass and energy are left out.
+
+use crate::particles::Particles;
+use crate::types::{Real, Vector};
+
+/// Totals over the active particles at one time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Diagnostics {
+    /// Total mass.
+    pub mass: Real,
+    /// Linear momentum, padded with zeros beyond the dimension.
+    pub momentum: [Real; 3],
+    /// Kinetic energy `sum m v^2 / 2`.
+    pub kinetic_energy: Real,
+    /// Internal energy `sum m e`.
+    pub internal_energy: Real,
+}
+
+impl Diagnostics {
+    /// The totals of `particles` with velocities `velocity` (synchronised to the current time).
+    /// Summed serially in particle order, so the figures do not depend on the thread count.
+    pub fn of<const D: usize>(particles: &Particles<D>, velocity: &[Vector<D>]) -> Self {
+        let mut d = Self::default();
+        for i in 0..particles.active {
+            let m = particles.mass[i];
+            d.mass += m;
+            for k in 0..D {
+                d.momentum[k] += m * velocity[i][k];
+            }
+            d.kinetic_energy += 0.5 * m * velocity[i].norm_squared();
+            d.internal_energy += m * particles.thermo[i].internal_energy;
+        }
+        d
+    }
+
+    /// Kinetic plus internal energy.
+    pub fn total_energy(&self) -> Real {
+        self.kinetic_energy + self.internal_energy
+    }
+}

@@ -1,0 +1,3 @@
+//! Exact solutions used to validate the solver.
+
+pub mod riemann;

@@ -1,0 +1,27 @@
+//! `sph-core`: a smoothed particle hydrodynamics solver for compressible gas dynamics and
+//! elastic-plastic solids, with the conventional SPH equations and the moving-referential-frame
+//! equations of Vignjevic, Campbell, Jaric and Powell (CMAME 2009) side by side.
+#![deny(missing_docs)]
+
+pub mod case;
+pub mod diagnostics;
+pub mod eos;
+pub mod error;
+pub mod exact;
+pub mod formulation;
+pub mod kernel;
+pub mod neighbours;
+pub mod parallel;
+pub mod particles;
+pub mod rates;
+pub mod scene;
+pub mod simulation;
+pub mod summation;
+pub mod types;
+pub mod viscosity;
+
+pub use diagnostics::Diagnostics;
+pub use error::Instability;
+pub use particles::{Particles, Thermo};
+pub use simulation::{EnergyForm, Settings, Simulation};
+pub use types::{Matrix, Real, Vector};

@@ -1,0 +1,110 @@
+//! The particle state, stored as one array per field.
+//!
+//! Particles `0..active` evolve; the rest are boundary particles, held at their initial state
+//! (they move only with their initial velocity). Boundary particles take part in every pair sum
+//! of the active particles near them, which is how a tube end or a wall is modelled.
+
+use crate::types::{Real, Vector};
+
+/// The thermodynamic state of one particle, stored together because the pair loops read a
+/// neighbour's density, pressure and sound speed at once.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Thermo {
+    /// Density.
+    pub density: Real,
+    /// Specific internal energy.
+    pub internal_energy: Real,
+    /// Thermodynamic pressure from the equation of state.
+    pub pressure: Real,
+    /// Sound speed from the equation of state.
+    pub sound_speed: Real,
+    /// Artificial viscous pressure `q` (von Neumann-Richtmyer), zero without it.
+    pub viscous_pressure: Real,
+}
+
+impl Thermo {
+    /// The pressure that acts in the momentum equation: thermodynamic plus viscous.
+    #[inline(always)]
+    pub fn total_pressure(&self) -> Real {
+        self.pressure + self.viscous_pressure
+    }
+}
+
+/// The state of every particle.
+#[derive(Clone, Debug, Default)]
+pub struct Particles<const D: usize> {
+    /// Position `x` at the current time.
+    pub position: Vec<Vector<D>>,
+    /// Velocity at the last half step (`v^{n-1/2}` between steps: the integrator is a leapfrog).
+    pub velocity: Vec<Vector<D>>,
+    /// Acceleration at the current time (`a^n`).
+    pub acceleration: Vec<Vector<D>>,
+    /// Mass.
+    pub mass: Vec<Real>,
+    /// Density, energy, pressure: the fields a particle's neighbours read together.
+    pub thermo: Vec<Thermo>,
+    /// Smoothing length `h`.
+    pub smoothing_length: Vec<Real>,
+    /// Body id.
+    pub body: Vec<i32>,
+    /// Index into the scene's materials.
+    pub material: Vec<u16>,
+    /// Number of evolving particles; they come first.
+    pub active: usize,
+}
+
+impl<const D: usize> Particles<D> {
+    /// Number of particles, boundary particles included.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// Whether there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Appends one particle with zero acceleration; its pressure and sound speed are set when the
+    /// simulation starts.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(
+        &mut self,
+        position: Vector<D>,
+        velocity: Vector<D>,
+        mass: Real,
+        density: Real,
+        internal_energy: Real,
+        smoothing_length: Real,
+        body: i32,
+        material: u16,
+    ) {
+        self.position.push(position);
+        self.velocity.push(velocity);
+        self.acceleration.push(Vector::<D>::zeros());
+        self.mass.push(mass);
+        self.thermo.push(Thermo { density, internal_energy, ..Thermo::default() });
+        self.smoothing_length.push(smoothing_length);
+        self.body.push(body);
+        self.material.push(material);
+    }
+
+    /// Reorders the particles so that the boundary particles (where `is_boundary` is true) come
+    /// last, keeping the relative order of each group, and sets `active`.
+    pub fn partition_boundary(&mut self, is_boundary: &[bool]) {
+        assert_eq!(is_boundary.len(), self.len());
+        let mut order: Vec<usize> = (0..self.len()).filter(|&i| !is_boundary[i]).collect();
+        self.active = order.len();
+        order.extend((0..self.len()).filter(|&i| is_boundary[i]));
+        fn permute<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
+            *v = order.iter().map(|&i| v[i].clone()).collect();
+        }
+        permute(&mut self.position, &order);
+        permute(&mut self.velocity, &order);
+        permute(&mut self.acceleration, &order);
+        permute(&mut self.mass, &order);
+        permute(&mut self.thermo, &order);
+        permute(&mut self.smoothing_length, &order);
+        permute(&mut self.body, &order);
+        permute(&mut self.material, &order);
+    }
+}

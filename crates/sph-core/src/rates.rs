@@ -1,0 +1,179 @@
+//! The two pair loops of a step, gather-style: iteration `i` sums over its neighbours and
+//! writes only particle `i`'s rates.
+//!
+//! 1. [`kinematics`]: the velocity divergence in the formulation's own discrete form (hence the
+//!    continuity equation), the largest relative speed to a neighbour (for the stable step), and
+//!    the pairwise energy terms (the symmetric energy equation, Monaghan's viscous heating).
+//!    It is evaluated at the half step: velocities `v^{n+1/2}` and separations
+//!    `x_ij^{n+1/2} = x_ij^{n+1} - dt/2 v_ij^{n+1/2}`, so that the strain rate is time-centred as in
+//!    explicit finite elements.
+//! 2. [`accelerations`]: the momentum equation at `x^{n+1}` with the updated pressures.
+//!
+//! Options that change the arithmetic (energy form, pairwise viscosity) are const generics,
+//! chosen once per call by [`kinematics_dispatch`] and [`accelerations_dispatch`]; nothing
+//! branches on them per pair.
+
+use crate::formulation::Discretisation;
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+use crate::parallel;
+use crate::particles::Particles;
+use crate::types::{Real, Vector};
+use crate::viscosity::Monaghan;
+
+/// What the first pair loop finds for one particle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Kinematics {
+    /// The continuity rate `d rho_i / dt = sum_j w_ij v_ij . gW` (so `div v_i = -rate / rho_i`).
+    pub density_rate: Real,
+    /// The largest `|v_ij|` over the neighbours within the kernel support.
+    pub max_relative_speed: Real,
+    /// Energy rate from pair terms: the symmetric energy equation's
+    /// `1/2 sum_j m_j (P_i / rho_i^2 + P_j / rho_j^2) v_ij . gW` when chosen, plus Monaghan
+    /// viscous heating `1/2 sum_j m_j Pi_ij v_ij . gW` when that viscosity is on.
+    pub pair_energy_rate: Real,
+}
+
+/// The first pair loop (see the module documentation), choosing the monomorphised variant.
+pub fn kinematics_dispatch<const D: usize, K: Kernel, F: Discretisation>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    half_dt: Real,
+    symmetric_energy: bool,
+    monaghan: Option<&Monaghan>,
+    out: &mut [Kinematics],
+) {
+    let m = monaghan.copied().unwrap_or_default();
+    match (symmetric_energy, monaghan.is_some()) {
+        (false, false) => kinematics::<D, K, F, false, false>(particles, list, half_dt, &m, out),
+        (false, true) => kinematics::<D, K, F, false, true>(particles, list, half_dt, &m, out),
+        (true, false) => kinematics::<D, K, F, true, false>(particles, list, half_dt, &m, out),
+        (true, true) => kinematics::<D, K, F, true, true>(particles, list, half_dt, &m, out),
+    }
+}
+
+/// The first pair loop for particles `0..out.len()`.
+pub fn kinematics<
+    const D: usize,
+    K: Kernel,
+    F: Discretisation,
+    const SYMMETRIC_ENERGY: bool,
+    const MONAGHAN: bool,
+>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    half_dt: Real,
+    monaghan: &Monaghan,
+    out: &mut [Kinematics],
+) {
+    let x = &particles.position;
+    let v = &particles.velocity;
+    let m = &particles.mass;
+    let h = &particles.smoothing_length;
+    let th = &particles.thermo;
+    parallel::for_each_mut(out, |i, o| {
+        let (xi, vi, hi, ti) = (x[i], v[i], h[i], th[i]);
+        let rho_i = ti.density;
+        let pi_over_rho2 = ti.total_pressure() / (rho_i * rho_i);
+        let mut density_rate = 0.0;
+        let mut max_speed2: Real = 0.0;
+        let mut energy = 0.0;
+        for &j in list.of(i) {
+            let j = j as usize;
+            let tj = th[j];
+            let v_ij = vi - v[j];
+            let x_ij = (xi - x[j]) - v_ij * half_dt;
+            let h_ij = 0.5 * (hi + h[j]);
+            let r2 = x_ij.norm_squared();
+            if r2 >= (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij) {
+                continue;
+            }
+            let r = r2.sqrt();
+            let g = K::gradient::<D>(&x_ij, r, h_ij);
+            let vg = v_ij.dot(&g);
+            density_rate += F::gradient_weight(m[j], rho_i, tj.density) * vg;
+            max_speed2 = max_speed2.max(v_ij.norm_squared());
+            if SYMMETRIC_ENERGY {
+                let pj_over_rho2 = tj.total_pressure() / (tj.density * tj.density);
+                energy += 0.5 * m[j] * (pi_over_rho2 + pj_over_rho2) * vg;
+            }
+            if MONAGHAN {
+                let pi = monaghan.pi(
+                    v_ij.dot(&x_ij),
+                    r2,
+                    h_ij,
+                    0.5 * (ti.sound_speed + tj.sound_speed),
+                    0.5 * (rho_i + tj.density),
+                );
+                energy += 0.5 * m[j] * pi * vg;
+            }
+        }
+        *o = Kinematics { density_rate, max_relative_speed: max_speed2.sqrt(), pair_energy_rate: energy };
+    });
+}
+
+/// The second pair loop (accelerations), choosing the monomorphised variant.
+pub fn accelerations_dispatch<const D: usize, K: Kernel, F: Discretisation>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    monaghan: Option<&Monaghan>,
+    out: &mut [Vector<D>],
+) {
+    match monaghan {
+        None => accelerations::<D, K, F, false>(particles, list, &Monaghan::default(), out),
+        Some(m) => accelerations::<D, K, F, true>(particles, list, m, out),
+    }
+}
+
+/// The momentum equation for particles `0..out.len()`, with the stress `sigma = -(p + q) I` of a
+/// fluid: `dv_i/dt = -sum_j m_j (a_ij P_i + b_ij P_j) gW`, the moving-frame term where the
+/// formulation has it, and Monaghan's `-sum_j m_j Pi_ij gW` where that viscosity is on.
+pub fn accelerations<const D: usize, K: Kernel, F: Discretisation, const MONAGHAN: bool>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    monaghan: &Monaghan,
+    out: &mut [Vector<D>],
+) {
+    let x = &particles.position;
+    let v = &particles.velocity;
+    let m = &particles.mass;
+    let h = &particles.smoothing_length;
+    let th = &particles.thermo;
+    parallel::for_each_mut(out, |i, o| {
+        let (xi, vi, hi, ti) = (x[i], v[i], h[i], th[i]);
+        let rho_i = ti.density;
+        let p_i = ti.total_pressure();
+        let mut a = Vector::<D>::zeros();
+        for &j in list.of(i) {
+            let j = j as usize;
+            let tj = th[j];
+            let x_ij = xi - x[j];
+            let h_ij = 0.5 * (hi + h[j]);
+            let r2 = x_ij.norm_squared();
+            if r2 >= (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij) {
+                continue;
+            }
+            let r = r2.sqrt();
+            let g = K::gradient::<D>(&x_ij, r, h_ij);
+            let (wa, wb) = F::stress_weights(rho_i, tj.density);
+            let mut coefficient = -m[j] * (wa * p_i + wb * tj.total_pressure());
+            if MONAGHAN {
+                let v_ij = vi - v[j];
+                coefficient -= m[j]
+                    * monaghan.pi(
+                        v_ij.dot(&x_ij),
+                        r2,
+                        h_ij,
+                        0.5 * (ti.sound_speed + tj.sound_speed),
+                        0.5 * (rho_i + tj.density),
+                    );
+            }
+            a += g * coefficient;
+            if F::MOVING_FRAME_TERM {
+                let v_ij = vi - v[j];
+                a -= v_ij * (m[j] / tj.density * v_ij.dot(&g));
+            }
+        }
+        *o = a;
+    });
+}

@@ -1,0 +1,325 @@
+//! From a [`Case`] to a running solver: particles on lattices, materials, settings, and the one
+//! place where the dimension, kernel and formulation named in the case become type parameters.
+//! What follows is a [`Solver`] trait object; behind it everything is monomorphised.
+
+use crate::case::{
+    BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, InitialDensityName, KernelName, Shape,
+    SmoothingLengthName,
+    ViscosityModel,
+};
+use crate::diagnostics::Diagnostics;
+use crate::eos::{EquationOfState, Eos, IdealGas, LinearPolynomial, Tait};
+use crate::error::Instability;
+use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
+use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
+use crate::particles::Particles;
+use crate::simulation::{EnergyForm, Settings, Simulation};
+use crate::summation::summation_density;
+use crate::types::{Real, Vector};
+use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
+
+/// A copy of the particle state in flat, dimension-free arrays (row-major `N x D` for vectors).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct State {
+    /// Spatial dimension `D`.
+    pub dimension: usize,
+    /// Positions, `N x D`.
+    pub position: Vec<Real>,
+    /// Velocities at the current time, `N x D`.
+    pub velocity: Vec<Real>,
+    /// Density.
+    pub density: Vec<Real>,
+    /// Pressure (thermodynamic, without the viscous part).
+    pub pressure: Vec<Real>,
+    /// Specific internal energy.
+    pub internal_energy: Vec<Real>,
+    /// Mass.
+    pub mass: Vec<Real>,
+    /// Smoothing length.
+    pub smoothing_length: Vec<Real>,
+    /// Body id.
+    pub body: Vec<i32>,
+    /// Number of evolving particles (they come first; the rest are boundary particles).
+    pub active: usize,
+}
+
+/// A running simulation behind a trait object, whatever its dimension, kernel and formulation.
+pub trait Solver: Send {
+    /// Spatial dimension.
+    fn dimension(&self) -> usize;
+    /// Formulation name.
+    fn formulation(&self) -> &'static str;
+    /// Kernel name.
+    fn kernel(&self) -> &'static str;
+    /// Simulated time.
+    fn time(&self) -> Real;
+    /// Steps taken.
+    fn steps(&self) -> u64;
+    /// The stable step of the next step.
+    fn next_dt(&self) -> Real;
+    /// Number of particles, boundary particles included.
+    fn len(&self) -> usize;
+    /// Whether there are no particles.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Number of evolving particles.
+    fn active(&self) -> usize;
+    /// Directed neighbour pairs in the current list.
+    fn pairs(&self) -> usize;
+    /// One step of the stable size.
+    fn step(&mut self) -> Result<(), Instability>;
+    /// One step towards `t_end`, landing on it exactly; whether `t_end` is still ahead.
+    fn step_towards(&mut self, t_end: Real) -> Result<bool, Instability>;
+    /// Advances to exactly `t_end`.
+    fn advance_to(&mut self, t_end: Real) -> Result<(), Instability> {
+        while self.step_towards(t_end)? {}
+        Ok(())
+    }
+    /// Conserved quantities of the evolving particles.
+    fn diagnostics(&self) -> Diagnostics;
+    /// A copy of the state.
+    fn state(&self) -> State;
+    /// Sets the velocities at the current time from a flat `N x D` array.
+    fn set_velocity(&mut self, velocity: &[Real]) -> Result<(), String>;
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F> {
+    fn dimension(&self) -> usize {
+        D
+    }
+    fn formulation(&self) -> &'static str {
+        F::NAME
+    }
+    fn kernel(&self) -> &'static str {
+        K::NAME
+    }
+    fn time(&self) -> Real {
+        Simulation::time(self)
+    }
+    fn steps(&self) -> u64 {
+        Simulation::steps(self)
+    }
+    fn next_dt(&self) -> Real {
+        Simulation::next_dt(self)
+    }
+    fn len(&self) -> usize {
+        self.particles().len()
+    }
+    fn active(&self) -> usize {
+        self.particles().active
+    }
+    fn pairs(&self) -> usize {
+        self.neighbours().list().pairs()
+    }
+    fn step(&mut self) -> Result<(), Instability> {
+        Simulation::step(self)
+    }
+    fn step_towards(&mut self, t_end: Real) -> Result<bool, Instability> {
+        Simulation::step_towards(self, t_end)
+    }
+    fn diagnostics(&self) -> Diagnostics {
+        Simulation::diagnostics(self)
+    }
+    fn state(&self) -> State {
+        let p = self.particles();
+        let flat = |v: &[Vector<D>]| v.iter().flat_map(|x| x.iter().copied()).collect::<Vec<Real>>();
+        State {
+            dimension: D,
+            position: flat(&p.position),
+            velocity: flat(&self.synchronised_velocity()),
+            density: p.thermo.iter().map(|t| t.density).collect(),
+            pressure: p.thermo.iter().map(|t| t.pressure).collect(),
+            internal_energy: p.thermo.iter().map(|t| t.internal_energy).collect(),
+            mass: p.mass.clone(),
+            smoothing_length: p.smoothing_length.clone(),
+            body: p.body.clone(),
+            active: p.active,
+        }
+    }
+    fn set_velocity(&mut self, velocity: &[Real]) -> Result<(), String> {
+        let n = self.particles().len();
+        if velocity.len() != n * D {
+            return Err(format!("velocity needs {n} x {D} = {} values, got {}", n * D, velocity.len()));
+        }
+        let v: Vec<Vector<D>> = velocity.chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
+        self.set_synchronised_velocity(&v);
+        Ok(())
+    }
+}
+
+/// Builds the solver a case describes.
+pub fn build(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+    case.validate()?;
+    match case.simulation.dimension {
+        1 => with_kernel::<1>(case),
+        2 => with_kernel::<2>(case),
+        3 => with_kernel::<3>(case),
+        d => Err(CaseError::at("simulation.dimension", format!("must be 1, 2 or 3, not {d}"))),
+    }
+}
+
+fn with_kernel<const D: usize>(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+    match case.simulation.kernel {
+        KernelName::CubicSpline => with_formulation::<D, CubicSpline>(case),
+        KernelName::QuinticSpline => with_formulation::<D, QuinticSpline>(case),
+        KernelName::WendlandC2 => with_formulation::<D, WendlandC2>(case),
+        KernelName::WendlandC4 => with_formulation::<D, WendlandC4>(case),
+    }
+}
+
+fn with_formulation<const D: usize, K: Kernel>(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+    match case.simulation.formulation {
+        FormulationName::Conventional => start::<D, K, Conventional>(case),
+        FormulationName::MovingFrameForm1 => start::<D, K, MovingFrameForm1>(case),
+        FormulationName::MovingFrameForm2 => start::<D, K, MovingFrameForm2>(case),
+    }
+}
+
+fn start<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+    let (mut particles, materials) = particles::<D>(case)?;
+    if case.simulation.initial_density == InitialDensityName::Summation {
+        start_from_summation_density::<D, K>(case, &mut particles, &materials)?;
+    }
+    let sim = Simulation::<D, K, F>::new(particles, materials, settings(case)).map_err(|e| CaseError {
+        key: None,
+        line: None,
+        message: format!("the initial state is not physical: {e}"),
+    })?;
+    Ok(Box::new(sim))
+}
+
+/// Replaces the active particles' densities by their summation densities, keeping each body's
+/// given pressure (or internal energy).
+fn start_from_summation_density<const D: usize, K: Kernel>(
+    case: &Case,
+    particles: &mut Particles<D>,
+    materials: &[Eos],
+) -> Result<(), CaseError> {
+    let mut rho = vec![0.0; particles.active];
+    summation_density::<D, K>(&particles.position, &particles.mass, &particles.smoothing_length, &mut rho);
+    for (i, &r) in rho.iter().enumerate() {
+        let body = &case.bodies[particles.body[i] as usize];
+        let th = &mut particles.thermo[i];
+        th.density = r;
+        if let (Some(p), None) = (body.pressure, body.internal_energy) {
+            let (a, b) = materials[particles.material[i] as usize].affine(r);
+            if b != 0.0 {
+                th.internal_energy = ((p - a) / b).max(0.0);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The integration settings a case asks for.
+pub fn settings(case: &Case) -> Settings {
+    let v = &case.viscosity;
+    Settings {
+        courant: case.simulation.courant,
+        energy: match case.simulation.energy {
+            EnergyName::Formulation => EnergyForm::Formulation,
+            EnergyName::Symmetric => EnergyForm::Symmetric,
+        },
+        viscosity: match v.model {
+            ViscosityModel::None => Viscosity::None,
+            ViscosityModel::VonNeumannRichtmyer => {
+                Viscosity::VonNeumannRichtmyer(VonNeumannRichtmyer { linear: v.linear, quadratic: v.quadratic })
+            }
+            ViscosityModel::Monaghan => Viscosity::Monaghan(Monaghan { alpha: v.alpha, beta: v.beta, ..Monaghan::default() }),
+        },
+        adaptive_smoothing: match case.simulation.smoothing_length {
+            SmoothingLengthName::Constant => None,
+            SmoothingLengthName::Adaptive => Some(case.simulation.smoothing_length_factor),
+        },
+        ..Settings::default()
+    }
+}
+
+/// The equation of state of a material section.
+pub fn eos(section: &EosSection) -> Eos {
+    match *section {
+        EosSection::IdealGas { gamma } => Eos::IdealGas(IdealGas { gamma }),
+        EosSection::Linear { bulk_modulus, reference_density } => {
+            Eos::Linear(LinearPolynomial { bulk_modulus, reference_density })
+        }
+        EosSection::Tait { reference_density, sound_speed, gamma } => {
+            Eos::Tait(Tait { reference_density, sound_speed, gamma })
+        }
+    }
+}
+
+/// The particles of every body (boundary bodies last) and the materials they index.
+pub fn particles<const D: usize>(case: &Case) -> Result<(Particles<D>, Vec<Eos>), CaseError> {
+    let materials: Vec<Eos> = case.materials.iter().map(|m| eos(&m.eos)).collect();
+    let mut particles = Particles::<D>::default();
+    let mut boundary = Vec::new();
+    for (k, body) in case.bodies.iter().enumerate() {
+        let material = case.materials.iter().position(|m| m.name == body.material).unwrap_or(0);
+        let n = fill_body::<D>(&mut particles, case, k, body, material, &materials[material])?;
+        boundary.extend(std::iter::repeat_n(body.boundary, n));
+    }
+    particles.partition_boundary(&boundary);
+    if particles.active == 0 {
+        return Err(CaseError::at("bodies", "every body is a boundary: at least one must evolve"));
+    }
+    Ok((particles, materials))
+}
+
+fn fill_body<const D: usize>(
+    particles: &mut Particles<D>,
+    case: &Case,
+    k: usize,
+    body: &BodySection,
+    material: usize,
+    eos: &Eos,
+) -> Result<usize, CaseError> {
+    let dx = body.spacing.unwrap_or(case.simulation.spacing);
+    let h = case.simulation.smoothing_length_factor * dx;
+    let rho = body.density;
+    let e = match (body.pressure, body.internal_energy) {
+        (_, Some(e)) => e,
+        (Some(p), None) => {
+            let (a, b) = eos.affine(rho);
+            if b != 0.0 {
+                (p - a) / b
+            } else if (p - a).abs() <= 1e-12 * p.abs().max(a.abs()).max(1e-300) {
+                0.0
+            } else {
+                return Err(CaseError::at(
+                    format!("bodies[{k}].pressure"),
+                    format!("this material's pressure does not depend on energy (it is {a:e} at density {rho}): remove `pressure`"),
+                ));
+            }
+        }
+        (None, None) => 0.0,
+    };
+    if !(e >= 0.0 && e.is_finite()) {
+        return Err(CaseError::at(format!("bodies[{k}].pressure"), format!("gives a negative internal energy {e:e}")));
+    }
+    let velocity = body.velocity.as_ref().map_or(Vector::<D>::zeros(), |v| Vector::<D>::from_column_slice(v));
+    let Shape::Box { min, max } = &body.shape;
+    let mut counts = [0usize; D];
+    for a in 0..D {
+        counts[a] = ((max[a] - min[a]) / dx).round() as usize;
+        if counts[a] == 0 {
+            return Err(CaseError::at(format!("bodies[{k}].shape"), format!("is thinner than one particle spacing ({dx}) along axis {a}")));
+        }
+    }
+    let total: usize = counts.iter().product();
+    if total > 200_000_000 {
+        return Err(CaseError::at(format!("bodies[{k}].spacing"), format!("would make {total} particles: use a coarser spacing")));
+    }
+    let mass = rho * dx.powi(D as i32);
+    for index in 0..total {
+        let mut rest = index;
+        let mut x = Vector::<D>::zeros();
+        for a in 0..D {
+            let c = rest % counts[a];
+            rest /= counts[a];
+            x[a] = min[a] + (c as Real + 0.5) * dx;
+        }
+        particles.push(x, velocity, mass, rho, e, h, k as i32, material as u16);
+    }
+    Ok(total)
+}

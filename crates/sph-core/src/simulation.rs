@@ -1,0 +1,403 @@
+//! The central-difference time integrator and the pipeline of one step.
+//!
+//! State between steps: positions `x^n`, velocities `v^{n-1/2}`, accelerations `a^n`, density,
+//! energy and pressure at `t^n`. One step of size `dt = dt^{n+1/2}`:
+//!
+//! 1. **kick**: `v^{n+1/2} = v^{n-1/2} + (dt^{n-1/2} + dt^{n+1/2}) / 2 a^n`;
+//! 2. **drift**: `x^{n+1} = x^n + dt v^{n+1/2}` (boundary particles drift with their own velocity);
+//! 3. **neighbours**: rebuild the list if a particle has moved more than half the skin;
+//! 4. **kinematics** (pair loop 1, at the half step): the formulation's divergence, hence
+//!    `rho^{n+1} = rho^n + dt d rho/dt`, the viscous pressure `q^{n+1/2}`, and the energy with the
+//!    time-centred work `de = -((p^n + p^{n+1}) / 2 + q) / rho^{n+1/2} div v dt`, solved in closed
+//!    form because every equation of state is affine in `e`; then `p^{n+1}`, `c^{n+1}`;
+//! 5. **forces** (pair loop 2, at `x^{n+1}`): `a^{n+1}`;
+//! 6. **stable step** for the next step, `dt_i = C h_i / (Q_i + sqrt(Q_i^2 + c_i^2) + max_j |v_ij|)`
+//!    (Q: the viscous signal speed). Relative rather than absolute speed keeps the step, and so
+//!    the whole run, invariant under a uniform translation.
+//!
+//! This is the scheme of explicit finite element codes (Belytschko, Liu and Moran 2000, box 6.1),
+//! which the paper uses for both formulations.
+//!
+//! # References
+//! - Belytschko T, Liu W K, Moran B, *Nonlinear Finite Elements for Continua and Structures*,
+//!   Wiley (2000), section 6.2.
+
+use std::marker::PhantomData;
+
+use crate::diagnostics::Diagnostics;
+use crate::eos::{EquationOfState, Eos};
+use crate::error::Instability;
+use crate::formulation::Discretisation;
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourSearch;
+use crate::parallel;
+use crate::particles::Particles;
+use crate::rates::{self, Kinematics};
+use crate::types::{Real, Vector};
+use crate::viscosity::{Monaghan, VonNeumannRichtmyer, Viscosity};
+
+/// Which discrete energy equation a run integrates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum EnergyForm {
+    /// `de_i/dt = (1/rho_i) (sigma_i - q_i I) : D_i` with the formulation's own `D_i`,
+    /// integrated with the time-centred pressure.
+    #[default]
+    Formulation,
+    /// The symmetric conventional form
+    /// `de_i/dt = -1/2 sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) : (v_ij (x) gW)`.
+    Symmetric,
+}
+
+/// Integration settings of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Courant number `C` of the stable step.
+    pub courant: Real,
+    /// The energy equation.
+    pub energy: EnergyForm,
+    /// Artificial viscosity.
+    pub viscosity: Viscosity,
+    /// Verlet skin of the neighbour list as a fraction of the largest initial kernel radius.
+    pub skin_fraction: Real,
+    /// `Some(eta)`: adapt each active particle's smoothing length to its density,
+    /// `h = eta (m / rho)^(1/D)`; `None`: keep the initial `h` (the paper's assumption).
+    pub adaptive_smoothing: Option<Real>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            courant: 0.6,
+            energy: EnergyForm::Formulation,
+            viscosity: Viscosity::VonNeumannRichtmyer(VonNeumannRichtmyer::default()),
+            skin_fraction: 0.1,
+            adaptive_smoothing: None,
+        }
+    }
+}
+
+/// A running simulation of `D`-dimensional particles with kernel `K` and formulation `F`.
+#[derive(Clone, Debug)]
+pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
+    particles: Particles<D>,
+    materials: Vec<Eos>,
+    settings: Settings,
+    search: NeighbourSearch<D>,
+    kinematics: Vec<Kinematics>,
+    stable_dt: Vec<Real>,
+    time: Real,
+    steps: u64,
+    /// `dt^{n-1/2}`, the last step taken (zero before the first).
+    last_dt: Real,
+    /// The stable step for the next step, from the last kinematics.
+    next_dt: Real,
+    _scheme: PhantomData<(K, F)>,
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
+    /// Starts a simulation at `t = 0`: evaluates the equation of state, builds the neighbour list,
+    /// and computes the initial accelerations and stable step.
+    pub fn new(mut particles: Particles<D>, materials: Vec<Eos>, settings: Settings) -> Result<Self, Instability> {
+        let n = particles.len();
+        let active = particles.active;
+        for t in particles.thermo.iter_mut().zip(&particles.material) {
+            let (th, &mat) = t;
+            let eos = &materials[mat as usize];
+            th.pressure = eos.pressure(th.density, th.internal_energy);
+            th.sound_speed = eos.sound_speed(th.density, th.internal_energy, th.pressure);
+            th.viscous_pressure = 0.0;
+        }
+        let h_max = particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
+        let support = K::SUPPORT * h_max;
+        let mut search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        search.build(&particles.position, active);
+        let mut sim = Self {
+            particles,
+            materials,
+            settings,
+            search,
+            kinematics: vec![Kinematics::default(); active],
+            stable_dt: vec![Real::INFINITY; active],
+            time: 0.0,
+            steps: 0,
+            last_dt: 0.0,
+            next_dt: Real::INFINITY,
+            _scheme: PhantomData,
+        };
+        debug_assert_eq!(sim.particles.acceleration.len(), n);
+        sim.forces();
+        sim.kinematics_pass(0.0);
+        let (courant, vnr) = (sim.settings.courant, sim.von_neumann_richtmyer());
+        let p = &sim.particles;
+        let kin = &sim.kinematics;
+        sim.next_dt = parallel::min_of(active, |i| {
+            let th = &p.thermo[i];
+            let div_v = -kin[i].density_rate / th.density;
+            stable_step(courant, p.smoothing_length[i], th.sound_speed, kin[i].max_relative_speed, div_v, vnr.as_ref())
+        });
+        sim.check(0)?;
+        Ok(sim)
+    }
+
+    /// The particles.
+    pub fn particles(&self) -> &Particles<D> {
+        &self.particles
+    }
+
+    /// The particles, for changing the state before (or between) steps.
+    pub fn particles_mut(&mut self) -> &mut Particles<D> {
+        &mut self.particles
+    }
+
+    /// The simulated time.
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The stable step that the next step will take (before clipping to an output time).
+    pub fn next_dt(&self) -> Real {
+        self.next_dt
+    }
+
+    /// The last step taken.
+    pub fn last_dt(&self) -> Real {
+        self.last_dt
+    }
+
+    /// The neighbour search (for statistics: builds, pairs).
+    pub fn neighbours(&self) -> &NeighbourSearch<D> {
+        &self.search
+    }
+
+    /// Sets the velocities at the current time (the leapfrog's half-step velocities are
+    /// derived from them and the current accelerations); boundary particles included.
+    pub fn set_synchronised_velocity(&mut self, velocity: &[Vector<D>]) {
+        let p = &mut self.particles;
+        let half = 0.5 * self.last_dt;
+        for (i, v) in velocity.iter().enumerate().take(p.len()) {
+            p.velocity[i] = if i < p.active { v - p.acceleration[i] * half } else { *v };
+        }
+    }
+
+    /// Velocities at the current time, `v^n = v^{n-1/2} + dt^{n-1/2} / 2 a^n` (boundary particles
+    /// keep their own).
+    pub fn synchronised_velocity(&self) -> Vec<Vector<D>> {
+        let p = &self.particles;
+        let half = 0.5 * self.last_dt;
+        (0..p.len())
+            .map(|i| if i < p.active { p.velocity[i] + p.acceleration[i] * half } else { p.velocity[i] })
+            .collect()
+    }
+
+    /// Conserved quantities of the active particles at the current time.
+    pub fn diagnostics(&self) -> Diagnostics {
+        Diagnostics::of(&self.particles, &self.synchronised_velocity())
+    }
+
+    /// Advances to exactly `t_end`.
+    pub fn advance_to(&mut self, t_end: Real) -> Result<(), Instability> {
+        while self.step_towards(t_end)? {}
+        Ok(())
+    }
+
+    /// One step towards `t_end`, clipped so that the run lands on `t_end` exactly (the last two
+    /// steps share what remains when one would leave a sliver). Returns whether the time is still
+    /// short of `t_end`.
+    pub fn step_towards(&mut self, t_end: Real) -> Result<bool, Instability> {
+        if self.time >= t_end {
+            return Ok(false);
+        }
+        let remaining = t_end - self.time;
+        let dt = if remaining <= self.next_dt {
+            remaining
+        } else if remaining < 2.0 * self.next_dt {
+            0.5 * remaining
+        } else {
+            self.next_dt
+        };
+        self.step_by(dt)?;
+        if dt == remaining {
+            self.time = t_end;
+        }
+        Ok(self.time < t_end)
+    }
+
+    /// One step of the stable size.
+    pub fn step(&mut self) -> Result<(), Instability> {
+        self.step_by(self.next_dt)
+    }
+
+    /// One step of size `dt` (see the module documentation for the stages).
+    pub fn step_by(&mut self, dt: Real) -> Result<(), Instability> {
+        let active = self.particles.active;
+        // 1. kick and 2. drift.
+        let kick = 0.5 * (self.last_dt + dt);
+        {
+            let p = &mut self.particles;
+            let acceleration = &p.acceleration;
+            parallel::for_each_mut2(&mut p.velocity[..active], &mut p.position[..active], |i, v, x| {
+                *v += acceleration[i] * kick;
+                *x += *v * dt;
+            });
+            for i in active..p.len() {
+                let v = p.velocity[i];
+                p.position[i] += v * dt;
+            }
+        }
+        // 3. neighbours.
+        let support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
+        self.search.update(&self.particles.position, active, support);
+        // 4. kinematics and the thermodynamic update.
+        self.kinematics_pass(0.5 * dt);
+        self.update_thermo(dt);
+        // 5. forces.
+        self.forces();
+        self.last_dt = dt;
+        self.time += dt;
+        self.steps += 1;
+        self.check(self.steps)
+    }
+
+    fn von_neumann_richtmyer(&self) -> Option<VonNeumannRichtmyer> {
+        match self.settings.viscosity {
+            Viscosity::VonNeumannRichtmyer(q) => Some(q),
+            _ => None,
+        }
+    }
+
+    fn monaghan(&self) -> Option<Monaghan> {
+        match self.settings.viscosity {
+            Viscosity::Monaghan(m) => Some(m),
+            _ => None,
+        }
+    }
+
+    fn kinematics_pass(&mut self, half_dt: Real) {
+        let symmetric = self.settings.energy == EnergyForm::Symmetric;
+        let monaghan = self.monaghan();
+        rates::kinematics_dispatch::<D, K, F>(
+            &self.particles,
+            self.search.list(),
+            half_dt,
+            symmetric,
+            monaghan.as_ref(),
+            &mut self.kinematics,
+        );
+    }
+
+    fn forces(&mut self) {
+        let active = self.particles.active;
+        let monaghan = self.monaghan();
+        let mut acceleration = std::mem::take(&mut self.particles.acceleration);
+        rates::accelerations_dispatch::<D, K, F>(
+            &self.particles,
+            self.search.list(),
+            monaghan.as_ref(),
+            &mut acceleration[..active],
+        );
+        self.particles.acceleration = acceleration;
+    }
+
+    /// Density, viscous pressure, energy, pressure and sound speed at `t^{n+1}`, and each
+    /// particle's stable step.
+    fn update_thermo(&mut self, dt: Real) {
+        let active = self.particles.active;
+        let vnr = self.von_neumann_richtmyer();
+        let symmetric = self.settings.energy == EnergyForm::Symmetric;
+        let courant = self.settings.courant;
+        let materials = &self.materials;
+        let kin = &self.kinematics;
+        let p = &mut self.particles;
+        if let Some(eta) = self.settings.adaptive_smoothing {
+            let (thermo, mass) = (&p.thermo, &p.mass);
+            parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
+                let rho = thermo[i].density + dt * kin[i].density_rate;
+                *h = eta * (mass[i] / rho).abs().powf(1.0 / D as Real);
+            });
+        }
+        let (h, material) = (&p.smoothing_length, &p.material);
+        parallel::for_each_mut2(&mut p.thermo[..active], &mut self.stable_dt, |i, th, stable| {
+            let eos = &materials[material[i] as usize];
+            let k = &kin[i];
+            let rho_old = th.density;
+            let rho = rho_old + dt * k.density_rate;
+            let rho_mid = 0.5 * (rho_old + rho);
+            let div_v = -k.density_rate / rho_old;
+            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
+            let e = if symmetric {
+                // The symmetric pair sum already holds the (lagged) pressure work.
+                th.internal_energy + dt * k.pair_energy_rate
+            } else {
+                let (a, b) = eos.affine(rho);
+                let kappa = 0.5 * dt * div_v / rho_mid;
+                (th.internal_energy - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate)
+                    / (1.0 + kappa * b)
+            };
+            let pressure = eos.pressure(rho, e);
+            let c = eos.sound_speed(rho, e, pressure);
+            *th = crate::particles::Thermo {
+                density: rho,
+                internal_energy: e,
+                pressure,
+                sound_speed: c,
+                viscous_pressure: q,
+            };
+            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, vnr.as_ref());
+        });
+        self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
+    }
+
+    /// Stops the run at the first particle whose state is not physical.
+    fn check(&self, step: u64) -> Result<(), Instability> {
+        let p = &self.particles;
+        let bad = (0..p.active).find(|&i| {
+            let th = &p.thermo[i];
+            !(th.density > 0.0)
+                || !th.internal_energy.is_finite()
+                || !th.pressure.is_finite()
+                || !p.acceleration[i].iter().all(|a| a.is_finite())
+                || !p.position[i].iter().all(|a| a.is_finite())
+        });
+        if let Some(i) = bad {
+            let th = &p.thermo[i];
+            return Err(Instability {
+                step,
+                time: self.time,
+                particle: i,
+                reason: format!(
+                    "density {:e}, internal energy {:e}, pressure {:e}, position {:?}",
+                    th.density,
+                    th.internal_energy,
+                    th.pressure,
+                    p.position[i].as_slice()
+                ),
+            });
+        }
+        if !(self.next_dt > 0.0 && self.next_dt.is_finite()) && p.active > 0 {
+            return Err(Instability {
+                step,
+                time: self.time,
+                particle: 0,
+                reason: format!("the stable time step is {:e}", self.next_dt),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The stable step of one particle (see the module documentation).
+#[inline]
+fn stable_step(courant: Real, h: Real, c: Real, relative_speed: Real, div_v: Real, vnr: Option<&VonNeumannRichtmyer>) -> Real {
+    let q = vnr.map_or(0.0, |m| m.signal_speed(c, div_v, h));
+    let speed = q + (q * q + c * c).sqrt() + relative_speed;
+    if speed > 0.0 {
+        courant * h / speed
+    } else {
+        Real::INFINITY
+    }
+}

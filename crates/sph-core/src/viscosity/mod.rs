@@ -1,0 +1,19 @@
+//! Artificial viscosity: the per-particle von Neumann-Richtmyer pressure of the paper and
+//! Monaghan's pairwise `Pi_ij`.
+
+mod monaghan;
+mod von_neumann_richtmyer;
+
+pub use monaghan::Monaghan;
+pub use von_neumann_richtmyer::VonNeumannRichtmyer;
+
+/// The artificial viscosity a scene uses, chosen once at set-up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Viscosity {
+    /// No artificial viscosity: an inviscid scene runs no viscosity code.
+    None,
+    /// Per-particle bulk viscosity added to the pressure.
+    VonNeumannRichtmyer(VonNeumannRichtmyer),
+    /// Pairwise viscosity in the momentum and energy equations.
+    Monaghan(Monaghan),
+}

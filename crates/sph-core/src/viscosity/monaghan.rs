@@ -1,0 +1,42 @@
+//! Monaghan's pairwise artificial viscosity,
+//! `Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij` for approaching pairs
+//! (`v_ij . x_ij < 0`), with `mu_ij = h_ij v_ij . x_ij / (r_ij^2 + eps h_ij^2)` and bars for pair
+//! means. It adds `-sum_j m_j Pi_ij gW` to the acceleration and
+//! `1/2 sum_j m_j Pi_ij v_ij . gW` to the energy rate, so it conserves momentum and energy.
+//!
+//! # References
+//! - Monaghan J J, Smoothed particle hydrodynamics, *Annu. Rev. Astron. Astrophys.* 30 (1992)
+//!   543-574.
+
+use crate::types::Real;
+
+/// Monaghan (1992) viscosity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Monaghan {
+    /// Linear (bulk) coefficient `alpha`.
+    pub alpha: Real,
+    /// Quadratic (von Neumann-Richtmyer-like) coefficient `beta`.
+    pub beta: Real,
+    /// Regularisation `eps` of `mu_ij` at small separations.
+    pub epsilon: Real,
+}
+
+impl Default for Monaghan {
+    fn default() -> Self {
+        Self { alpha: 1.0, beta: 2.0, epsilon: 0.01 }
+    }
+}
+
+impl Monaghan {
+    /// `Pi_ij` for a pair with `v_ij . x_ij = vx`, `r^2 = r2`, mean smoothing length `h`, mean
+    /// sound speed `c` and mean density `rho`.
+    #[inline(always)]
+    pub fn pi(&self, vx: Real, r2: Real, h: Real, c: Real, rho: Real) -> Real {
+        if vx < 0.0 {
+            let mu = h * vx / (r2 + self.epsilon * h * h);
+            (-self.alpha * c * mu + self.beta * mu * mu) / rho
+        } else {
+            0.0
+        }
+    }
+}

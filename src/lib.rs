@@ -1,0 +1,1 @@
+//! Validation package: see tests/ and benches/.
