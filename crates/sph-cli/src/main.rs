@@ -50,7 +50,13 @@ fn main() -> ExitCode {
     }
 }
 
-fn run_command(path: PathBuf, output: Option<PathBuf>, set: Vec<String>, threads: Option<usize>, quiet: bool) -> ExitCode {
+fn run_command(
+    path: PathBuf,
+    output: Option<PathBuf>,
+    set: Vec<String>,
+    threads: Option<usize>,
+    quiet: bool,
+) -> ExitCode {
     let text = match std::fs::read_to_string(&path) {
         Ok(t) => t,
         Err(e) => {

@@ -149,16 +149,29 @@ struct Output {
 impl Output {
     fn new(dir: &Path, name: &str, dimension: usize) -> Result<Self, RunError> {
         let path = dir.join("history.csv");
-        let mut history = fs::File::create(&path).map_err(|source| RunError::Io { path: path.clone(), source })?;
+        let mut history =
+            fs::File::create(&path).map_err(|source| RunError::Io { path: path.clone(), source })?;
         let axes = ["x", "y", "z"];
         let momentum: Vec<String> = axes[..dimension].iter().map(|a| format!("momentum_{a}")).collect();
-        writeln!(history, "time,step,mass,{},kinetic_energy,internal_energy,total_energy", momentum.join(","))
-            .map_err(|source| RunError::Io { path, source })?;
-        Ok(Self { dir: dir.to_path_buf(), xdmf: dir.join(format!("{name}.xdmf")), history, entries: Vec::new(), written: Vec::new(), dimension })
+        writeln!(
+            history,
+            "time,step,mass,{},kinetic_energy,internal_energy,total_energy",
+            momentum.join(",")
+        )
+        .map_err(|source| RunError::Io { path, source })?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            xdmf: dir.join(format!("{name}.xdmf")),
+            history,
+            entries: Vec::new(),
+            written: Vec::new(),
+            dimension,
+        })
     }
 
     fn history_row(&mut self, solver: &dyn Solver, d: &Diagnostics) -> Result<(), RunError> {
-        let momentum: Vec<String> = d.momentum[..self.dimension].iter().map(|m| format!("{m:.17e}")).collect();
+        let momentum: Vec<String> =
+            d.momentum[..self.dimension].iter().map(|m| format!("{m:.17e}")).collect();
         writeln!(
             self.history,
             "{:.17e},{},{:.17e},{},{:.17e},{:.17e},{:.17e}",
@@ -198,7 +211,8 @@ impl Output {
         let path = self.dir.join(&file_name);
         write_snapshot(&path, &header, &fields, compress)?;
         self.entries.push(XdmfEntry::from_snapshot(file_name, &header, &fields));
-        write_xdmf(&self.xdmf, &self.entries).map_err(|source| RunError::Io { path: self.xdmf.clone(), source })?;
+        write_xdmf(&self.xdmf, &self.entries)
+            .map_err(|source| RunError::Io { path: self.xdmf.clone(), source })?;
         self.written.push(path.clone());
         Ok(path)
     }

@@ -243,10 +243,7 @@ pub fn write_snapshot(
         .and_then(|()| {
             fs::rename(&temporary, path).map_err(|error| SnapshotError::Io {
                 path: path.to_path_buf(),
-                action: format!(
-                    "rename the temporary file {} into place as",
-                    temporary.display()
-                ),
+                action: format!("rename the temporary file {} into place as", temporary.display()),
                 error,
             })
         });
@@ -264,22 +261,15 @@ pub fn write_snapshot(
 /// Floating-point datasets are returned as [`OwnedData::Real`] and integer datasets of at most
 /// 32 bits as [`OwnedData::Integer`]; any other type is reported as a [`SnapshotError::Format`].
 pub fn read_snapshot(path: &Path) -> Result<(Header, Vec<OwnedField>), SnapshotError> {
-    let hdf5_error = |action: String| {
-        move |error| SnapshotError::Hdf5 {
-            path: path.to_path_buf(),
-            action,
-            error,
-        }
-    };
+    let hdf5_error =
+        |action: String| move |error| SnapshotError::Hdf5 { path: path.to_path_buf(), action, error };
     let file = File::open(path).map_err(hdf5_error("opening".to_owned()))?;
     let header = read_header(path, &file)?;
     let group = file.group(PARTICLES_GROUP).map_err(|_| SnapshotError::Format {
         path: path.to_path_buf(),
         reason: format!("it has no `/{PARTICLES_GROUP}` group"),
     })?;
-    let mut names = group
-        .member_names()
-        .map_err(hdf5_error(format!("listing `/{PARTICLES_GROUP}` in")))?;
+    let mut names = group.member_names().map_err(hdf5_error(format!("listing `/{PARTICLES_GROUP}` in")))?;
     names.sort();
     let mut fields = Vec::with_capacity(names.len());
     for name in names {
@@ -316,30 +306,19 @@ pub(crate) fn sync_parent_directory(path: &Path) {
 }
 
 fn sync_file(path: &Path) -> Result<(), SnapshotError> {
-    fs::File::open(path)
-        .and_then(|file| file.sync_all())
-        .map_err(|error| SnapshotError::Io {
-            path: path.to_path_buf(),
-            action: "flush to disk".to_owned(),
-            error,
-        })
+    fs::File::open(path).and_then(|file| file.sync_all()).map_err(|error| SnapshotError::Io {
+        path: path.to_path_buf(),
+        action: "flush to disk".to_owned(),
+        error,
+    })
 }
 
 fn validate(path: &Path, header: &Header, fields: &[Field<'_>]) -> Result<(), SnapshotError> {
-    let invalid = |reason: String| SnapshotError::InvalidInput {
-        path: path.to_path_buf(),
-        reason,
-    };
+    let invalid = |reason: String| SnapshotError::InvalidInput { path: path.to_path_buf(), reason };
     if !(1..=3).contains(&header.dimension) {
-        return Err(invalid(format!(
-            "the dimension is {}, not 1, 2 or 3",
-            header.dimension
-        )));
+        return Err(invalid(format!("the dimension is {}, not 1, 2 or 3", header.dimension)));
     }
-    for (what, value) in [
-        ("formulation", &header.formulation),
-        ("kernel", &header.kernel),
-    ] {
+    for (what, value) in [("formulation", &header.formulation), ("kernel", &header.kernel)] {
         if value.contains('\0') {
             return Err(invalid(format!("the {what} name contains a NUL character")));
         }
@@ -357,16 +336,10 @@ fn validate(path: &Path, header: &Header, fields: &[Field<'_>]) -> Result<(), Sn
                 field.name
             )));
         };
-        let expected = field
-            .shape
-            .iter()
-            .try_fold(1usize, |product, &extent| product.checked_mul(extent))
-            .ok_or_else(|| {
-                invalid(format!(
-                    "the shape {:?} of field `{}` is too large",
-                    field.shape, field.name
-                ))
-            })?;
+        let expected =
+            field.shape.iter().try_fold(1usize, |product, &extent| product.checked_mul(extent)).ok_or_else(
+                || invalid(format!("the shape {:?} of field `{}` is too large", field.shape, field.name)),
+            )?;
         if field.data.len() != expected {
             return Err(SnapshotError::LengthMismatch {
                 path: path.to_path_buf(),
@@ -410,10 +383,7 @@ pub(crate) fn validate_name(name: &str) -> Result<(), String> {
     } else if name == "." || name == ".." {
         Err(format!("`{name}` cannot be a field name"))
     } else if name.contains('/') || name.contains('\0') {
-        Err(format!(
-            "field name `{}` contains `/` or a NUL character",
-            name.escape_debug()
-        ))
+        Err(format!("field name `{}` contains `/` or a NUL character", name.escape_debug()))
     } else {
         Ok(())
     }
@@ -425,13 +395,8 @@ fn write_hdf5(
     fields: &[Field<'_>],
     compress: bool,
 ) -> Result<(), SnapshotError> {
-    let hdf5_error = |action: String| {
-        move |error| SnapshotError::Hdf5 {
-            path: path.to_path_buf(),
-            action,
-            error,
-        }
-    };
+    let hdf5_error =
+        |action: String| move |error| SnapshotError::Hdf5 { path: path.to_path_buf(), action, error };
     let file = File::create(path).map_err(hdf5_error("creating".to_owned()))?;
     write_contents(path, &file, header, fields, compress)?;
     file.close().map_err(hdf5_error("closing".to_owned()))
@@ -444,28 +409,17 @@ fn write_contents(
     fields: &[Field<'_>],
     compress: bool,
 ) -> Result<(), SnapshotError> {
-    let hdf5_error = |action: String| {
-        move |error| SnapshotError::Hdf5 {
-            path: path.to_path_buf(),
-            action,
-            error,
-        }
-    };
-    write_scalar_attribute(file, "time", &header.time).map_err(hdf5_error(
-        "writing the `time` attribute of".to_owned(),
-    ))?;
-    write_scalar_attribute(file, "step", &header.step).map_err(hdf5_error(
-        "writing the `step` attribute of".to_owned(),
-    ))?;
+    let hdf5_error =
+        |action: String| move |error| SnapshotError::Hdf5 { path: path.to_path_buf(), action, error };
+    write_scalar_attribute(file, "time", &header.time)
+        .map_err(hdf5_error("writing the `time` attribute of".to_owned()))?;
+    write_scalar_attribute(file, "step", &header.step)
+        .map_err(hdf5_error("writing the `step` attribute of".to_owned()))?;
     // `validate` has checked that the dimension is 1, 2 or 3.
     let dimension = header.dimension as u64;
-    write_scalar_attribute(file, "dimension", &dimension).map_err(hdf5_error(
-        "writing the `dimension` attribute of".to_owned(),
-    ))?;
-    for (name, value) in [
-        ("formulation", &header.formulation),
-        ("kernel", &header.kernel),
-    ] {
+    write_scalar_attribute(file, "dimension", &dimension)
+        .map_err(hdf5_error("writing the `dimension` attribute of".to_owned()))?;
+    for (name, value) in [("formulation", &header.formulation), ("kernel", &header.kernel)] {
         write_string_attribute(path, file, name, value)?;
     }
 
@@ -475,12 +429,8 @@ fn write_contents(
     for field in fields {
         let action = || format!("writing dataset `{PARTICLES_GROUP}/{}` of", field.name);
         match field.data {
-            FieldData::Real(values) => {
-                write_dataset(&group, field.name, &field.shape, values, compress)
-            }
-            FieldData::Integer(values) => {
-                write_dataset(&group, field.name, &field.shape, values, compress)
-            }
+            FieldData::Real(values) => write_dataset(&group, field.name, &field.shape, values, compress),
+            FieldData::Integer(values) => write_dataset(&group, field.name, &field.shape, values, compress),
         }
         .map_err(hdf5_error(action()))?;
     }
@@ -494,23 +444,12 @@ fn write_contents(
     Ok(())
 }
 
-fn write_padded_position(
-    path: &Path,
-    file: &File,
-    x: &[f64],
-    compress: bool,
-) -> Result<(), SnapshotError> {
+fn write_padded_position(path: &Path, file: &File, x: &[f64], compress: bool) -> Result<(), SnapshotError> {
     let padded: Vec<f64> = x.iter().flat_map(|&x| [x, 0.0, 0.0]).collect();
-    let hdf5_error = |action: String| {
-        move |error| SnapshotError::Hdf5 {
-            path: path.to_path_buf(),
-            action,
-            error,
-        }
-    };
-    let group = file
-        .create_group(XDMF_GROUP)
-        .map_err(hdf5_error(format!("creating group `/{XDMF_GROUP}` in")))?;
+    let hdf5_error =
+        |action: String| move |error| SnapshotError::Hdf5 { path: path.to_path_buf(), action, error };
+    let group =
+        file.create_group(XDMF_GROUP).map_err(hdf5_error(format!("creating group `/{XDMF_GROUP}` in")))?;
     write_dataset(&group, POSITION_XYZ_NAME, &[x.len(), 3], &padded, compress)
         .map_err(hdf5_error(format!("writing dataset `{POSITION_XYZ_PATH}` of")))
 }
@@ -531,23 +470,11 @@ fn write_dataset<T: hdf5::H5Type>(
     dataset.write_raw(values)
 }
 
-fn write_scalar_attribute<T: hdf5::H5Type>(
-    file: &File,
-    name: &str,
-    value: &T,
-) -> hdf5::Result<()> {
-    file.new_attr::<T>()
-        .shape(())
-        .create(name)?
-        .write_scalar(value)
+fn write_scalar_attribute<T: hdf5::H5Type>(file: &File, name: &str, value: &T) -> hdf5::Result<()> {
+    file.new_attr::<T>().shape(()).create(name)?.write_scalar(value)
 }
 
-fn write_string_attribute(
-    path: &Path,
-    file: &File,
-    name: &str,
-    value: &str,
-) -> Result<(), SnapshotError> {
+fn write_string_attribute(path: &Path, file: &File, name: &str, value: &str) -> Result<(), SnapshotError> {
     let value = VarLenUnicode::from_str(value).map_err(|error| SnapshotError::InvalidInput {
         path: path.to_path_buf(),
         reason: format!("the {name} name cannot be stored: {error}"),
@@ -572,12 +499,8 @@ fn read_header(path: &Path, file: &File) -> Result<Header, SnapshotError> {
             reason: format!("the root attribute `{name}` is not {expected}: {error}"),
         }
     };
-    let time = attribute("time")?
-        .read_scalar::<f64>()
-        .map_err(unreadable("time", "a real number"))?;
-    let step = attribute("step")?
-        .read_scalar::<u64>()
-        .map_err(unreadable("step", "an unsigned integer"))?;
+    let time = attribute("time")?.read_scalar::<f64>().map_err(unreadable("time", "a real number"))?;
+    let step = attribute("step")?.read_scalar::<u64>().map_err(unreadable("step", "an unsigned integer"))?;
     let dimension = attribute("dimension")?
         .read_scalar::<u64>()
         .map_err(unreadable("dimension", "an unsigned integer"))?;
@@ -595,13 +518,7 @@ fn read_header(path: &Path, file: &File) -> Result<Header, SnapshotError> {
         .map_err(unreadable("kernel", "a UTF-8 string"))?
         .as_str()
         .to_owned();
-    Ok(Header {
-        time,
-        step,
-        dimension,
-        formulation,
-        kernel,
-    })
+    Ok(Header { time, step, dimension, formulation, kernel })
 }
 
 fn read_field(path: &Path, dataset: &Dataset, name: String) -> Result<OwnedField, SnapshotError> {
@@ -615,17 +532,13 @@ fn read_field(path: &Path, dataset: &Dataset, name: String) -> Result<OwnedField
         .and_then(|dtype| dtype.to_descriptor())
         .map_err(|error| hdf5_error("reading the type of", error))?;
     let data = match descriptor {
-        TypeDescriptor::Float(FloatSize::U4 | FloatSize::U8) => OwnedData::Real(
-            dataset
-                .read_raw::<f64>()
-                .map_err(|error| hdf5_error("reading", error))?,
-        ),
+        TypeDescriptor::Float(FloatSize::U4 | FloatSize::U8) => {
+            OwnedData::Real(dataset.read_raw::<f64>().map_err(|error| hdf5_error("reading", error))?)
+        }
         TypeDescriptor::Integer(IntSize::U1 | IntSize::U2 | IntSize::U4)
-        | TypeDescriptor::Unsigned(IntSize::U1 | IntSize::U2) => OwnedData::Integer(
-            dataset
-                .read_raw::<i32>()
-                .map_err(|error| hdf5_error("reading", error))?,
-        ),
+        | TypeDescriptor::Unsigned(IntSize::U1 | IntSize::U2) => {
+            OwnedData::Integer(dataset.read_raw::<i32>().map_err(|error| hdf5_error("reading", error))?)
+        }
         other => {
             return Err(SnapshotError::Format {
                 path: path.to_path_buf(),
@@ -636,9 +549,5 @@ fn read_field(path: &Path, dataset: &Dataset, name: String) -> Result<OwnedField
             })
         }
     };
-    Ok(OwnedField {
-        shape: dataset.shape(),
-        name,
-        data,
-    })
+    Ok(OwnedField { shape: dataset.shape(), name, data })
 }

@@ -21,12 +21,13 @@
 //!           DataItem Format="HDF" Dimensions=shape  FILE:/particles/NAME
 //! ```
 //!
-//! Every `DataItem` names an HDF5 dataset with exactly the dataset's shape: the XDMF readers
-//! select what they read with the shape given in the XML, so a reshaped description (say
-//! `N 4` for an `N x 2 x 2` dataset) would make them read the wrong values.
+//! Every `DataItem` names an HDF5 dataset with exactly the dataset's shape: the XDMF3 reader
+//! selects what it reads with the shape given in the XML, so a reshaped description (say
+//! `N 4` for an `N x 2 x 2` dataset) could make it fail or read the wrong values.
 //!
-//! The topology is a set of `N` unconnected points without a connectivity array. The legacy
-//! reader generates one vertex per particle from it; the XDMF3 reader loads the `N` points and
+//! The topology is a set of `N` unconnected points without a connectivity array, which would
+//! cost 4 bytes per particle and snapshot and carry no information. The legacy reader
+//! generates one vertex cell per particle from it; the XDMF3 reader loads the `N` points and
 //! their point data without vertex cells, which ParaView draws with the "Point Gaussian"
 //! representation (or after the "Convert To Point Cloud" filter).
 //!
@@ -50,9 +51,8 @@
 //!   `z = 0`; the XDMF3 reader keeps 2 components and does not make them the active vectors;
 //! * `[N, 3, 3]`: `Tensor` (9 components, a full tensor, not the symmetric `Tensor6`);
 //! * any other shape, such as the `[N, 2, 2]` stress of a 2D run: `Matrix`, whose components
-//!   are the row-major entries. The XDMF3 reader loads such an array with 4 components; the
-//!   legacy reader takes the last extent as the number of components, so for 2D stress use the
-//!   XDMF3 reader.
+//!   are the row-major entries (`xx xy yx yy` for a 2D tensor); both readers load it as an
+//!   array of `D x D` components.
 //!
 //! Reals are described as `NumberType="Float" Precision="8"`, integers as
 //! `NumberType="Int" Precision="4"`, matching the snapshot datasets.
@@ -71,9 +71,7 @@ use std::fs;
 use std::io::{self, Write as _};
 use std::path::Path;
 
-use crate::snapshot::{
-    self, Field, FieldData, Header, PARTICLES_GROUP, POSITION_FIELD, POSITION_XYZ_PATH,
-};
+use crate::snapshot::{self, Field, FieldData, Header, PARTICLES_GROUP, POSITION_FIELD, POSITION_XYZ_PATH};
 
 /// One step of the time series: a snapshot file and what it holds.
 #[derive(Clone, Debug, PartialEq)]
@@ -98,10 +96,7 @@ impl XdmfEntry {
         XdmfEntry {
             file_name: file_name.into(),
             time: header.time,
-            particles: fields
-                .iter()
-                .find_map(|field| field.shape.first().copied())
-                .unwrap_or(0),
+            particles: fields.iter().find_map(|field| field.shape.first().copied()).unwrap_or(0),
             dimension: header.dimension,
             fields: fields
                 .iter()
@@ -123,13 +118,9 @@ impl XdmfEntry {
 pub fn write_xdmf(path: &Path, entries: &[XdmfEntry]) -> Result<(), io::Error> {
     let document = document(entries)?;
     let temporary = snapshot::temporary_path(path).ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            format!("{} does not end in a file name", path.display()),
-        )
+        io::Error::new(io::ErrorKind::InvalidInput, format!("{} does not end in a file name", path.display()))
     })?;
-    let result = write_and_sync(&temporary, document.as_bytes())
-        .and_then(|()| fs::rename(&temporary, path));
+    let result = write_and_sync(&temporary, document.as_bytes()).and_then(|()| fs::rename(&temporary, path));
     match result {
         Ok(()) => {
             snapshot::sync_parent_directory(path);
@@ -167,9 +158,7 @@ fn document(entries: &[XdmfEntry]) -> io::Result<String> {
     xml.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     xml.push_str("<Xdmf Version=\"3.0\">\n");
     xml.push_str("  <Domain>\n");
-    xml.push_str(
-        "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
-    );
+    xml.push_str("    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for entry in entries {
         write_grid(&mut xml, entry)?;
     }
@@ -182,30 +171,20 @@ fn document(entries: &[XdmfEntry]) -> io::Result<String> {
 fn invalid(entry: &XdmfEntry, reason: impl std::fmt::Display) -> io::Error {
     io::Error::new(
         io::ErrorKind::InvalidInput,
-        format!(
-            "cannot describe snapshot `{}` in the XDMF index: {reason}",
-            entry.file_name.escape_debug()
-        ),
+        format!("cannot describe snapshot `{}` in the XDMF index: {reason}", entry.file_name.escape_debug()),
     )
 }
 
 fn validate(entry: &XdmfEntry) -> io::Result<()> {
     let name = &entry.file_name;
-    if name.is_empty()
-        || name.contains(':')
-        || name.chars().any(char::is_control)
-        || name.trim() != name
-    {
+    if name.is_empty() || name.contains(':') || name.chars().any(char::is_control) || name.trim() != name {
         return Err(invalid(
             entry,
             "a file name must be non-empty, without `:`, control characters or surrounding spaces",
         ));
     }
     if !(1..=3).contains(&entry.dimension) {
-        return Err(invalid(
-            entry,
-            format_args!("the dimension is {}, not 1, 2 or 3", entry.dimension),
-        ));
+        return Err(invalid(entry, format_args!("the dimension is {}, not 1, 2 or 3", entry.dimension)));
     }
     if !entry.time.is_finite() {
         return Err(invalid(entry, format_args!("the time is {}", entry.time)));
@@ -229,10 +208,7 @@ fn validate(entry: &XdmfEntry) -> io::Result<()> {
             ));
         }
     }
-    let position = entry
-        .fields
-        .iter()
-        .find(|(field, _, _)| field == POSITION_FIELD);
+    let position = entry.fields.iter().find(|(field, _, _)| field == POSITION_FIELD);
     match position {
         Some((_, shape, false)) if shape[..] == [entry.particles, entry.dimension] => Ok(()),
         Some((_, shape, is_integer)) => Err(invalid(
@@ -245,10 +221,7 @@ fn validate(entry: &XdmfEntry) -> io::Result<()> {
                 if *is_integer { "integers" } else { "reals" }
             ),
         )),
-        None => Err(invalid(
-            entry,
-            format_args!("it has no `{POSITION_FIELD}` field"),
-        )),
+        None => Err(invalid(entry, format_args!("it has no `{POSITION_FIELD}` field"))),
     }
 }
 
@@ -299,11 +272,7 @@ fn write_data_item(
     is_integer: bool,
     dataset: &str,
 ) {
-    let dimensions = shape
-        .iter()
-        .map(usize::to_string)
-        .collect::<Vec<_>>()
-        .join(" ");
+    let dimensions = shape.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
     let (number_type, precision) = if is_integer { ("Int", 4) } else { ("Float", 8) };
     let _ = writeln!(
         xml,

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use hdf5::types::{FloatSize, IntSize, TypeDescriptor};
 use sph_cli::snapshot::{
-    read_snapshot, write_snapshot, Field, FieldData, Header, OwnedData, OwnedField,
-    SnapshotError, POSITION_XYZ_PATH,
+    read_snapshot, write_snapshot, Field, FieldData, Header, OwnedData, OwnedField, SnapshotError,
+    POSITION_XYZ_PATH,
 };
 use sph_cli::xdmf::{write_xdmf, XdmfEntry};
 
@@ -23,9 +23,7 @@ impl Values {
     /// Every kind of field of a `dimension`-D run of `n` particles, with distinct values.
     fn new(dimension: usize, n: usize, seed: f64) -> Self {
         let series = |offset: f64, len: usize| -> Vec<f64> {
-            (0..len)
-                .map(|i| seed + offset + (i as f64) * 0.37 - (i as f64).sin() * 1e-3)
-                .collect()
+            (0..len).map(|i| seed + offset + (i as f64) * 0.37 - (i as f64).sin() * 1e-3).collect()
         };
         let d = dimension;
         let mut reals = vec![
@@ -48,29 +46,16 @@ impl Values {
             reals.push((name, vec![n], series(100.0 * (k + 1) as f64, n)));
         }
         let body = (0..n).map(|i| (i % 3) as i32 - 1).collect();
-        Values {
-            dimension,
-            n,
-            reals,
-            body,
-        }
+        Values { dimension, n, reals, body }
     }
 
     fn fields(&self) -> Vec<Field<'_>> {
         let mut fields: Vec<Field<'_>> = self
             .reals
             .iter()
-            .map(|(name, shape, values)| Field {
-                name,
-                shape: shape.clone(),
-                data: FieldData::Real(values),
-            })
+            .map(|(name, shape, values)| Field { name, shape: shape.clone(), data: FieldData::Real(values) })
             .collect();
-        fields.push(Field {
-            name: "body",
-            shape: vec![self.n],
-            data: FieldData::Integer(&self.body),
-        });
+        fields.push(Field { name: "body", shape: vec![self.n], data: FieldData::Integer(&self.body) });
         fields
     }
 
@@ -86,10 +71,7 @@ impl Values {
 }
 
 fn by_name(fields: Vec<OwnedField>) -> BTreeMap<String, OwnedField> {
-    fields
-        .into_iter()
-        .map(|field| (field.name.clone(), field))
-        .collect()
+    fields.into_iter().map(|field| (field.name.clone(), field)).collect()
 }
 
 fn assert_fields_equal(written: &[Field<'_>], read: &[OwnedField]) {
@@ -150,10 +132,7 @@ fn round_trip_2d_every_kind_of_field() {
     let stress = file.dataset("particles/stress").unwrap();
     assert_eq!(stress.shape(), vec![7, 2, 2]);
     let body = file.dataset("particles/body").unwrap();
-    assert_eq!(
-        body.dtype().unwrap().to_descriptor().unwrap(),
-        TypeDescriptor::Integer(IntSize::U4)
-    );
+    assert_eq!(body.dtype().unwrap().to_descriptor().unwrap(), TypeDescriptor::Integer(IntSize::U4));
     assert!(!file.link_exists("xdmf"), "the padded position is for 1D only");
 }
 
@@ -179,20 +158,10 @@ fn length_mismatch_is_an_error_and_leaves_nothing_behind() {
     let values = Values::new(2, 3, 0.0);
     let mut fields = values.fields();
     let short = [1.0, 2.0, 3.0];
-    fields.push(Field {
-        name: "shear_modulus",
-        shape: vec![3, 2],
-        data: FieldData::Real(&short),
-    });
+    fields.push(Field { name: "shear_modulus", shape: vec![3, 2], data: FieldData::Real(&short) });
     let error = write_snapshot(&path, &values.header(0.0, 0), &fields, false).unwrap_err();
     match &error {
-        SnapshotError::LengthMismatch {
-            field,
-            shape,
-            len,
-            expected,
-            ..
-        } => {
+        SnapshotError::LengthMismatch { field, shape, len, expected, .. } => {
             assert_eq!(field, "shear_modulus");
             assert_eq!(shape, &vec![3, 2]);
             assert_eq!((*len, *expected), (3, 6));
@@ -212,11 +181,9 @@ fn invalid_inputs_are_rejected() {
     let values = Values::new(2, 3, 0.0);
     let header = values.header(0.0, 0);
     let fields = values.fields();
-    let reject = |header: &Header, fields: &[Field<'_>]| {
-        match write_snapshot(&path, header, fields, false) {
-            Err(SnapshotError::InvalidInput { reason, .. }) => reason,
-            other => panic!("expected invalid input, got {other:?}"),
-        }
+    let reject = |header: &Header, fields: &[Field<'_>]| match write_snapshot(&path, header, fields, false) {
+        Err(SnapshotError::InvalidInput { reason, .. }) => reason,
+        other => panic!("expected invalid input, got {other:?}"),
     };
 
     let mut twice = fields.clone();
@@ -229,11 +196,7 @@ fn invalid_inputs_are_rejected() {
 
     let other_count = [0.0; 4];
     let mut uneven = fields.clone();
-    uneven.push(Field {
-        name: "extra",
-        shape: vec![4],
-        data: FieldData::Real(&other_count),
-    });
+    uneven.push(Field { name: "extra", shape: vec![4], data: FieldData::Real(&other_count) });
     assert!(reject(&header, &uneven).contains("particles"));
 
     let mut flat = fields.clone();
@@ -283,9 +246,7 @@ fn compressed_snapshot_reads_back_identically() {
     let file = hdf5::File::open(&packed).unwrap();
     let density = file.dataset("particles/density").unwrap();
     assert!(density.is_chunked());
-    assert!(density
-        .filters()
-        .contains(&hdf5::filters::Filter::Deflate(4)));
+    assert!(density.filters().contains(&hdf5::filters::Filter::Deflate(4)));
     let plain_file = hdf5::File::open(&plain).unwrap();
     assert!(plain_file.dataset("particles/density").unwrap().filters().is_empty());
     let size = |path: &Path| fs::metadata(path).unwrap().len();
@@ -304,23 +265,19 @@ struct Element {
 
 impl Element {
     fn attribute(&self, name: &str) -> Option<&str> {
-        self.attributes
-            .iter()
-            .find(|(key, _)| key == name)
-            .map(|(_, value)| value.as_str())
+        self.attributes.iter().find(|(key, _)| key == name).map(|(_, value)| value.as_str())
     }
 
-    fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Element> + 'a {
-        self.children.iter().filter(move |child| child.name == name)
+    fn children_named(&self, name: &str) -> Vec<&Element> {
+        self.children.iter().filter(|child| child.name == name).collect()
     }
 
     fn child(&self, name: &str) -> &Element {
-        let mut found = self.children_named(name);
-        let child = found
-            .next()
-            .unwrap_or_else(|| panic!("<{}> has no <{name}>", self.name));
-        assert!(found.next().is_none(), "<{}> has several <{name}>", self.name);
-        child
+        match self.children_named(name)[..] {
+            [child] => child,
+            [] => panic!("<{}> has no <{name}>", self.name),
+            _ => panic!("<{}> has several <{name}>", self.name),
+        }
     }
 
     fn descendants<'a>(&'a self, name: &str, found: &mut Vec<&'a Element>) {
@@ -366,10 +323,8 @@ impl<'a> Parser<'a> {
     }
 
     fn name(&mut self) -> Result<String, String> {
-        let end = self
-            .rest
-            .find(|c: char| !(c.is_alphanumeric() || "_:-.".contains(c)))
-            .unwrap_or(self.rest.len());
+        let end =
+            self.rest.find(|c: char| !(c.is_alphanumeric() || "_:-.".contains(c))).unwrap_or(self.rest.len());
         let name = &self.rest[..end];
         match name.chars().next() {
             Some(first) if first.is_alphabetic() || first == '_' || first == ':' => {}
@@ -399,12 +354,7 @@ impl<'a> Parser<'a> {
             let spaced = self.rest.len() != before;
             if let Some(rest) = self.rest.strip_prefix("/>") {
                 self.rest = rest;
-                return Ok(Element {
-                    name,
-                    attributes,
-                    children: Vec::new(),
-                    text: String::new(),
-                });
+                return Ok(Element { name, attributes, children: Vec::new(), text: String::new() });
             }
             if let Some(rest) = self.rest.strip_prefix('>') {
                 self.rest = rest;
@@ -421,9 +371,8 @@ impl<'a> Parser<'a> {
             if quote != '"' && quote != '\'' {
                 return Err(format!("unquoted value of attribute {key} of <{name}>"));
             }
-            let end = self.rest[1..]
-                .find(quote)
-                .ok_or_else(|| format!("unterminated value of attribute {key}"))?;
+            let end =
+                self.rest[1..].find(quote).ok_or_else(|| format!("unterminated value of attribute {key}"))?;
             let raw = &self.rest[1..1 + end];
             if raw.contains('<') {
                 return Err(format!("`<` in the value of attribute {key} of <{name}>"));
@@ -448,12 +397,7 @@ impl<'a> Parser<'a> {
                 }
                 self.rest = self.rest.trim_start();
                 self.expect(">")?;
-                return Ok(Element {
-                    name,
-                    attributes,
-                    children,
-                    text,
-                });
+                return Ok(Element { name, attributes, children, text });
             } else if self.rest.starts_with("<!--") {
                 self.skip_misc()?;
             } else {
@@ -468,9 +412,7 @@ fn decode(raw: &str) -> Result<String, String> {
     let mut rest = raw;
     while let Some(start) = rest.find('&') {
         decoded.push_str(&rest[..start]);
-        let end = rest[start..]
-            .find(';')
-            .ok_or_else(|| format!("unterminated entity in {raw:?}"))?;
+        let end = rest[start..].find(';').ok_or_else(|| format!("unterminated entity in {raw:?}"))?;
         let entity = &rest[start + 1..start + end];
         let character = match entity {
             "amp" => '&',
@@ -581,7 +523,7 @@ fn xdmf_2d_series_is_well_formed_and_names_existing_datasets() {
     let collection = root.child("Domain").child("Grid");
     assert_eq!(collection.attribute("GridType"), Some("Collection"));
     assert_eq!(collection.attribute("CollectionType"), Some("Temporal"));
-    let grids: Vec<&Element> = collection.children_named("Grid").collect();
+    let grids = collection.children_named("Grid");
     assert_eq!(grids.len(), times.len());
     for (grid, time) in grids.iter().zip(times) {
         let value: f64 = grid.child("Time").attribute("Value").unwrap().parse().unwrap();
@@ -644,11 +586,7 @@ fn xdmf_escapes_names() {
     let odd = [1.0, 2.0, 3.0];
     let odd_name = "a<b> & \"c\" 'd'";
     let mut fields = values.fields();
-    fields.push(Field {
-        name: odd_name,
-        shape: vec![3],
-        data: FieldData::Real(&odd),
-    });
+    fields.push(Field { name: odd_name, shape: vec![3], data: FieldData::Real(&odd) });
     let file_name = "R&D <1>.h5";
     write_snapshot(&directory.path().join(file_name), &header, &fields, false).unwrap();
     let index = directory.path().join("index.xdmf");

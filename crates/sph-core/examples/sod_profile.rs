@@ -10,11 +10,16 @@ fn main() {
     let case = Case::from_toml_str(&text, &overrides).unwrap();
     let mut s = scene::build(&case).unwrap();
     let t = case.simulation.end_time;
-    if let Err(e) = s.advance_to(t) { println!("{e}"); }
+    if let Err(e) = s.advance_to(t) {
+        println!("{e}");
+    }
     let st = s.state();
     for i in 0..st.active {
         let x = st.position[i];
         let e = exact.sample(x, t);
-        println!("{x:.4} rho {:.4} ({:.4}) u {:.4} ({:.4}) p {:.4} ({:.4})", st.density[i], e.density, st.velocity[i], e.velocity, st.pressure[i], e.pressure);
+        println!(
+            "{x:.4} rho {:.4} ({:.4}) u {:.4} ({:.4}) p {:.4} ({:.4})",
+            st.density[i], e.density, st.velocity[i], e.velocity, st.pressure[i], e.pressure
+        );
     }
 }

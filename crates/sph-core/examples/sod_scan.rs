@@ -6,12 +6,22 @@ use sph_core::scene;
 fn main() {
     let text = std::fs::read_to_string("cases/sod.toml").unwrap();
     let overrides: Vec<String> = std::env::args().skip(1).collect();
-    let exact = RiemannProblem::sod().solve().unwrap();
+    let rho_r: f64 = std::env::var("RHO_R").ok().and_then(|v| v.parse().ok()).unwrap_or(0.125);
+    let mut problem = RiemannProblem::sod();
+    problem.right.density = rho_r;
+    let exact = problem.solve().unwrap();
+    let s = exact.star();
+    println!(
+        "star p {:.5} u {:.5} rhoL {:.5} rhoR {:.5}",
+        s.pressure, s.velocity, s.density_left, s.density_right
+    );
     for f in ["conventional", "moving-frame-form1", "moving-frame-form2"] {
         for dx in [0.01f64, 0.005, 0.0025, 0.00125] {
             let mut o = overrides.clone();
             o.push(format!("simulation.formulation={f}"));
             o.push(format!("simulation.spacing={dx}"));
+            o.push(format!("bodies.1.density={rho_r}"));
+            o.push(format!("bodies.3.density={rho_r}"));
             let case = Case::from_toml_str(&text, &o).unwrap();
             let t0 = std::time::Instant::now();
             let mut s = scene::build(&case).unwrap();

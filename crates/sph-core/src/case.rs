@@ -375,7 +375,8 @@ impl Case {
     /// Output times in increasing order, ending with the end time.
     pub fn output_times(&self) -> Vec<Real> {
         let end = self.simulation.end_time;
-        let mut times: Vec<Real> = self.output.times.iter().copied().filter(|&t| t > 0.0 && t < end).collect();
+        let mut times: Vec<Real> =
+            self.output.times.iter().copied().filter(|&t| t > 0.0 && t < end).collect();
         if let Some(dt) = self.output.interval {
             let n = (end / dt - 1e-9).floor() as u64;
             times.extend((1..=n).map(|k| k as Real * dt).filter(|&t| t < end * (1.0 - 1e-12)));
@@ -400,21 +401,35 @@ impl Case {
             return Err(CaseError::at("simulation.courant", format!("must be in (0, 1], not {}", s.courant)));
         }
         let v = &self.viscosity;
-        for (key, value) in [("viscosity.linear", v.linear), ("viscosity.quadratic", v.quadratic), ("viscosity.alpha", v.alpha), ("viscosity.beta", v.beta)] {
+        for (key, value) in [
+            ("viscosity.linear", v.linear),
+            ("viscosity.quadratic", v.quadratic),
+            ("viscosity.alpha", v.alpha),
+            ("viscosity.beta", v.beta),
+        ] {
             if !(value >= 0.0 && value.is_finite()) {
                 return Err(CaseError::at(key, format!("must be a non-negative number, not {value}")));
             }
         }
         if self.materials.is_empty() {
-            return Err(CaseError::at("materials", "the case defines no material: add a [[materials]] table"));
+            return Err(CaseError::at(
+                "materials",
+                "the case defines no material: add a [[materials]] table",
+            ));
         }
         for (k, m) in self.materials.iter().enumerate() {
             if self.materials[..k].iter().any(|o| o.name == m.name) {
-                return Err(CaseError::at(format!("materials[{k}].name"), format!("the name `{}` is used twice", m.name)));
+                return Err(CaseError::at(
+                    format!("materials[{k}].name"),
+                    format!("the name `{}` is used twice", m.name),
+                ));
             }
             match m.eos {
                 EosSection::IdealGas { gamma } if !(gamma > 1.0) => {
-                    return Err(CaseError::at(format!("materials[{k}].eos.gamma"), format!("must be greater than 1, not {gamma}")));
+                    return Err(CaseError::at(
+                        format!("materials[{k}].eos.gamma"),
+                        format!("must be greater than 1, not {gamma}"),
+                    ));
                 }
                 EosSection::Linear { bulk_modulus, reference_density } => {
                     positive(&format!("materials[{k}].eos.bulk_modulus"), bulk_modulus)?;
@@ -435,21 +450,39 @@ impl Case {
             let key = |field: &str| format!("bodies[{k}].{field}");
             if !self.materials.iter().any(|m| m.name == b.material) {
                 let names: Vec<&str> = self.materials.iter().map(|m| m.name.as_str()).collect();
-                return Err(CaseError::at(key("material"), format!("no material is named `{}` (defined: {})", b.material, names.join(", "))));
+                return Err(CaseError::at(
+                    key("material"),
+                    format!("no material is named `{}` (defined: {})", b.material, names.join(", ")),
+                ));
             }
             positive(&key("density"), b.density)?;
             if let Some(dx) = b.spacing {
                 positive(&key("spacing"), dx)?;
             }
             match (b.pressure, b.internal_energy) {
-                (Some(_), Some(_)) => return Err(CaseError::at(key("pressure"), "give either `pressure` or `internal_energy`, not both")),
-                (Some(p), None) if !(p.is_finite()) => return Err(CaseError::at(key("pressure"), "must be a number")),
-                (None, Some(e)) if !(e >= 0.0 && e.is_finite()) => return Err(CaseError::at(key("internal_energy"), format!("must be non-negative, not {e}"))),
+                (Some(_), Some(_)) => {
+                    return Err(CaseError::at(
+                        key("pressure"),
+                        "give either `pressure` or `internal_energy`, not both",
+                    ))
+                }
+                (Some(p), None) if !(p.is_finite()) => {
+                    return Err(CaseError::at(key("pressure"), "must be a number"))
+                }
+                (None, Some(e)) if !(e >= 0.0 && e.is_finite()) => {
+                    return Err(CaseError::at(
+                        key("internal_energy"),
+                        format!("must be non-negative, not {e}"),
+                    ))
+                }
                 _ => {}
             }
             if let Some(vel) = &b.velocity {
                 if vel.len() != d {
-                    return Err(CaseError::at(key("velocity"), format!("has {} components but the case is {d}-dimensional", vel.len())));
+                    return Err(CaseError::at(
+                        key("velocity"),
+                        format!("has {} components but the case is {d}-dimensional", vel.len()),
+                    ));
                 }
             }
             let Shape::Box { min, max } = &b.shape;
@@ -457,7 +490,10 @@ impl Case {
                 return Err(CaseError::at(key("shape"), format!("`min` and `max` need {d} components each")));
             }
             if min.iter().zip(max).any(|(a, b)| !(b > a)) {
-                return Err(CaseError::at(key("shape.max"), "every component of `max` must exceed the one of `min`"));
+                return Err(CaseError::at(
+                    key("shape.max"),
+                    "every component of `max` must exceed the one of `min`",
+                ));
             }
             for (l, other) in self.bodies[..k].iter().enumerate() {
                 let Shape::Box { min: omin, max: omax } = &other.shape;
@@ -465,14 +501,20 @@ impl Case {
                 if overlap {
                     return Err(CaseError::at(
                         key("shape"),
-                        format!("body `{}` overlaps body `{}` (bodies[{l}]): move one of them", b.name, other.name),
+                        format!(
+                            "body `{}` overlaps body `{}` (bodies[{l}]): move one of them",
+                            b.name, other.name
+                        ),
                     ));
                 }
             }
         }
         for (k, &t) in self.output.times.iter().enumerate() {
             if !(t >= 0.0 && t.is_finite()) {
-                return Err(CaseError::at(format!("output.times[{k}]"), format!("must be a non-negative time, not {t}")));
+                return Err(CaseError::at(
+                    format!("output.times[{k}]"),
+                    format!("must be a non-negative time, not {t}"),
+                ));
             }
         }
         if let Some(dt) = self.output.interval {
@@ -503,7 +545,11 @@ fn deserialize_text(text: &str) -> Result<Case, CaseError> {
 fn deserialize_value(value: toml::Value) -> Result<Case, CaseError> {
     serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
-        CaseError { key: (path != ".").then_some(path), line: None, message: e.into_inner().message().to_string() }
+        CaseError {
+            key: (path != ".").then_some(path),
+            line: None,
+            message: e.into_inner().message().to_string(),
+        }
     })
 }
 
@@ -516,7 +562,11 @@ fn toml_error(e: &toml::de::Error, text: &str) -> CaseError {
 /// and taken as a bare string when it does not parse.
 fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), CaseError> {
     let Some((key, raw)) = assignment.split_once('=') else {
-        return Err(CaseError { key: None, line: None, message: format!("`{assignment}` is not of the form key=value") });
+        return Err(CaseError {
+            key: None,
+            line: None,
+            message: format!("`{assignment}` is not of the form key=value"),
+        });
     };
     let key = key.trim();
     let raw = raw.trim();
@@ -549,11 +599,15 @@ fn set_path(root: &mut toml::Value, parts: &[&str], value: toml::Value, key: &st
                 t.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()))
             }
             toml::Value::Array(a) => {
-                let index: usize =
-                    part.parse().map_err(|_| CaseError::at(key, format!("`{part}` should be an array index")))?;
+                let index: usize = part
+                    .parse()
+                    .map_err(|_| CaseError::at(key, format!("`{part}` should be an array index")))?;
                 let len = a.len();
                 let Some(element) = a.get_mut(index) else {
-                    return Err(CaseError::at(key, format!("index {index} is out of range: there are {len} elements")));
+                    return Err(CaseError::at(
+                        key,
+                        format!("index {index} is out of range: there are {len} elements"),
+                    ));
                 };
                 if last {
                     *element = value;

@@ -22,14 +22,14 @@ impl Diagnostics {
     /// Summed serially in particle order, so the figures do not depend on the thread count.
     pub fn of<const D: usize>(particles: &Particles<D>, velocity: &[Vector<D>]) -> Self {
         let mut d = Self::default();
-        for i in 0..particles.active {
-            let m = particles.mass[i];
+        for ((&m, v), th) in particles.mass.iter().zip(velocity).zip(&particles.thermo).take(particles.active)
+        {
             d.mass += m;
-            for k in 0..D {
-                d.momentum[k] += m * velocity[i][k];
+            for (total, component) in d.momentum.iter_mut().zip(v.iter()) {
+                *total += m * component;
             }
-            d.kinetic_energy += 0.5 * m * velocity[i].norm_squared();
-            d.internal_energy += m * particles.thermo[i].internal_energy;
+            d.kinetic_energy += 0.5 * m * v.norm_squared();
+            d.internal_energy += m * th.internal_energy;
         }
         d
     }

@@ -2,6 +2,8 @@
 //! elastic-plastic solids, with the conventional SPH equations and the moving-referential-frame
 //! equations of Vignjevic, Campbell, Jaric and Powell (CMAME 2009) side by side.
 #![deny(missing_docs)]
+// `!(x > 0.0)` is how the checks reject NaN along with non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod case;
 pub mod diagnostics;

@@ -271,18 +271,14 @@ mod tests {
 
     fn brute_force<const D: usize>(x: &[Vector<D>], active: usize, r: Real) -> Vec<Vec<u32>> {
         (0..active)
-            .map(|i| {
-                (0..x.len())
-                    .filter(|&j| j != i && (x[i] - x[j]).norm() < r)
-                    .map(|j| j as u32)
-                    .collect()
-            })
+            .map(|i| (0..x.len()).filter(|&j| j != i && (x[i] - x[j]).norm() < r).map(|j| j as u32).collect())
             .collect()
     }
 
     fn check_against_brute_force<const D: usize>(n: usize, extent: Real, radius: Real, seed: u64) {
         let mut s = seed;
-        let x: Vec<Vector<D>> = (0..n).map(|_| Vector::<D>::from_fn(|_, _| extent * (lcg(&mut s) - 0.3))).collect();
+        let x: Vec<Vector<D>> =
+            (0..n).map(|_| Vector::<D>::from_fn(|_, _| extent * (lcg(&mut s) - 0.3))).collect();
         let active = n - n / 5;
         let mut search = NeighbourSearch::<D>::new(radius, 0.0);
         search.build(&x, active);

@@ -19,10 +19,7 @@ where
     T: Send,
     F: Fn(usize, &mut T) + Sync + Send,
 {
-    out.par_iter_mut()
-        .with_min_len(MIN_ITEMS_PER_TASK)
-        .enumerate()
-        .for_each(|(i, o)| f(i, o));
+    out.par_iter_mut().with_min_len(MIN_ITEMS_PER_TASK).enumerate().for_each(|(i, o)| f(i, o));
 }
 
 /// Calls `f(i, &mut a[i], &mut b[i])` for every `i`, in parallel; `a` and `b` have equal length.
@@ -47,11 +44,7 @@ pub fn min_of<F>(n: usize, f: F) -> Real
 where
     F: Fn(usize) -> Real + Sync + Send,
 {
-    (0..n)
-        .into_par_iter()
-        .with_min_len(MIN_ITEMS_PER_TASK)
-        .map(f)
-        .reduce(|| Real::INFINITY, Real::min)
+    (0..n).into_par_iter().with_min_len(MIN_ITEMS_PER_TASK).map(f).reduce(|| Real::INFINITY, Real::min)
 }
 
 /// The maximum of `f(i)` over `0..n` (`0` for `n = 0`; `f` must be non-negative).
@@ -60,11 +53,7 @@ pub fn max_of<F>(n: usize, f: F) -> Real
 where
     F: Fn(usize) -> Real + Sync + Send,
 {
-    (0..n)
-        .into_par_iter()
-        .with_min_len(MIN_ITEMS_PER_TASK)
-        .map(f)
-        .reduce(|| 0.0, Real::max)
+    (0..n).into_par_iter().with_min_len(MIN_ITEMS_PER_TASK).map(f).reduce(|| 0.0, Real::max)
 }
 
 /// Fills the rows of a compressed-sparse-row array in parallel: row `i` occupies
@@ -77,17 +66,14 @@ where
     let rows = offsets.len().saturating_sub(1);
     assert!(offsets.windows(2).all(|w| w[0] <= w[1]) && offsets.last().is_none_or(|&e| e <= values.len()));
     let base = SharedMut(values.as_mut_ptr());
-    (0..rows)
-        .into_par_iter()
-        .with_min_len(MIN_ITEMS_PER_TASK)
-        .for_each(|i| {
-            let (start, end) = (offsets[i], offsets[i + 1]);
-            // SAFETY: the offsets are non-decreasing and bounded by `values.len()` (asserted
-            // above), so the rows are disjoint, in-bounds ranges and each is handed to exactly
-            // one iteration; `values` is mutably borrowed for the whole call.
-            let row = unsafe { std::slice::from_raw_parts_mut(base.get().add(start), end - start) };
-            fill(i, row);
-        });
+    (0..rows).into_par_iter().with_min_len(MIN_ITEMS_PER_TASK).for_each(|i| {
+        let (start, end) = (offsets[i], offsets[i + 1]);
+        // SAFETY: the offsets are non-decreasing and bounded by `values.len()` (asserted
+        // above), so the rows are disjoint, in-bounds ranges and each is handed to exactly
+        // one iteration; `values` is mutably borrowed for the whole call.
+        let row = unsafe { std::slice::from_raw_parts_mut(base.get().add(start), end - start) };
+        fill(i, row);
+    });
 }
 
 /// A raw pointer that may cross threads; used only by [`fill_rows`] for disjoint rows.

@@ -3,12 +3,11 @@
 //! What follows is a [`Solver`] trait object; behind it everything is monomorphised.
 
 use crate::case::{
-    BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, InitialDensityName, KernelName, Shape,
-    SmoothingLengthName,
-    ViscosityModel,
+    BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, InitialDensityName, KernelName,
+    Shape, SmoothingLengthName, ViscosityModel,
 };
 use crate::diagnostics::Diagnostics;
-use crate::eos::{EquationOfState, Eos, IdealGas, LinearPolynomial, Tait};
+use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, Tait};
 use crate::error::Instability;
 use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
@@ -223,10 +222,13 @@ pub fn settings(case: &Case) -> Settings {
         },
         viscosity: match v.model {
             ViscosityModel::None => Viscosity::None,
-            ViscosityModel::VonNeumannRichtmyer => {
-                Viscosity::VonNeumannRichtmyer(VonNeumannRichtmyer { linear: v.linear, quadratic: v.quadratic })
+            ViscosityModel::VonNeumannRichtmyer => Viscosity::VonNeumannRichtmyer(VonNeumannRichtmyer {
+                linear: v.linear,
+                quadratic: v.quadratic,
+            }),
+            ViscosityModel::Monaghan => {
+                Viscosity::Monaghan(Monaghan { alpha: v.alpha, beta: v.beta, ..Monaghan::default() })
             }
-            ViscosityModel::Monaghan => Viscosity::Monaghan(Monaghan { alpha: v.alpha, beta: v.beta, ..Monaghan::default() }),
         },
         adaptive_smoothing: match case.simulation.smoothing_length {
             SmoothingLengthName::Constant => None,
@@ -295,7 +297,10 @@ fn fill_body<const D: usize>(
         (None, None) => 0.0,
     };
     if !(e >= 0.0 && e.is_finite()) {
-        return Err(CaseError::at(format!("bodies[{k}].pressure"), format!("gives a negative internal energy {e:e}")));
+        return Err(CaseError::at(
+            format!("bodies[{k}].pressure"),
+            format!("gives a negative internal energy {e:e}"),
+        ));
     }
     let velocity = body.velocity.as_ref().map_or(Vector::<D>::zeros(), |v| Vector::<D>::from_column_slice(v));
     let Shape::Box { min, max } = &body.shape;
@@ -303,12 +308,18 @@ fn fill_body<const D: usize>(
     for a in 0..D {
         counts[a] = ((max[a] - min[a]) / dx).round() as usize;
         if counts[a] == 0 {
-            return Err(CaseError::at(format!("bodies[{k}].shape"), format!("is thinner than one particle spacing ({dx}) along axis {a}")));
+            return Err(CaseError::at(
+                format!("bodies[{k}].shape"),
+                format!("is thinner than one particle spacing ({dx}) along axis {a}"),
+            ));
         }
     }
     let total: usize = counts.iter().product();
     if total > 200_000_000 {
-        return Err(CaseError::at(format!("bodies[{k}].spacing"), format!("would make {total} particles: use a coarser spacing")));
+        return Err(CaseError::at(
+            format!("bodies[{k}].spacing"),
+            format!("would make {total} particles: use a coarser spacing"),
+        ));
     }
     let mass = rho * dx.powi(D as i32);
     for index in 0..total {

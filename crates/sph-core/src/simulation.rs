@@ -12,8 +12,9 @@
 //!    form because every equation of state is affine in `e`; then `p^{n+1}`, `c^{n+1}`;
 //! 5. **forces** (pair loop 2, at `x^{n+1}`): `a^{n+1}`;
 //! 6. **stable step** for the next step, `dt_i = C h_i / (Q_i + sqrt(Q_i^2 + c_i^2) + max_j |v_ij|)`
-//!    (Q: the viscous signal speed). Relative rather than absolute speed keeps the step, and so
-//!    the whole run, invariant under a uniform translation.
+//!    (Q: the viscous signal speed), and at most `0.25 C / |div v_i|` so that no particle changes
+//!    volume by more than a quarter of `C` in one step. Relative rather than absolute speed keeps
+//!    the step, and so the whole run, invariant under a uniform translation.
 //!
 //! This is the scheme of explicit finite element codes (Belytschko, Liu and Moran 2000, box 6.1),
 //! which the paper uses for both formulations.
@@ -25,7 +26,7 @@
 use std::marker::PhantomData;
 
 use crate::diagnostics::Diagnostics;
-use crate::eos::{EquationOfState, Eos};
+use crate::eos::{Eos, EquationOfState};
 use crate::error::Instability;
 use crate::formulation::Discretisation;
 use crate::kernel::Kernel;
@@ -34,7 +35,7 @@ use crate::parallel;
 use crate::particles::Particles;
 use crate::rates::{self, Kinematics};
 use crate::types::{Real, Vector};
-use crate::viscosity::{Monaghan, VonNeumannRichtmyer, Viscosity};
+use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
 
 /// Which discrete energy equation a run integrates.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -97,7 +98,11 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
 impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// Starts a simulation at `t = 0`: evaluates the equation of state, builds the neighbour list,
     /// and computes the initial accelerations and stable step.
-    pub fn new(mut particles: Particles<D>, materials: Vec<Eos>, settings: Settings) -> Result<Self, Instability> {
+    pub fn new(
+        mut particles: Particles<D>,
+        materials: Vec<Eos>,
+        settings: Settings,
+    ) -> Result<Self, Instability> {
         let n = particles.len();
         let active = particles.active;
         for t in particles.thermo.iter_mut().zip(&particles.material) {
@@ -109,7 +114,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
         let h_max = particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         let support = K::SUPPORT * h_max;
-        let mut search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        let mut search =
+            NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
         search.build(&particles.position, active);
         let mut sim = Self {
             particles,
@@ -133,7 +139,14 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         sim.next_dt = parallel::min_of(active, |i| {
             let th = &p.thermo[i];
             let div_v = -kin[i].density_rate / th.density;
-            stable_step(courant, p.smoothing_length[i], th.sound_speed, kin[i].max_relative_speed, div_v, vnr.as_ref())
+            stable_step(
+                courant,
+                p.smoothing_length[i],
+                th.sound_speed,
+                kin[i].max_relative_speed,
+                div_v,
+                vnr.as_ref(),
+            )
         });
         sim.check(0)?;
         Ok(sim)
@@ -390,14 +403,24 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     }
 }
 
+/// The largest relative volume change per step, per unit Courant number.
+const VOLUME_CHANGE: Real = 0.25;
+
 /// The stable step of one particle (see the module documentation).
 #[inline]
-fn stable_step(courant: Real, h: Real, c: Real, relative_speed: Real, div_v: Real, vnr: Option<&VonNeumannRichtmyer>) -> Real {
+fn stable_step(
+    courant: Real,
+    h: Real,
+    c: Real,
+    relative_speed: Real,
+    div_v: Real,
+    vnr: Option<&VonNeumannRichtmyer>,
+) -> Real {
     let q = vnr.map_or(0.0, |m| m.signal_speed(c, div_v, h));
     let speed = q + (q * q + c * c).sqrt() + relative_speed;
-    if speed > 0.0 {
-        courant * h / speed
-    } else {
-        Real::INFINITY
-    }
+    let signal = if speed > 0.0 { courant * h / speed } else { Real::INFINITY };
+    // No more than a fraction of the volume may change in one step: this binds at free surfaces
+    // expanding into vacuum, where the divergence outruns the sound speed.
+    let volume = if div_v != 0.0 { VOLUME_CHANGE * courant / div_v.abs() } else { Real::INFINITY };
+    signal.min(volume)
 }

@@ -45,7 +45,8 @@ mod tests {
     #[test]
     fn recovers_a_uniform_density_in_the_interior_of_a_lattice() {
         let dx = 0.1;
-        let x: Vec<Vector<2>> = (0..400).map(|k| Vector::<2>::new((k % 20) as Real * dx, (k / 20) as Real * dx)).collect();
+        let x: Vec<Vector<2>> =
+            (0..400).map(|k| Vector::<2>::new((k % 20) as Real * dx, (k / 20) as Real * dx)).collect();
         let m = vec![2.0 * dx * dx; 400];
         let h = vec![1.3 * dx; 400];
         let mut rho = vec![0.0; 400];

@@ -25,10 +25,7 @@ struct Lcg(u64);
 impl Lcg {
     /// A uniform number in `[0, 1)`.
     fn next_unit(&mut self) -> Real {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
+        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
         (self.0 >> 11) as Real / (1u64 << 53) as Real
     }
 
@@ -91,12 +88,7 @@ fn sphere_measure<const D: usize>(r: Real) -> Real {
 /// `int W dV` over `D`-dimensional space, as a radial integral over `[0, SUPPORT h]` by
 /// composite Gauss-Legendre quadrature on cells aligned with the integer piece boundaries.
 fn integral<K: Kernel, const D: usize>(h: Real) -> Real {
-    assert_eq!(
-        K::SUPPORT.fract(),
-        0.0,
-        "{}: support is not an integer",
-        K::NAME
-    );
+    assert_eq!(K::SUPPORT.fract(), 0.0, "{}: support is not an integer", K::NAME);
     let rule = gauss_legendre(GAUSS_POINTS);
     let cells = K::SUPPORT as usize * CELLS_PER_UNIT_Q;
     let half = 0.5 * h / CELLS_PER_UNIT_Q as Real;
@@ -116,11 +108,7 @@ fn integral<K: Kernel, const D: usize>(h: Real) -> Real {
 fn assert_unit_integral<K: Kernel, const D: usize>() {
     for h in SMOOTHING_LENGTHS {
         let integral = integral::<K, D>(h);
-        assert!(
-            (integral - 1.0).abs() < 1e-10,
-            "{} in {D}D, h = {h}: integral = {integral:.16}",
-            K::NAME
-        );
+        assert!((integral - 1.0).abs() < 1e-10, "{} in {D}D, h = {h}: integral = {integral:.16}", K::NAME);
     }
 }
 
@@ -142,35 +130,17 @@ fn interior_points<K: Kernel>() -> Vec<Real> {
 /// Points `q >= SUPPORT`.
 fn exterior_points<K: Kernel>() -> Vec<Real> {
     let s = K::SUPPORT;
-    vec![
-        s,
-        next_above(s),
-        s + 1e-12,
-        1.5 * s,
-        10.0 * s,
-        1e300,
-        Real::INFINITY,
-    ]
+    vec![s, next_above(s), s + 1e-12, 1.5 * s, 10.0 * s, 1e300, Real::INFINITY]
 }
 
 fn assert_compact_support<K: Kernel, const D: usize>() {
     for q in exterior_points::<K>() {
         assert_eq!(K::shape(q), 0.0, "{}: shape({q}) is not zero", K::NAME);
-        assert_eq!(
-            K::shape_derivative(q),
-            0.0,
-            "{}: shape_derivative({q}) is not zero",
-            K::NAME
-        );
+        assert_eq!(K::shape_derivative(q), 0.0, "{}: shape_derivative({q}) is not zero", K::NAME);
         for h in DYADIC_SMOOTHING_LENGTHS {
             let r = q * h;
             assert_eq!(K::value::<D>(r, h), 0.0, "{} in {D}D: W({r}, {h})", K::NAME);
-            assert_eq!(
-                K::derivative::<D>(r, h),
-                0.0,
-                "{} in {D}D: dW/dr({r}, {h})",
-                K::NAME
-            );
+            assert_eq!(K::derivative::<D>(r, h), 0.0, "{} in {D}D: dW/dr({r}, {h})", K::NAME);
         }
     }
 }
@@ -182,11 +152,7 @@ fn assert_negligible_at_rounded_support<K: Kernel, const D: usize>() {
         let r = K::SUPPORT * h;
         let w = K::value::<D>(r, h);
         let dw = K::derivative::<D>(r, h);
-        assert!(
-            w.abs() <= 1e-30 * K::value::<D>(0.0, h),
-            "{} in {D}D: W({r}, {h}) = {w}",
-            K::NAME
-        );
+        assert!(w.abs() <= 1e-30 * K::value::<D>(0.0, h), "{} in {D}D: W({r}, {h}) = {w}", K::NAME);
         assert!(
             dw.abs() <= 1e-30 * K::normalisation(D) / h.powi(D as i32 + 1),
             "{} in {D}D: dW/dr({r}, {h}) = {dw}",
@@ -197,31 +163,14 @@ fn assert_negligible_at_rounded_support<K: Kernel, const D: usize>() {
 
 fn assert_positive_and_decreasing_inside<K: Kernel, const D: usize>() {
     for h in DYADIC_SMOOTHING_LENGTHS {
-        assert!(
-            K::value::<D>(0.0, h) > 0.0,
-            "{} in {D}D: W(0, {h}) <= 0",
-            K::NAME
-        );
-        assert_eq!(
-            K::derivative::<D>(0.0, h),
-            0.0,
-            "{} in {D}D: dW/dr(0, {h})",
-            K::NAME
-        );
+        assert!(K::value::<D>(0.0, h) > 0.0, "{} in {D}D: W(0, {h}) <= 0", K::NAME);
+        assert_eq!(K::derivative::<D>(0.0, h), 0.0, "{} in {D}D: dW/dr(0, {h})", K::NAME);
         for q in interior_points::<K>() {
             let r = q * h;
             let w = K::value::<D>(r, h);
             let dw = K::derivative::<D>(r, h);
-            assert!(
-                w > 0.0,
-                "{} in {D}D: W({r}, {h}) = {w} is not positive",
-                K::NAME
-            );
-            assert!(
-                dw <= 0.0,
-                "{} in {D}D: dW/dr({r}, {h}) = {dw} is positive",
-                K::NAME
-            );
+            assert!(w > 0.0, "{} in {D}D: W({r}, {h}) = {w} is not positive", K::NAME);
+            assert!(dw <= 0.0, "{} in {D}D: dW/dr({r}, {h}) = {dw} is positive", K::NAME);
         }
     }
 }
@@ -237,41 +186,19 @@ fn assert_gradient_antisymmetric<K: Kernel, const D: usize>() {
             let (r_ij, r_ji) = (x_ij.norm(), x_ji.norm());
             let grad_ij = K::gradient::<D>(&x_ij, r_ij, h);
             let grad_ji = K::gradient::<D>(&x_ji, r_ji, h);
-            assert_eq!(
-                grad_ij,
-                -grad_ji,
-                "{} in {D}D: x_ij = {x_ij:?}, h = {h}",
-                K::NAME
-            );
-            assert!(
-                grad_ij.dot(&x_ij) <= 0.0,
-                "{} in {D}D: gradient points away from x_j",
-                K::NAME
-            );
+            assert_eq!(grad_ij, -grad_ji, "{} in {D}D: x_ij = {x_ij:?}, h = {h}", K::NAME);
+            assert!(grad_ij.dot(&x_ij) <= 0.0, "{} in {D}D: gradient points away from x_j", K::NAME);
             if r_ij < K::SUPPORT * h {
                 inside += 1;
-                assert!(
-                    grad_ij.norm() > 0.0,
-                    "{} in {D}D: zero gradient inside",
-                    K::NAME
-                );
+                assert!(grad_ij.norm() > 0.0, "{} in {D}D: zero gradient inside", K::NAME);
             }
         }
     }
-    assert!(
-        inside > 500,
-        "{} in {D}D: only {inside} pairs inside the support",
-        K::NAME
-    );
+    assert!(inside > 500, "{} in {D}D: only {inside} pairs inside the support", K::NAME);
 }
 
 fn assert_zero_gradient_at_origin<K: Kernel, const D: usize>() {
-    assert_eq!(
-        K::shape_derivative(0.0),
-        0.0,
-        "{}: shape_derivative(0)",
-        K::NAME
-    );
+    assert_eq!(K::shape_derivative(0.0), 0.0, "{}: shape_derivative(0)", K::NAME);
     for h in SMOOTHING_LENGTHS {
         assert_eq!(
             K::gradient::<D>(&Vector::<D>::zeros(), 0.0, h),
@@ -295,16 +222,10 @@ fn assert_continuous_at_piece_boundaries<K: Kernel>() {
     for b in 1..=K::SUPPORT as usize {
         let b = b as Real;
         let (left, right) = (next_below(b), next_above(b));
-        for (name, f) in [
-            ("shape", K::shape as fn(Real) -> Real),
-            ("shape_derivative", K::shape_derivative),
-        ] {
+        for (name, f) in [("shape", K::shape as fn(Real) -> Real), ("shape_derivative", K::shape_derivative)]
+        {
             for (x, y) in [(f(left), f(b)), (f(left), f(right)), (f(b), f(right))] {
-                assert!(
-                    (x - y).abs() < 1e-12,
-                    "{}: {name} jumps at q = {b}: {x} vs {y}",
-                    K::NAME
-                );
+                assert!((x - y).abs() < 1e-12, "{}: {name} jumps at q = {b}: {x} vs {y}", K::NAME);
             }
         }
     }
@@ -314,9 +235,7 @@ fn assert_derivative_matches_finite_difference<K: Kernel>() {
     let delta = 2e-6;
     let mut lcg = Lcg(0xf00d);
     let regular = (1..2000).map(|i| (K::SUPPORT + 0.5) * i as Real / 2000.0);
-    let random: Vec<Real> = (0..2000)
-        .map(|_| lcg.uniform(0.0, K::SUPPORT + 0.5))
-        .collect();
+    let random: Vec<Real> = (0..2000).map(|_| lcg.uniform(0.0, K::SUPPORT + 0.5)).collect();
     for q in regular.chain(random).chain([0.0, 1e-7]) {
         let fd = (K::shape(q + delta) - K::shape(q - delta)) / (2.0 * delta);
         let exact = K::shape_derivative(q);

@@ -63,11 +63,7 @@ pub struct Primitive {
 impl Primitive {
     /// A state from density, velocity and pressure.
     pub const fn new(density: Real, velocity: Real, pressure: Real) -> Self {
-        Self {
-            density,
-            velocity,
-            pressure,
-        }
+        Self { density, velocity, pressure }
     }
 
     /// Sound speed `sqrt(gamma p / rho)` of an ideal gas with ratio of specific heats `gamma`.
@@ -243,8 +239,7 @@ impl SideState {
         } else {
             let ratio = p / pk;
             let value = 2.0 * self.sound_speed / (gas.gamma - 1.0) * (ratio.powf(gas.z) - 1.0);
-            let derivative =
-                ratio.powf(-gas.shock_factor) / (self.state.density * self.sound_speed);
+            let derivative = ratio.powf(-gas.shock_factor) / (self.state.density * self.sound_speed);
             (value, derivative)
         }
     }
@@ -273,20 +268,12 @@ impl SideState {
 fn check_state(state: &Primitive, side: &'static str) -> Result<(), RiemannError> {
     for (quantity, value) in [("density", state.density), ("pressure", state.pressure)] {
         if !(value.is_finite() && value > 0.0) {
-            return Err(RiemannError::NonPositiveState {
-                side,
-                quantity,
-                value,
-            });
+            return Err(RiemannError::NonPositiveState { side, quantity, value });
         }
     }
     if !state.velocity.is_finite() {
         return Err(RiemannError::InvalidParameter {
-            name: if side == "left" {
-                "left velocity"
-            } else {
-                "right velocity"
-            },
+            name: if side == "left" { "left velocity" } else { "right velocity" },
             value: state.velocity,
             requirement: "velocities must be finite",
         });
@@ -368,33 +355,19 @@ fn star_pressure(left: &SideState, right: &SideState, gas: &Gas) -> Result<Real,
         }
     }
 
-    Err(RiemannError::NoConvergence {
-        iterations: MAX_ITERATIONS,
-        pressure: p,
-        relative_change: change,
-    })
+    Err(RiemannError::NoConvergence { iterations: MAX_ITERATIONS, pressure: p, relative_change: change })
 }
 
 impl RiemannProblem {
     /// A Riemann problem from its two states, ratio of specific heats and initial
     /// discontinuity position.
     pub const fn new(left: Primitive, right: Primitive, gamma: Real, x0: Real) -> Self {
-        Self {
-            left,
-            right,
-            gamma,
-            x0,
-        }
+        Self { left, right, gamma, x0 }
     }
 
     /// Sod's shock tube: `(1, 0, 1) | (0.125, 0, 0.1)`, `gamma = 1.4`, `x0 = 0.5`.
     pub const fn sod() -> Self {
-        Self::new(
-            Primitive::new(1.0, 0.0, 1.0),
-            Primitive::new(0.125, 0.0, 0.1),
-            1.4,
-            0.5,
-        )
+        Self::new(Primitive::new(1.0, 0.0, 1.0), Primitive::new(0.125, 0.0, 0.1), 1.4, 0.5)
     }
 
     /// Solves the problem exactly.
@@ -427,10 +400,7 @@ impl RiemannProblem {
         let velocity_difference = self.right.velocity - self.left.velocity;
         let critical = 2.0 * (left.sound_speed + right.sound_speed) / (self.gamma - 1.0);
         if velocity_difference >= critical {
-            return Err(RiemannError::Vacuum {
-                velocity_difference,
-                critical,
-            });
+            return Err(RiemannError::Vacuum { velocity_difference, critical });
         }
 
         let p_star = star_pressure(&left, &right, &gas)?;
@@ -446,9 +416,7 @@ impl RiemannProblem {
         };
 
         let left_wave = if p_star > self.left.pressure {
-            Wave::Shock {
-                speed: self.left.velocity - left.shock_mass_flux(p_star) / self.left.density,
-            }
+            Wave::Shock { speed: self.left.velocity - left.shock_mass_flux(p_star) / self.left.density }
         } else {
             Wave::Rarefaction {
                 head: self.left.velocity - left.sound_speed,
@@ -456,9 +424,7 @@ impl RiemannProblem {
             }
         };
         let right_wave = if p_star > self.right.pressure {
-            Wave::Shock {
-                speed: self.right.velocity + right.shock_mass_flux(p_star) / self.right.density,
-            }
+            Wave::Shock { speed: self.right.velocity + right.shock_mass_flux(p_star) / self.right.density }
         } else {
             Wave::Rarefaction {
                 head: self.right.velocity + right.sound_speed,
@@ -466,12 +432,7 @@ impl RiemannProblem {
             }
         };
 
-        Ok(Solution {
-            problem: *self,
-            star,
-            left_wave,
-            right_wave,
-        })
+        Ok(Solution { problem: *self, star, left_wave, right_wave })
     }
 }
 
@@ -508,11 +469,7 @@ impl Solution {
     pub fn sample(&self, x: Real, t: Real) -> Primitive {
         let problem = &self.problem;
         if t <= 0.0 {
-            return if x < problem.x0 {
-                problem.left
-            } else {
-                problem.right
-            };
+            return if x < problem.x0 { problem.left } else { problem.right };
         }
         let s = (x - problem.x0) / t;
         if s <= self.star.velocity {
@@ -530,11 +487,7 @@ impl Solution {
     /// The solution left of the contact at similarity coordinate `s = (x - x0) / t`.
     fn sample_left(&self, s: Real) -> Primitive {
         let left = self.problem.left;
-        let star = Primitive::new(
-            self.star.density_left,
-            self.star.velocity,
-            self.star.pressure,
-        );
+        let star = Primitive::new(self.star.density_left, self.star.velocity, self.star.pressure);
         match self.left_wave {
             Wave::Shock { speed } => {
                 if s < speed {
@@ -567,11 +520,7 @@ impl Solution {
     /// The solution right of the contact at similarity coordinate `s = (x - x0) / t`.
     fn sample_right(&self, s: Real) -> Primitive {
         let right = self.problem.right;
-        let star = Primitive::new(
-            self.star.density_right,
-            self.star.velocity,
-            self.star.pressure,
-        );
+        let star = Primitive::new(self.star.density_right, self.star.velocity, self.star.pressure);
         match self.right_wave {
             Wave::Shock { speed } => {
                 if s > speed {
@@ -656,19 +605,9 @@ mod tests {
     }
 
     /// Composite Simpson quadrature of `g(state)` over `[a, b]`, split at the wave positions.
-    fn integrate(
-        solution: &Solution,
-        t: Real,
-        a: Real,
-        b: Real,
-        g: impl Fn(&Primitive) -> Real,
-    ) -> Real {
+    fn integrate(solution: &Solution, t: Real, a: Real, b: Real, g: impl Fn(&Primitive) -> Real) -> Real {
         let mut nodes = vec![a, b];
-        nodes.extend(
-            breakpoints(solution, t)
-                .into_iter()
-                .filter(|&x| x > a && x < b),
-        );
+        nodes.extend(breakpoints(solution, t).into_iter().filter(|&x| x > a && x < b));
         nodes.sort_by(|p, q| p.total_cmp(q));
         let panels = 2000;
         let mut total = 0.0;
@@ -712,12 +651,7 @@ mod tests {
             }
             wave => panic!("expected a left rarefaction, got {wave:?}"),
         }
-        assert_close(
-            x0 + solution.contact_speed() * T,
-            0.6854905,
-            1e-6,
-            "contact",
-        );
+        assert_close(x0 + solution.contact_speed() * T, 0.6854905, 1e-6, "contact");
         match solution.right_wave() {
             Wave::Shock { speed } => assert_close(x0 + speed * T, 0.8504312, 1e-6, "shock"),
             wave => panic!("expected a right shock, got {wave:?}"),
@@ -727,10 +661,7 @@ mod tests {
     #[test]
     fn sod_samples() {
         let solution = solve(&RiemannProblem::sod());
-        for (x, rho, u, p) in [
-            (0.30, 0.877453, 0.152680, 0.832747),
-            (0.40, 0.602938, 0.569347, 0.492472),
-        ] {
+        for (x, rho, u, p) in [(0.30, 0.877453, 0.152680, 0.832747), (0.40, 0.602938, 0.569347, 0.492472)] {
             let state = solution.sample(x, T);
             assert_close(state.density, rho, 1e-6, "density");
             assert_close(state.velocity, u, 1e-6, "velocity");
@@ -743,12 +674,7 @@ mod tests {
         assert_eq!(right_star.density, star.density_right);
         assert_eq!(solution.sample(0.1, T), RiemannProblem::sod().left);
         assert_eq!(solution.sample(0.9, T), RiemannProblem::sod().right);
-        assert_relative(
-            solution.internal_energy(0.9, T),
-            0.1 / (0.4 * 0.125),
-            1e-15,
-            "internal energy",
-        );
+        assert_relative(solution.internal_energy(0.9, T), 0.1 / (0.4 * 0.125), 1e-15, "internal energy");
     }
 
     #[test]
@@ -799,10 +725,7 @@ mod tests {
 
     #[test]
     fn toro_test_5_colliding_shocks() {
-        let solution = solve(&toro(
-            (5.99924, 19.5975, 460.894),
-            (5.99242, -6.19633, 46.0950),
-        ));
+        let solution = solve(&toro((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950)));
         let star = solution.star();
         assert_relative(star.pressure, 1691.64, 5e-6, "p*");
         assert_relative(star.velocity, 8.68975, 5e-6, "u*");
@@ -843,52 +766,24 @@ mod tests {
             let (fl, dfl) = left.pressure_function(p, &gas);
             let (fr, dfr) = right.pressure_function(p, &gas);
             let residual = fl + fr + problem.right.velocity - problem.left.velocity;
-            let scale =
-                fl.abs() + fr.abs() + problem.left.velocity.abs() + problem.right.velocity.abs();
-            assert!(
-                residual.abs() <= 1e-13 * scale,
-                "{problem:?}: f(p*) = {residual:e}"
-            );
+            let scale = fl.abs() + fr.abs() + problem.left.velocity.abs() + problem.right.velocity.abs();
+            assert!(residual.abs() <= 1e-13 * scale, "{problem:?}: f(p*) = {residual:e}");
             assert!((residual / (dfl + dfr)).abs() <= 1e-13 * p, "{problem:?}");
             let ul = problem.left.velocity - fl;
             let ur = problem.right.velocity + fr;
-            assert_close(
-                ul,
-                solution.star().velocity,
-                1e-12 * (1.0 + ul.abs()),
-                "u* from left",
-            );
-            assert_close(
-                ur,
-                solution.star().velocity,
-                1e-12 * (1.0 + ur.abs()),
-                "u* from right",
-            );
+            assert_close(ul, solution.star().velocity, 1e-12 * (1.0 + ul.abs()), "u* from left");
+            assert_close(ur, solution.star().velocity, 1e-12 * (1.0 + ur.abs()), "u* from right");
         }
     }
 
     #[test]
     fn mirrored_sod_has_left_shock_and_right_rarefaction() {
         let sod = solve(&RiemannProblem::sod());
-        let mirrored_problem = RiemannProblem::new(
-            RiemannProblem::sod().right,
-            RiemannProblem::sod().left,
-            1.4,
-            0.5,
-        );
+        let mirrored_problem =
+            RiemannProblem::new(RiemannProblem::sod().right, RiemannProblem::sod().left, 1.4, 0.5);
         let mirrored = solve(&mirrored_problem);
-        assert_relative(
-            mirrored.star().pressure,
-            sod.star().pressure,
-            1e-13,
-            "p* mirrored",
-        );
-        assert_relative(
-            mirrored.star().velocity,
-            -sod.star().velocity,
-            1e-13,
-            "u* mirrored",
-        );
+        assert_relative(mirrored.star().pressure, sod.star().pressure, 1e-13, "p* mirrored");
+        assert_relative(mirrored.star().velocity, -sod.star().velocity, 1e-13, "u* mirrored");
         assert!(matches!(mirrored.left_wave(), Wave::Shock { .. }));
         assert!(matches!(mirrored.right_wave(), Wave::Rarefaction { .. }));
         for x in [0.1, 0.16, 0.25, 0.4, 0.55, 0.6, 0.65, 0.7, 0.8, 0.9] {
@@ -913,12 +808,7 @@ mod tests {
         assert_relative(at_x0.velocity, c, 1e-12, "sonic point u = c");
         let gamma = 1.4;
         let entropy = |w: &Primitive| w.pressure / w.density.powf(gamma);
-        assert_relative(
-            entropy(&at_x0),
-            entropy(&solution.problem().left),
-            1e-12,
-            "isentropic fan",
-        );
+        assert_relative(entropy(&at_x0), entropy(&solution.problem().left), 1e-12, "isentropic fan");
     }
 
     #[test]
@@ -932,18 +822,8 @@ mod tests {
         let b = solve(&moved);
         assert_relative(b.star().pressure, a.star().pressure, 1e-12, "p*");
         assert_close(b.star().velocity, a.star().velocity + shift, 1e-12, "u*");
-        assert_relative(
-            b.star().density_left,
-            a.star().density_left,
-            1e-12,
-            "rho*_L",
-        );
-        assert_relative(
-            b.star().density_right,
-            a.star().density_right,
-            1e-12,
-            "rho*_R",
-        );
+        assert_relative(b.star().density_left, a.star().density_left, 1e-12, "rho*_L");
+        assert_relative(b.star().density_right, a.star().density_right, 1e-12, "rho*_R");
         for x in [0.1, 0.27, 0.3, 0.4, 0.48, 0.6, 0.7, 0.84, 0.9] {
             let wa = a.sample(x, T);
             let wb = b.sample(x + shift * T, T);
@@ -970,33 +850,19 @@ mod tests {
         problem.right.density = 0.0;
         assert!(matches!(
             problem.solve(),
-            Err(RiemannError::NonPositiveState {
-                side: "right",
-                quantity: "density",
-                ..
-            })
+            Err(RiemannError::NonPositiveState { side: "right", quantity: "density", .. })
         ));
         let mut problem = RiemannProblem::sod();
         problem.left.pressure = -1.0;
         assert!(matches!(
             problem.solve(),
-            Err(RiemannError::NonPositiveState {
-                side: "left",
-                quantity: "pressure",
-                ..
-            })
+            Err(RiemannError::NonPositiveState { side: "left", quantity: "pressure", .. })
         ));
         let mut problem = RiemannProblem::sod();
         problem.gamma = 1.0;
-        assert!(matches!(
-            problem.solve(),
-            Err(RiemannError::InvalidParameter { name: "gamma", .. })
-        ));
+        assert!(matches!(problem.solve(), Err(RiemannError::InvalidParameter { name: "gamma", .. })));
         let mut problem = RiemannProblem::sod();
         problem.left.velocity = Real::NAN;
-        assert!(matches!(
-            problem.solve(),
-            Err(RiemannError::InvalidParameter { .. })
-        ));
+        assert!(matches!(problem.solve(), Err(RiemannError::InvalidParameter { .. })));
     }
 }
