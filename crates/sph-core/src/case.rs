@@ -532,12 +532,17 @@ fn positive(key: &str, value: Real) -> Result<(), CaseError> {
     }
 }
 
+/// The 1-based line of byte `offset` in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
 fn deserialize_text(text: &str) -> Result<Case, CaseError> {
     let de = toml::Deserializer::new(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
-        let line = inner.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+        let line = inner.span().map(|s| line_of(text, s.start));
         CaseError { key: (path != ".").then_some(path), line, message: inner.message().to_string() }
     })
 }
@@ -554,7 +559,7 @@ fn deserialize_value(value: toml::Value) -> Result<Case, CaseError> {
 }
 
 fn toml_error(e: &toml::de::Error, text: &str) -> CaseError {
-    let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+    let line = e.span().map(|s| line_of(text, s.start));
     CaseError { key: None, line, message: e.message().to_string() }
 }
 
