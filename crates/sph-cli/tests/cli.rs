@@ -38,7 +38,9 @@ fn sod_case_writes_snapshots_history_and_index() {
     assert_eq!(header.formulation, "conventional");
     assert_eq!(header.kernel, "cubic-spline");
     let names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
-    for want in ["position", "velocity", "density", "pressure", "mass", "smoothing_length", "body", "internal_energy"] {
+    for want in
+        ["position", "velocity", "density", "pressure", "mass", "smoothing_length", "body", "internal_energy"]
+    {
         assert!(names.contains(&want), "missing {want}: {names:?}");
     }
     let density = fields.iter().find(|f| f.name == "density").unwrap();
@@ -96,7 +98,9 @@ fn bad_input_exits_2_naming_the_key_and_writes_nothing() {
 #[test]
 fn an_unknown_key_in_the_file_is_reported_with_its_line() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let text = std::fs::read_to_string(repo().join("cases/sod.toml")).unwrap().replace("courant = 0.6", "courrant = 0.6");
+    let text = std::fs::read_to_string(repo().join("cases/sod.toml"))
+        .unwrap()
+        .replace("courant = 0.6", "courrant = 0.6");
     let case = dir.path().join("typo.toml");
     std::fs::write(&case, &text).unwrap();
     let line = text.lines().position(|l| l.starts_with("courrant")).unwrap() + 1;

@@ -1,4 +1,5 @@
-//! Prints a Sod profile: `cargo run --release -p sph-core --example sod_profile -- [overrides]`.
+//! Prints the Sod profile at the end time beside the exact solution, one particle a line:
+//! `cargo run --release -p sph-core --example sod_profile -- [KEY=VALUE overrides]`.
 use sph_core::case::Case;
 use sph_core::exact::riemann::RiemannProblem;
 use sph_core::scene;

@@ -322,8 +322,9 @@ mod tests {
         x[3][0] += 0.02;
         assert!(search.update(&x, 10, 1.5));
         assert_eq!(search.builds(), 2);
-        // A growing support forces a rebuild even without motion.
-        assert!(search.update(&x, 10, 1.65));
+        // A support growing past the radius (1.5 + 0.2) forces a rebuild even without motion.
         assert!(!search.update(&x, 10, 1.65));
+        assert!(search.update(&x, 10, 1.75));
+        assert!(!search.update(&x, 10, 1.75));
     }
 }

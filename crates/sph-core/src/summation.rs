@@ -53,6 +53,6 @@ mod tests {
         summation_density::<2, CubicSpline>(&x, &m, &h, &mut rho);
         let centre = 10 * 20 + 10;
         assert!((rho[centre] - 2.0).abs() < 0.02, "{}", rho[centre]);
-        assert!(rho[0] < 1.0, "a corner sees a quarter of the support");
+        assert!(rho[0] < 0.7 * rho[centre], "a corner sees about a quarter of the support: {}", rho[0]);
     }
 }

@@ -1,4 +1,8 @@
-//! Prints Sod L1 errors for quick experiments: `cargo run --release -p sph-core --example sod_scan -- [overrides]`.
+//! Sod's tube at 100 to 800 particles per formulation: L1 errors against the exact solution over
+//! 0.1 < x < 0.9, steps, wall time, momentum and energy drift.
+//!
+//! `cargo run --release -p sph-core --example sod_convergence -- [KEY=VALUE overrides]`; the
+//! environment variable `RHO_R` changes the right density (default 0.125, the paper's).
 use sph_core::case::Case;
 use sph_core::exact::riemann::RiemannProblem;
 use sph_core::scene;
