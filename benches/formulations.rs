@@ -1,5 +1,5 @@
 //! Time per step of the three formulations side by side, on the Sod tube refined to 10,000
-//! particles (1D) and a 2D shock tube of about 32,000 particles. Run with `cargo bench`;
+//! particles (1D) and a 2D shock tube of 6,400 particles. Run with `cargo bench`;
 //! criterion's report is the artefact. Also the neighbour-list build.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -7,6 +7,7 @@ use sph_core::case::Case;
 use sph_core::neighbours::NeighbourSearch;
 use sph_core::scene;
 use sph_core::Vector;
+use std::time::{Duration, Instant};
 
 const FORMULATIONS: [&str; 3] = ["conventional", "moving-frame-form1", "moving-frame-form2"];
 
@@ -22,6 +23,9 @@ fn sod(formulation: &str, particles: usize) -> Case {
     Case::from_toml_str(&text, &sets).expect("valid")
 }
 
+/// A weak 2D shock tube (equal densities, pressure ratio 2) with free surfaces: form 2 goes
+/// unstable at the corners or the contact of stronger tubes (see the issue notes), and a
+/// benchmark measures cost, not physics.
 fn tube_2d(formulation: &str) -> Case {
     let text = format!(
         r#"
@@ -43,8 +47,8 @@ pressure = 1.0
 name = "right"
 material = "gas"
 shape = {{ type = "box", min = [0.5, 0.0], max = [1.0, 0.04] }}
-density = 0.6
-pressure = 0.1
+density = 1.0
+pressure = 0.5
 "#
     );
     Case::from_toml_str(&text, &[]).expect("valid")
@@ -59,14 +63,30 @@ fn steps(c: &mut Criterion) {
         group.sample_size(20);
         for f in FORMULATIONS {
             let case = make(f);
-            let mut solver = scene::build(&case).expect("build");
-            // Warm into the flow so the shock and rarefaction exist.
-            for _ in 0..20 {
-                solver.step().expect("stable");
-            }
+            // Steps 20 to 220 of the run, over and over: the solver restarts outside the timed
+            // region, so every sample sees the same flow (shock, contact, rarefaction formed).
+            let start = || {
+                let mut solver = scene::build(&case).expect("build");
+                for _ in 0..20 {
+                    solver.step().expect("stable");
+                }
+                solver
+            };
+            let mut solver = start();
             group.throughput(Throughput::Elements(solver.len() as u64));
             group.bench_function(BenchmarkId::from_parameter(f), |b| {
-                b.iter(|| solver.step().expect("stable"))
+                b.iter_custom(|iters| {
+                    let mut total = Duration::ZERO;
+                    for _ in 0..iters {
+                        if solver.steps() >= 220 {
+                            solver = start();
+                        }
+                        let t = Instant::now();
+                        solver.step().expect("stable");
+                        total += t.elapsed();
+                    }
+                    total
+                })
             });
         }
         group.finish();

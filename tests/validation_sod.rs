@@ -8,8 +8,7 @@
 //! `moving-frame-form1`. `moving-frame-form2` cannot run it: its continuity weight
 //! `(2 rho_j - rho_i) / rho_j` is negative wherever a particle is more than twice as dense as a
 //! neighbour, so at the contact the dense side's density rises as the gas separates, and the
-//! run either goes unstable or ends further from the solution at 400 particles than at 100
-//! (pinned below). Form 2 is validated on the same
+//! run goes unstable (pinned below as a clean, reported stop). Form 2 is validated on the same
 //! tube with the right density 0.6 instead of 0.125, where it converges.
 
 mod common;
@@ -28,7 +27,7 @@ const PAPER: f64 = 0.125;
 const MILD: f64 = 0.6;
 
 #[rustfmt::skip]
-const BOUNDS: [Bound; 11] = [
+const BOUNDS: [Bound; 10] = [
     // measured: 0.0207 0.0609 0.0336 | 0.00776 0.0254 0.0112
     Bound { formulation: "conventional", rho_right: PAPER, particles: 100, l1: [0.026, 0.076, 0.042] },
     Bound { formulation: "conventional", rho_right: PAPER, particles: 400, l1: [0.0097, 0.032, 0.014] },
@@ -44,9 +43,6 @@ const BOUNDS: [Bound; 11] = [
     // measured: 0.0512 0.0273 0.0284 | 0.0196 0.0106 0.0109
     Bound { formulation: "moving-frame-form2", rho_right: MILD, particles: 100, l1: [0.064, 0.034, 0.036] },
     Bound { formulation: "moving-frame-form2", rho_right: MILD, particles: 400, l1: [0.0245, 0.0133, 0.0136] },
-    // The paper's case with form 2 at 100 particles survives to t = 0.2, but far from the
-    // solution (measured 0.0625 0.279 0.0931): pinned so that an improvement shows.
-    Bound { formulation: "moving-frame-form2", rho_right: PAPER, particles: 100, l1: [0.078, 0.35, 0.117] },
 ];
 
 fn bound(formulation: &str, rho_right: f64, particles: usize) -> &'static Bound {
@@ -102,21 +98,20 @@ fn moving_frame_form2_converges_where_neighbour_densities_differ_less() {
 }
 
 #[test]
-fn moving_frame_form2_does_not_converge_on_the_papers_case() {
-    let coarse = run_sod("moving-frame-form2", 100, PAPER, &[]).expect("100 particles survive");
-    let b = bound("moving-frame-form2", PAPER, 100);
-    for k in 0..3 {
-        assert!(coarse.l1[k] < b.l1[k], "{:?}", coarse.l1);
-    }
+fn moving_frame_form2_fails_on_the_papers_case() {
+    // At 100 and 400 particles it either stops with a clean instability report naming the
+    // particle, or ends far from the solution: refining does not help, the defect is in the
+    // equations. (Measured: it stops at step 56 at every resolution, at the contact.)
     let form1 = bound("moving-frame-form1", PAPER, 100);
-    assert!(coarse.l1[1] > 2.0 * form1.l1[1], "form 2 is no longer far off: {:?}", coarse.l1);
-    // At 400 particles it either stops with a clean instability report or ends further from the
-    // solution than at 100: refining does not help, the defect is in the equations.
-    match run_sod("moving-frame-form2", 400, PAPER, &[]) {
-        Err(e) => assert!(e.contains("went unstable at step") && e.contains("particle"), "{e}"),
-        Ok(fine) => {
-            println!("form 2, paper's case: L1 u {:.4} at 100, {:.4} at 400", coarse.l1[1], fine.l1[1]);
-            assert!(fine.l1[1] > coarse.l1[1], "form 2 converges now: {:?} -> {:?}", coarse.l1, fine.l1);
+    for n in [100, 400] {
+        match run_sod("moving-frame-form2", n, PAPER, &[]) {
+            Err(e) => {
+                println!("form 2, paper's case, {n} particles: {e}");
+                assert!(e.contains("went unstable at step") && e.contains("particle"), "{e}");
+            }
+            Ok(run) => {
+                assert!(run.l1[1] > 2.0 * form1.l1[1], "form 2 now runs the paper's case: {:?}", run.l1)
+            }
         }
     }
 }

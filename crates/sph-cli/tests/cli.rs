@@ -61,7 +61,7 @@ fn sod_case_writes_snapshots_history_and_index() {
 
 #[test]
 fn set_switches_the_formulation() {
-    for f in ["conventional", "moving-frame-form1", "moving-frame-form2"] {
+    for f in ["conventional", "moving-frame-form1"] {
         let dir = tempfile::tempdir().expect("tempdir");
         let set = format!("simulation.formulation={f}");
         let o = sph(&["run", "cases/sod.toml", "-o", dir.path().to_str().unwrap(), "--set", &set, "-q"]);
@@ -69,6 +69,26 @@ fn set_switches_the_formulation() {
         let (header, _) = read_snapshot(&dir.path().join("snapshot_0002.h5")).expect("read");
         assert_eq!(header.formulation, f);
     }
+}
+
+/// Form 2 cannot run the paper's 8:1 contact (tests/validation_sod.rs): the run stops with
+/// exit code 3, names the step, time and particle, and leaves a last snapshot to inspect.
+#[test]
+fn an_unstable_run_exits_3_after_a_last_snapshot() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let o = sph(&[
+        "cases/sod.toml",
+        "-o",
+        dir.path().to_str().unwrap(),
+        "--set",
+        "simulation.formulation=moving-frame-form2",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("went unstable at step") && e.contains("time") && e.contains("particle"), "{e}");
+    let (header, _) = read_snapshot(&dir.path().join("snapshot_0001.h5")).expect("the last snapshot");
+    assert_eq!(header.formulation, "moving-frame-form2");
+    assert!(header.time > 0.0 && header.time < 0.2);
 }
 
 /// Each malformed input: the override, and what the message must name.

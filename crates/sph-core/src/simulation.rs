@@ -61,7 +61,8 @@ pub struct Settings {
     /// Verlet skin of the neighbour list as a fraction of the largest initial kernel radius.
     pub skin_fraction: Real,
     /// `Some(eta)`: adapt each active particle's smoothing length to its density,
-    /// `h = eta (m / rho)^(1/D)`; `None`: keep the initial `h` (the paper's assumption).
+    /// `h = eta (m / rho)^(1/D)`, capped at [`MAX_SMOOTHING_GROWTH`] times its initial value;
+    /// `None`: keep the initial `h` (the paper's assumption).
     pub adaptive_smoothing: Option<Real>,
 }
 
@@ -86,6 +87,8 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     search: NeighbourSearch<D>,
     kinematics: Vec<Kinematics>,
     stable_dt: Vec<Real>,
+    /// The largest smoothing length each particle may adapt to.
+    h_cap: Vec<Real>,
     time: Real,
     steps: u64,
     /// `dt^{n-1/2}`, the last step taken (zero before the first).
@@ -117,6 +120,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let mut search =
             NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
         search.build(&particles.position, active);
+        let particles_h_cap: Vec<Real> =
+            particles.smoothing_length[..active].iter().map(|h| MAX_SMOOTHING_GROWTH * h).collect();
         let mut sim = Self {
             particles,
             materials,
@@ -124,6 +129,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             search,
             kinematics: vec![Kinematics::default(); active],
             stable_dt: vec![Real::INFINITY; active],
+            h_cap: particles_h_cap,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,
@@ -327,10 +333,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let kin = &self.kinematics;
         let p = &mut self.particles;
         if let Some(eta) = self.settings.adaptive_smoothing {
-            let (thermo, mass) = (&p.thermo, &p.mass);
+            let (thermo, mass, cap) = (&p.thermo, &p.mass, &self.h_cap);
             parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
                 let rho = thermo[i].density + dt * kin[i].density_rate;
-                *h = eta * (mass[i] / rho).abs().powf(1.0 / D as Real);
+                *h = (eta * (mass[i] / rho).abs().powf(1.0 / D as Real)).min(cap[i]);
             });
         }
         let (h, material) = (&p.smoothing_length, &p.material);
@@ -402,6 +408,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         Ok(())
     }
 }
+
+/// The cap on an adaptive smoothing length, relative to its initial value. Without it a particle
+/// that escapes into vacuum grows an unbounded `h`, and since the neighbour grid is sized by the
+/// largest `h`, every particle would then search the whole domain (an O(N^2) step).
+pub const MAX_SMOOTHING_GROWTH: Real = 3.0;
 
 /// The largest relative volume change per step, per unit Courant number.
 const VOLUME_CHANGE: Real = 0.25;
