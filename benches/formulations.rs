@@ -23,35 +23,13 @@ fn sod(formulation: &str, particles: usize) -> Case {
     Case::from_toml_str(&text, &sets).expect("valid")
 }
 
-/// A weak 2D shock tube (equal densities, pressure ratio 2) with free surfaces: form 2 goes
-/// unstable at the corners or the contact of stronger tubes (see the issue notes), and a
-/// benchmark measures cost, not physics.
+/// The repository's weak 2D tube refined to 400 x 16 particles (free surfaces; stronger 2D
+/// tubes make form 2 go unstable, and a benchmark measures cost, not physics).
 fn tube_2d(formulation: &str) -> Case {
-    let text = format!(
-        r#"
-[simulation]
-dimension = 2
-formulation = "{formulation}"
-spacing = 0.0025
-end_time = 0.2
-[[materials]]
-name = "gas"
-eos = {{ type = "ideal-gas", gamma = 1.4 }}
-[[bodies]]
-name = "left"
-material = "gas"
-shape = {{ type = "box", min = [0.0, 0.0], max = [0.5, 0.04] }}
-density = 1.0
-pressure = 1.0
-[[bodies]]
-name = "right"
-material = "gas"
-shape = {{ type = "box", min = [0.5, 0.0], max = [1.0, 0.04] }}
-density = 1.0
-pressure = 0.5
-"#
-    );
-    Case::from_toml_str(&text, &[]).expect("valid")
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/shock_tube_2d.toml"))
+        .expect("case");
+    let sets = [format!("simulation.formulation={formulation}"), "simulation.spacing=0.0025".to_string()];
+    Case::from_toml_str(&text, &sets).expect("valid")
 }
 
 fn steps(c: &mut Criterion) {

@@ -1,44 +1,14 @@
 //! "The parallel loops must not change what the solver computes, only who computes it": a 2D
 //! run on 1 and on 2 threads gives bit-identical states.
 
-mod common;
-
 use sph_core::case::Case;
 use sph_core::scene;
 
-/// A weak 2D shock tube with a sliding right half, 200 x 8 particles with free surfaces: enough
-/// particles that rayon splits the loops. (Form 2 goes unstable on stronger 2D tubes.)
+/// The repository's 2D tube (200 x 8 particles): enough particles that rayon splits the loops.
 fn case(formulation: &str) -> Case {
-    let text = format!(
-        r#"
-[simulation]
-dimension = 2
-formulation = "{formulation}"
-spacing = 0.005
-smoothing_length_factor = 1.3
-end_time = 0.06
-
-[[materials]]
-name = "gas"
-eos = {{ type = "ideal-gas", gamma = 1.4 }}
-
-[[bodies]]
-name = "left"
-material = "gas"
-shape = {{ type = "box", min = [0.0, 0.0], max = [0.5, 0.04] }}
-density = 1.0
-pressure = 1.0
-
-[[bodies]]
-name = "right"
-material = "gas"
-shape = {{ type = "box", min = [0.5, 0.0], max = [1.0, 0.04] }}
-density = 1.0
-pressure = 0.5
-velocity = [0.0, 0.1]
-"#
-    );
-    Case::from_toml_str(&text, &[]).expect("valid case")
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/shock_tube_2d.toml"))
+        .expect("cases/shock_tube_2d.toml");
+    Case::from_toml_str(&text, &[format!("simulation.formulation={formulation}")]).expect("valid case")
 }
 
 #[test]

@@ -106,7 +106,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         materials: Vec<Eos>,
         settings: Settings,
     ) -> Result<Self, Instability> {
-        let n = particles.len();
         let active = particles.active;
         for t in particles.thermo.iter_mut().zip(&particles.material) {
             let (th, &mat) = t;
@@ -136,7 +135,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             next_dt: Real::INFINITY,
             _scheme: PhantomData,
         };
-        debug_assert_eq!(sim.particles.acceleration.len(), n);
         sim.forces();
         sim.kinematics_pass(0.0);
         let (courant, vnr) = (sim.settings.courant, sim.von_neumann_richtmyer());
