@@ -178,7 +178,7 @@ fn with_formulation<const D: usize, K: Kernel>(case: &Case) -> Result<Box<dyn So
 fn start<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
     let (mut particles, materials) = particles::<D>(case)?;
     if case.simulation.initial_density == InitialDensityName::Summation {
-        start_from_summation_density::<D, K>(case, &mut particles, &materials)?;
+        start_from_summation_density::<D, K>(case, &mut particles, &materials);
     }
     let sim = Simulation::<D, K, F>::new(particles, materials, settings(case)).map_err(|e| CaseError {
         key: None,
@@ -194,7 +194,7 @@ fn start_from_summation_density<const D: usize, K: Kernel>(
     case: &Case,
     particles: &mut Particles<D>,
     materials: &[Eos],
-) -> Result<(), CaseError> {
+) {
     let mut rho = vec![0.0; particles.active];
     summation_density::<D, K>(&particles.position, &particles.mass, &particles.smoothing_length, &mut rho);
     for (i, &r) in rho.iter().enumerate() {
@@ -208,7 +208,6 @@ fn start_from_summation_density<const D: usize, K: Kernel>(
             }
         }
     }
-    Ok(())
 }
 
 /// The integration settings a case asks for.

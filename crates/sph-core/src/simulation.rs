@@ -12,9 +12,8 @@
 //!    form because every equation of state is affine in `e`; then `p^{n+1}`, `c^{n+1}`;
 //! 5. **forces** (pair loop 2, at `x^{n+1}`): `a^{n+1}`;
 //! 6. **stable step** for the next step, `dt_i = C h_i / (Q_i + sqrt(Q_i^2 + c_i^2) + max_j |v_ij|)`
-//!    (Q: the viscous signal speed), and at most `0.25 C / |div v_i|` so that no particle changes
-//!    volume by more than a quarter of `C` in one step. Relative rather than absolute speed keeps
-//!    the step, and so the whole run, invariant under a uniform translation.
+//!    (Q: the viscous signal speed). Relative rather than absolute speed keeps the step, and so
+//!    the whole run, invariant under a uniform translation.
 //!
 //! This is the scheme of explicit finite element codes (Belytschko, Liu and Moran 2000, box 6.1),
 //! which the paper uses for both formulations.
@@ -89,6 +88,8 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     stable_dt: Vec<Real>,
     /// The largest smoothing length each particle may adapt to.
     h_cap: Vec<Real>,
+    /// The largest kernel radius `k h` now; changes only with adaptive smoothing.
+    support: Real,
     time: Real,
     steps: u64,
     /// `dt^{n-1/2}`, the last step taken (zero before the first).
@@ -129,6 +130,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             kinematics: vec![Kinematics::default(); active],
             stable_dt: vec![Real::INFINITY; active],
             h_cap: particles_h_cap,
+            support,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,
@@ -267,11 +269,15 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             }
         }
         // 3. neighbours.
-        let support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
-        self.search.update(&self.particles.position, active, support);
+        self.search.update(&self.particles.position, active, self.support);
         // 4. kinematics and the thermodynamic update.
         self.kinematics_pass(0.5 * dt);
         self.update_thermo(dt);
+        if self.settings.adaptive_smoothing.is_some() {
+            // The forces use the new smoothing lengths: the list must cover their support too.
+            self.support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
+            self.search.update(&self.particles.position, active, self.support);
+        }
         // 5. forces.
         self.forces();
         self.last_dt = dt;
@@ -412,9 +418,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 /// largest `h`, every particle would then search the whole domain (an O(N^2) step).
 pub const MAX_SMOOTHING_GROWTH: Real = 3.0;
 
-/// The largest relative volume change per step, per unit Courant number.
-const VOLUME_CHANGE: Real = 0.25;
-
 /// The stable step of one particle (see the module documentation).
 #[inline]
 fn stable_step(
@@ -427,9 +430,9 @@ fn stable_step(
 ) -> Real {
     let q = vnr.map_or(0.0, |m| m.signal_speed(c, div_v, h));
     let speed = q + (q * q + c * c).sqrt() + relative_speed;
-    let signal = if speed > 0.0 { courant * h / speed } else { Real::INFINITY };
-    // No more than a fraction of the volume may change in one step: this binds at free surfaces
-    // expanding into vacuum, where the divergence outruns the sound speed.
-    let volume = if div_v != 0.0 { VOLUME_CHANGE * courant / div_v.abs() } else { Real::INFINITY };
-    signal.min(volume)
+    if speed > 0.0 {
+        courant * h / speed
+    } else {
+        Real::INFINITY
+    }
 }
