@@ -1,14 +1,23 @@
-//! The `sph` command: `sph CASE.toml` (or `sph run CASE.toml`) runs a case.
+//! The `sph` command: run, check, inspect and restart cases.
+//!
+//! Exit codes: 0 success, 1 an output error, 2 bad input (case, arguments, output directory),
+//! 3 the run went unstable, 130 interrupted by Ctrl-C.
 
-use std::path::PathBuf;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
-use clap::{Parser, Subcommand};
-use sph_cli::run::{self, RunError};
+use clap::{Args, Parser, Subcommand};
+use sph_cli::run::{self, Monitor, RunError, Summary};
+use sph_cli::snapshot::{read_snapshot, OwnedData};
 use sph_core::case::Case;
+use sph_core::scene::{self, Solver};
 
 /// A smoothed particle hydrodynamics solver with the conventional and the moving-referential-
-/// frame (Vignjevic et al. 2009) formulations.
+/// frame (Vignjevic et al. 2009) formulations. `sph CASE.toml` runs a case.
 #[derive(Parser, Debug)]
 #[command(name = "sph", version, about, long_about = None)]
 struct Cli {
@@ -20,78 +29,126 @@ struct Cli {
 enum Command {
     /// Run a case (the default: `sph CASE.toml` is `sph run CASE.toml`).
     Run {
-        /// The case file (TOML); see cases/ for examples.
+        /// The case file (TOML); see cases/ and docs/cases.md.
         case: PathBuf,
         /// Write the output here instead of the case's `output.directory` (default `out/<name>`).
         #[arg(long, short)]
         output: Option<PathBuf>,
-        /// Override a case value, e.g. `--set simulation.formulation=moving-frame-form2`
-        /// (repeatable; array elements by index: `bodies.0.density=2`).
+        /// Replace the run files in an output directory that holds something else.
+        #[arg(long)]
+        force: bool,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Validate a case and print what it resolves to; writes nothing.
+    Check {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Override a case value (as for `run`).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
-        /// Number of worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Print nothing but errors.
-        #[arg(long, short)]
-        quiet: bool,
     },
+    /// Print a snapshot's header and fields.
+    Info {
+        /// An HDF5 snapshot written by `sph run`.
+        snapshot: PathBuf,
+    },
+    /// Continue a run from the restart file in its output directory.
+    Restart {
+        /// The output directory of an earlier (interrupted or shorter) run.
+        dir: PathBuf,
+        #[command(flatten)]
+        common: Common,
+    },
+}
+
+#[derive(Args, Debug)]
+struct Common {
+    /// Override a case value, e.g. `--set simulation.formulation=moving-frame-form2`
+    /// (repeatable; array elements by index: `bodies.0.density=2`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Number of worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
-    let subcommands = ["run", "help", "-h", "--help", "-V", "--version"];
-    if args.len() > 1 && !subcommands.contains(&args[1].as_str()) {
+    let known = ["run", "check", "info", "restart", "help", "-h", "--help", "-V", "--version"];
+    if args.len() > 1 && !known.contains(&args[1].as_str()) {
         args.insert(1, "run".into());
     }
-    let cli = Cli::parse_from(args);
-    match cli.command {
-        Command::Run { case, output, set, threads, quiet } => run_command(case, output, set, threads, quiet),
+    match Cli::parse_from(args).command {
+        Command::Run { case, output, force, common } => {
+            with_threads(&common, || run_command(&case, output.as_deref(), force, &common))
+        }
+        Command::Check { case, set } => check_command(&case, &set),
+        Command::Info { snapshot } => info_command(&snapshot),
+        Command::Restart { dir, common } => with_threads(&common, || restart_command(&dir, &common)),
     }
 }
 
-fn run_command(
-    path: PathBuf,
-    output: Option<PathBuf>,
-    set: Vec<String>,
-    threads: Option<usize>,
-    quiet: bool,
-) -> ExitCode {
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: cannot read the case {}: {e}", path.display());
-            return ExitCode::from(2);
-        }
-    };
-    let case = match Case::from_toml_str(&text, &set) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: in {}: {e}", path.display());
-            return ExitCode::from(2);
-        }
-    };
-    if let Some(n) = threads {
+fn with_threads(common: &Common, f: impl FnOnce() -> ExitCode) -> ExitCode {
+    if let Some(n) = common.threads {
         if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
             eprintln!("error: --threads {n}: {e}");
             return ExitCode::from(2);
         }
     }
+    f()
+}
+
+fn load(path: &Path, set: &[String]) -> Result<Case, ExitCode> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("error: cannot read the case {}: {e}", path.display());
+        ExitCode::from(2)
+    })?;
+    let mut case = Case::from_toml_str(&text, set).map_err(|e| {
+        eprintln!("error: in {}: {e}", path.display());
+        ExitCode::from(2)
+    })?;
     let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run").to_string();
-    let mut case = case;
-    case.simulation.name.get_or_insert(stem.clone());
-    let dir = run::output_directory(&case, output.as_deref(), &stem);
-    let log = |line: &str| {
-        if !quiet {
-            eprintln!("{line}");
-        }
+    case.simulation.name.get_or_insert(stem);
+    Ok(case)
+}
+
+fn run_command(path: &Path, output: Option<&Path>, force: bool, common: &Common) -> ExitCode {
+    let case = match load(path, &common.set) {
+        Ok(c) => c,
+        Err(code) => return code,
     };
-    match run::run(&case, &dir, log) {
+    let name = case.simulation.name.clone().unwrap_or_default();
+    let dir = run::output_directory(&case, output, &name);
+    let mut monitor = Console::new(common.quiet);
+    let result = run::run(&case, &dir, force, &mut monitor);
+    monitor.finish();
+    report(&name, &dir, result, common.quiet, Some(path))
+}
+
+fn restart_command(dir: &Path, common: &Common) -> ExitCode {
+    let mut monitor = Console::new(common.quiet);
+    let result = run::restart(dir, &common.set, &mut monitor);
+    monitor.finish();
+    report(&dir.display().to_string(), dir, result, common.quiet, None)
+}
+
+fn report(
+    name: &str,
+    dir: &Path,
+    result: Result<Summary, RunError>,
+    quiet: bool,
+    case: Option<&Path>,
+) -> ExitCode {
+    let where_ = case.map(|p| format!("in {}: ", p.display())).unwrap_or_default();
+    match result {
         Ok(summary) => {
             if !quiet {
                 println!(
-                    "{}: {} steps, {} particles, {:.3} s, {:.3e} particle-steps/s, energy drift {:+.3e}, output in {}",
-                    case.simulation.name.as_deref().unwrap_or("run"),
+                    "{name}: {} steps, {} particles, {:.3} s, {:.3e} particle-steps/s, energy drift {:+.3e}, output in {}",
                     summary.steps,
                     summary.particles,
                     summary.wall_seconds,
@@ -102,17 +159,170 @@ fn run_command(
             }
             ExitCode::SUCCESS
         }
-        Err(e @ RunError::Case(_)) => {
-            eprintln!("error: in {}: {e}", path.display());
+        Err(e @ (RunError::Case(_) | RunError::Directory(_))) => {
+            eprintln!("error: {where_}{e}");
             ExitCode::from(2)
         }
         Err(e @ RunError::Instability { .. }) => {
             eprintln!("error: {e}");
             ExitCode::from(3)
         }
+        Err(e @ RunError::Interrupted { .. }) => {
+            eprintln!("{e}");
+            ExitCode::from(130)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(1)
         }
+    }
+}
+
+fn check_command(path: &Path, set: &[String]) -> ExitCode {
+    let case = match load(path, set) {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
+    let solver = match scene::build(&case) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: in {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    print!("{}", describe(&case, &*solver));
+    ExitCode::SUCCESS
+}
+
+/// What `sph check` prints: the resolved case, then particles and masses per body and the
+/// estimated step count.
+fn describe(case: &Case, solver: &dyn Solver) -> String {
+    let s = solver.state();
+    let mut out = format!("# resolved case\n{}\n# particles\n", case.to_toml());
+    for (k, body) in case.bodies.iter().enumerate() {
+        let members: Vec<usize> = (0..s.body.len()).filter(|&i| s.body[i] == k as i32).collect();
+        let mass: f64 = members.iter().map(|&i| s.mass[i]).sum();
+        let role = if body.boundary { "boundary" } else { "evolving" };
+        out += &format!("{:>16}: {:>9} particles ({role}), mass {mass:.6e}\n", body.name, members.len());
+    }
+    let total: f64 = s.mass.iter().sum();
+    let dt = solver.next_dt();
+    out += &format!(
+        "{:>16}: {:>9} particles, mass {total:.6e}\n# time step\nfirst stable step {dt:.3e}; about {:.0} steps to end_time = {}\n",
+        "total",
+        s.mass.len(),
+        (case.simulation.end_time / dt).ceil(),
+        case.simulation.end_time
+    );
+    out
+}
+
+fn info_command(path: &Path) -> ExitCode {
+    match read_snapshot(path) {
+        Ok((h, fields)) => {
+            println!("{}", path.display());
+            println!(
+                "  time {:e}, step {}, dimension {}, formulation {}, kernel {}",
+                h.time, h.step, h.dimension, h.formulation, h.kernel
+            );
+            for f in fields {
+                let (min, max) = match &f.data {
+                    OwnedData::Real(v) => {
+                        v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)))
+                    }
+                    OwnedData::Integer(v) => {
+                        v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                            (a.min(x as f64), b.max(x as f64))
+                        })
+                    }
+                };
+                println!(
+                    "  /particles/{:<18} {:<14} min {min:<13.6e} max {max:.6e}",
+                    f.name,
+                    format!("{:?}", f.shape)
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Progress on the console: a bar on a terminal, a line every few seconds otherwise, nothing
+/// with `--quiet`; Ctrl-C sets a flag that the run loop checks between steps.
+struct Console {
+    quiet: bool,
+    bar: Option<indicatif::ProgressBar>,
+    last_line: Instant,
+    interrupted: Arc<AtomicBool>,
+}
+
+impl Console {
+    fn new(quiet: bool) -> Self {
+        let interrupted = Arc::new(AtomicBool::new(false));
+        let flag = interrupted.clone();
+        // A second handler cannot be installed; the first one is all a process needs.
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let bar = indicatif::ProgressBar::new(1_000_000);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} [{elapsed} < {eta}]")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            bar.enable_steady_tick(Duration::from_millis(250));
+            bar
+        });
+        Self { quiet, bar, last_line: Instant::now(), interrupted }
+    }
+
+    fn finish(&mut self) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl Monitor for Console {
+    fn step(&mut self, solver: &dyn Solver, end: f64) {
+        if self.quiet {
+            return;
+        }
+        let fraction = (solver.time() / end).clamp(0.0, 1.0);
+        if let Some(bar) = &self.bar {
+            bar.set_position((fraction * 1e6) as u64);
+            bar.set_message(format!(
+                "t = {:.4e}, step {}, dt = {:.2e}",
+                solver.time(),
+                solver.steps(),
+                solver.next_dt()
+            ));
+        } else if self.last_line.elapsed() > Duration::from_secs(5) {
+            self.last_line = Instant::now();
+            eprintln!(
+                "{:5.1}%  t = {:.6e} / {:.6e}, step {}, dt = {:.3e}",
+                100.0 * fraction,
+                solver.time(),
+                end,
+                solver.steps(),
+                solver.next_dt()
+            );
+        }
+    }
+
+    fn message(&mut self, line: &str) {
+        if self.quiet {
+            return;
+        }
+        match &self.bar {
+            Some(bar) => bar.println(line),
+            None => eprintln!("{line}"),
+        }
+    }
+
+    fn interrupted(&self) -> bool {
+        self.interrupted.load(Ordering::Relaxed)
     }
 }

@@ -1,18 +1,27 @@
-//! Running a case: the solver loop, snapshots at the output times, `history.csv`, the XDMF
-//! index, and the summary. Everything that can be checked is checked before the output
-//! directory is created, so bad input writes nothing.
+//! Running a case: the solver loop, snapshots at the output times, a restart file, `history.csv`,
+//! the XDMF index, and the summary. Everything that can be checked is checked before the output
+//! directory is touched, so bad input writes nothing.
 
+use std::collections::BTreeMap;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use sph_core::case::Case;
-use sph_core::scene::{self, Solver};
+use sph_core::scene::{self, RestartState, Solver, State};
 use sph_core::{Diagnostics, Instability};
 
-use crate::snapshot::{write_snapshot, Field, FieldData, Header, SnapshotError};
+use crate::snapshot::{read_snapshot, write_snapshot, Field, FieldData, Header, OwnedData, SnapshotError};
 use crate::xdmf::{write_xdmf, XdmfEntry};
+
+/// The restart folder in an output directory: the complete state at the last output time, as
+/// `state.h5` (HDF5, the snapshot layout with the integrator's fields) and `clock.toml`. It is a
+/// folder so that the directory's `*.h5` files stay the snapshots, one per output time.
+pub const RESTART_DIR: &str = "restart";
+/// The resolved case in an output directory.
+pub const CASE_FILE: &str = "run.toml";
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -20,6 +29,9 @@ pub enum RunError {
     /// The case cannot be run (exit code 2).
     #[error("{0}")]
     Case(#[from] sph_core::case::CaseError),
+    /// The output directory holds something else (exit code 2).
+    #[error("{0}")]
+    Directory(String),
     /// The run went unstable (exit code 3); a last snapshot was written.
     #[error("{error} (last snapshot: {})", snapshot.display())]
     Instability {
@@ -27,6 +39,18 @@ pub enum RunError {
         error: Instability,
         /// The snapshot written for inspection.
         snapshot: PathBuf,
+    },
+    /// The user interrupted the run (exit code 130); a last snapshot and restart file were written.
+    #[error("interrupted at t = {time:e}, step {step}: last snapshot {}; continue with `sph restart {}`", snapshot.display(), dir.display())]
+    Interrupted {
+        /// Simulated time at the interruption.
+        time: f64,
+        /// Step at the interruption.
+        step: u64,
+        /// The snapshot written.
+        snapshot: PathBuf,
+        /// The output directory.
+        dir: PathBuf,
     },
     /// Writing the output failed.
     #[error("{0}")]
@@ -44,13 +68,13 @@ pub enum RunError {
 /// What a finished run did.
 #[derive(Clone, Debug)]
 pub struct Summary {
-    /// Steps taken.
+    /// Steps taken in this invocation.
     pub steps: u64,
     /// Particles (boundary particles included).
     pub particles: usize,
     /// Wall-clock seconds of the solver loop (output included).
     pub wall_seconds: f64,
-    /// Total energy at the start and at the end.
+    /// Total energy at the start and at the end of this invocation.
     pub energy: (f64, f64),
     /// The snapshots written.
     pub snapshots: Vec<PathBuf>,
@@ -68,6 +92,27 @@ impl Summary {
     }
 }
 
+/// What the run loop reports to, and asks of, the one who started it.
+pub trait Monitor {
+    /// After every step.
+    fn step(&mut self, _solver: &dyn Solver, _end_time: f64) {}
+    /// A line for the user.
+    fn message(&mut self, _line: &str) {}
+    /// Whether the user asked to stop (checked between steps).
+    fn interrupted(&self) -> bool {
+        false
+    }
+}
+
+/// A monitor that stays silent and stops when `flag` is set (e.g. by a Ctrl-C handler).
+pub struct Quiet<'a>(pub &'a AtomicBool);
+
+impl Monitor for Quiet<'_> {
+    fn interrupted(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
 /// The output directory of a case: `--output`, else `output.directory`, else `out/<name>`.
 pub fn output_directory(case: &Case, override_dir: Option<&Path>, default_name: &str) -> PathBuf {
     if let Some(dir) = override_dir {
@@ -79,61 +124,288 @@ pub fn output_directory(case: &Case, override_dir: Option<&Path>, default_name: 
     Path::new("out").join(case.simulation.name.as_deref().unwrap_or(default_name))
 }
 
-/// Runs `case`, writing into `dir`; `log` receives progress lines.
-pub fn run(case: &Case, dir: &Path, mut log: impl FnMut(&str)) -> Result<Summary, RunError> {
-    let mut solver = scene::build(case)?;
+/// Whether a file is one that a run writes (and so may replace).
+fn is_run_output(name: &str) -> bool {
+    name == CASE_FILE
+        || name == RESTART_DIR
+        || name == "history.csv"
+        || name.ends_with(".xdmf")
+        || (name.starts_with("snapshot_") && name.ends_with(".h5"))
+        || (name.starts_with('.') && name.ends_with(".tmp"))
+}
+
+/// Makes `dir` ready for the run of the case named `name`: a new or empty directory is used as
+/// it is; one holding this case's earlier output is cleared of it (returning a line saying so);
+/// one holding anything else is an error unless `force`, which clears only run outputs.
+pub fn prepare_directory(dir: &Path, name: &str, force: bool) -> Result<Option<String>, RunError> {
+    let Ok(entries) = fs::read_dir(dir) else { return Ok(None) };
+    let names: Vec<String> =
+        entries.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    if names.is_empty() {
+        return Ok(None);
+    }
+    let owner = fs::read_to_string(dir.join(CASE_FILE))
+        .ok()
+        .and_then(|t| t.parse::<toml::Table>().ok())
+        .and_then(|t| t.get("simulation")?.get("name")?.as_str().map(str::to_string));
+    let ours = owner.as_deref() == Some(name) && names.iter().all(|n| is_run_output(n));
+    if !ours && !force {
+        let what = match &owner {
+            Some(other) => format!("the output of case `{other}`"),
+            None => "files that are not this case's output".to_string(),
+        };
+        return Err(RunError::Directory(format!(
+            "the output directory {} holds {what}: choose another with --output, or pass --force to replace its run files",
+            dir.display()
+        )));
+    }
+    for n in names.iter().filter(|n| is_run_output(n)) {
+        let path = dir.join(n);
+        let removed = if path.is_dir() { fs::remove_dir_all(&path) } else { fs::remove_file(&path) };
+        removed.map_err(|source| RunError::Io { path, source })?;
+    }
+    Ok(Some(format!("replacing the earlier output of `{name}` in {}", dir.display())))
+}
+
+/// Runs `case` from the start, writing into `dir` (see [`prepare_directory`] for what may already
+/// be there).
+pub fn run(case: &Case, dir: &Path, force: bool, monitor: &mut dyn Monitor) -> Result<Summary, RunError> {
+    let solver = scene::build(case)?;
+    let name = case.simulation.name.clone().unwrap_or_else(|| "run".into());
+    if let Some(line) = prepare_directory(dir, &name, force)? {
+        monitor.message(&line);
+    }
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| RunError::Io { path, source }
     };
     fs::create_dir_all(dir).map_err(io(dir))?;
-    fs::write(dir.join("run.toml"), case.to_toml()).map_err(io(&dir.join("run.toml")))?;
-    let name = case.simulation.name.clone().unwrap_or_else(|| "run".into());
-    let mut output = Output::new(dir, &name, solver.dimension())?;
-
-    let start = Instant::now();
+    fs::write(dir.join(CASE_FILE), case.to_toml()).map_err(io(&dir.join(CASE_FILE)))?;
+    let mut output = Output::create(dir, &name, solver.dimension())?;
     let initial = solver.diagnostics();
     output.history_row(&*solver, &initial)?;
     output.snapshot(&*solver, case.output.compress)?;
-    let mut last_log = Instant::now();
+    drive(case, solver, output, monitor)
+}
+
+/// Continues the run in `dir` from its restart file, with the case in its `run.toml` (plus
+/// `overrides`); history rows and snapshots after the restart time are replaced.
+pub fn restart(dir: &Path, overrides: &[String], monitor: &mut dyn Monitor) -> Result<Summary, RunError> {
+    let case_path = dir.join(CASE_FILE);
+    let text = fs::read_to_string(&case_path).map_err(|_| {
+        RunError::Directory(format!(
+            "{} has no {CASE_FILE}: it is not the output directory of a run",
+            dir.display()
+        ))
+    })?;
+    let case = Case::from_toml_str(&text, overrides)?;
+    let state = read_restart(&dir.join(RESTART_DIR))?;
+    let solver = scene::resume(&case, &state)?;
+    let name = case.simulation.name.clone().unwrap_or_else(|| "run".into());
+    let output = Output::reopen(dir, &name, solver.dimension(), state.time)?;
+    monitor.message(&format!("restarting `{name}` at t = {:e}, step {}", state.time, state.steps));
+    drive(&case, solver, output, monitor)
+}
+
+/// The run loop shared by [`run`] and [`restart`].
+fn drive(
+    case: &Case,
+    mut solver: Box<dyn Solver>,
+    mut output: Output,
+    monitor: &mut dyn Monitor,
+) -> Result<Summary, RunError> {
+    let start = Instant::now();
+    let first_step = solver.steps();
+    let initial = solver.diagnostics();
+    let end = case.simulation.end_time;
     let max_steps = case.simulation.max_steps.unwrap_or(u64::MAX);
-    for t in case.output_times() {
+    let compress = case.output.compress;
+    let now = solver.time();
+    for t in case.output_times().into_iter().filter(|&t| t > now) {
         loop {
+            if monitor.interrupted() {
+                let d = solver.diagnostics();
+                output.history_row(&*solver, &d)?;
+                let snapshot = output.snapshot(&*solver, compress)?;
+                output.restart(&*solver)?;
+                return Err(RunError::Interrupted {
+                    time: solver.time(),
+                    step: solver.steps(),
+                    snapshot,
+                    dir: output.dir.clone(),
+                });
+            }
             match solver.step_towards(t) {
-                Ok(true) if solver.steps() < max_steps => {}
+                Ok(true) if solver.steps() < max_steps => monitor.step(&*solver, end),
                 Ok(_) => break,
                 Err(error) => {
-                    let snapshot = output.snapshot(&*solver, case.output.compress)?;
+                    let snapshot = output.snapshot(&*solver, compress)?;
                     return Err(RunError::Instability { error, snapshot });
                 }
             }
-            if last_log.elapsed().as_secs_f64() > 2.0 {
-                last_log = Instant::now();
-                log(&format!(
-                    "t = {:.6e} / {:.6e}, step {}, dt = {:.3e}",
-                    solver.time(),
-                    case.simulation.end_time,
-                    solver.steps(),
-                    solver.next_dt()
-                ));
-            }
         }
+        monitor.step(&*solver, end);
         let d = solver.diagnostics();
         output.history_row(&*solver, &d)?;
-        output.snapshot(&*solver, case.output.compress)?;
+        output.snapshot(&*solver, compress)?;
+        output.restart(&*solver)?;
         if solver.steps() >= max_steps {
-            log(&format!("stopped at simulation.max_steps = {max_steps}"));
+            monitor.message(&format!("stopped at simulation.max_steps = {max_steps}"));
             break;
         }
     }
     let last = solver.diagnostics();
     Ok(Summary {
-        steps: solver.steps(),
+        steps: solver.steps() - first_step,
         particles: solver.len(),
         wall_seconds: start.elapsed().as_secs_f64(),
         energy: (initial.total_energy(), last.total_energy()),
         snapshots: output.written.clone(),
     })
+}
+
+/// The header and fields of a snapshot of `solver`, whose `state` is `solver.state()`: the one
+/// definition of what a snapshot holds, shared by the CLI's run loop and the Python module's
+/// `Simulation.write_snapshot`, so that both write the same layout.
+pub fn snapshot_contents<'a>(solver: &dyn Solver, state: &'a State) -> (Header, Vec<Field<'a>>) {
+    let (n, d) = (solver.len(), state.dimension);
+    let header = Header {
+        time: solver.time(),
+        step: solver.steps(),
+        dimension: d,
+        formulation: solver.formulation().to_string(),
+        kernel: solver.kernel().to_string(),
+    };
+    let s = state;
+    let fields = vec![
+        Field { name: "position", shape: vec![n, d], data: FieldData::Real(&s.position) },
+        Field { name: "velocity", shape: vec![n, d], data: FieldData::Real(&s.velocity) },
+        Field { name: "density", shape: vec![n], data: FieldData::Real(&s.density) },
+        Field { name: "pressure", shape: vec![n], data: FieldData::Real(&s.pressure) },
+        Field { name: "internal_energy", shape: vec![n], data: FieldData::Real(&s.internal_energy) },
+        Field { name: "mass", shape: vec![n], data: FieldData::Real(&s.mass) },
+        Field { name: "smoothing_length", shape: vec![n], data: FieldData::Real(&s.smoothing_length) },
+        Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
+    ];
+    (header, fields)
+}
+
+/// Writes the restart folder `dir` of `solver`: `state.h5` (the snapshot layout, with the
+/// integrator's fields) and `clock.toml`.
+pub fn write_restart(dir: &Path, solver: &dyn Solver) -> Result<(), SnapshotError> {
+    fs::create_dir_all(dir).map_err(|error| SnapshotError::Io {
+        path: dir.to_path_buf(),
+        action: "create the restart folder".into(),
+        error,
+    })?;
+    let path = &dir.join("state.h5");
+    let s = solver.restart_state();
+    let (n, d) = (s.mass.len(), s.dimension);
+    let header = Header {
+        time: s.time,
+        step: s.steps,
+        dimension: d,
+        formulation: solver.formulation().to_string(),
+        kernel: solver.kernel().to_string(),
+    };
+    let real = |name, shape, data| Field { name, shape, data: FieldData::Real(data) };
+    // The caps exist for the active particles; boundary rows repeat their fixed h.
+    let mut cap = s.smoothing_length.clone();
+    cap[..s.active].copy_from_slice(&s.smoothing_length_cap);
+    let fields = [
+        real("position", vec![n, d], &s.position),
+        real("velocity_half_step", vec![n, d], &s.velocity_half_step),
+        real("acceleration", vec![n, d], &s.acceleration),
+        real("density", vec![n], &s.density),
+        real("internal_energy", vec![n], &s.internal_energy),
+        real("pressure", vec![n], &s.pressure),
+        real("sound_speed", vec![n], &s.sound_speed),
+        real("viscous_pressure", vec![n], &s.viscous_pressure),
+        real("smoothing_length", vec![n], &s.smoothing_length),
+        real("smoothing_length_cap", vec![n], &cap),
+        real("mass", vec![n], &s.mass),
+        Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
+        Field { name: "material", shape: vec![n], data: FieldData::Integer(&s.material) },
+    ];
+    write_snapshot(path, &header, &fields, false)?;
+    // The integrator's clock, in a small text file beside it (`{:?}` prints each f64 exactly).
+    let clock = format!(
+        "step = {}\nactive = {}\nlast_dt = {:?}\nnext_dt = {:?}\nfirst_dt = {:?}\n",
+        s.steps, s.active, s.step_sizes[0], s.step_sizes[1], s.step_sizes[2]
+    );
+    let clock_path = dir.join("clock.toml");
+    fs::write(&clock_path, clock).map_err(|error| SnapshotError::Io {
+        path: clock_path,
+        action: "write the restart clock".into(),
+        error,
+    })
+}
+
+/// Reads a restart folder written by [`write_restart`].
+pub fn read_restart(dir: &Path) -> Result<RestartState, RunError> {
+    let path = &dir.join("state.h5");
+    if !path.exists() {
+        return Err(RunError::Directory(format!(
+            "{} does not exist: the run wrote no restart state",
+            path.display()
+        )));
+    }
+    let (header, fields) = read_snapshot(path)?;
+    let mut real: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    let mut int: BTreeMap<String, Vec<i32>> = BTreeMap::new();
+    for f in fields {
+        match f.data {
+            OwnedData::Real(v) => {
+                real.insert(f.name, v);
+            }
+            OwnedData::Integer(v) => {
+                int.insert(f.name, v);
+            }
+        }
+    }
+    let bad = |what: &str| RunError::Directory(format!("the restart file {} lacks `{what}`", path.display()));
+    let clock_path = dir.join("clock.toml");
+    let clock: toml::Table = fs::read_to_string(&clock_path)
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .ok_or_else(|| bad("its clock, clock.toml"))?;
+    let int_of = |k: &str| clock.get(k).and_then(|v| v.as_integer()).ok_or_else(|| bad(k));
+    let real_of = |k: &str| clock.get(k).and_then(|v| v.as_float()).ok_or_else(|| bad(k));
+    if int_of("step")? as u64 != header.step {
+        return Err(RunError::Directory(format!(
+            "{} and {} are from different steps: the run was stopped while writing them",
+            path.display(),
+            clock_path.display()
+        )));
+    }
+    let active = int_of("active")? as usize;
+    let step_sizes = [real_of("last_dt")?, real_of("next_dt")?, real_of("first_dt")?];
+    let mut take = |k: &str| real.remove(k).ok_or_else(|| bad(k));
+    let state = RestartState {
+        dimension: header.dimension,
+        active,
+        time: header.time,
+        steps: header.step,
+        step_sizes,
+        position: take("position")?,
+        velocity_half_step: take("velocity_half_step")?,
+        acceleration: take("acceleration")?,
+        density: take("density")?,
+        internal_energy: take("internal_energy")?,
+        pressure: take("pressure")?,
+        sound_speed: take("sound_speed")?,
+        viscous_pressure: take("viscous_pressure")?,
+        smoothing_length: take("smoothing_length")?,
+        smoothing_length_cap: {
+            let mut cap = take("smoothing_length_cap")?;
+            cap.truncate(active);
+            cap
+        },
+        mass: take("mass")?,
+        body: int.remove("body").ok_or_else(|| bad("body"))?,
+        material: int.remove("material").ok_or_else(|| bad("material"))?,
+    };
+    Ok(state)
 }
 
 /// The files of one run's output directory.
@@ -147,23 +419,73 @@ struct Output {
 }
 
 impl Output {
-    fn new(dir: &Path, name: &str, dimension: usize) -> Result<Self, RunError> {
+    fn history_header(dimension: usize) -> String {
+        let axes = ["x", "y", "z"];
+        let momentum: Vec<String> = axes[..dimension].iter().map(|a| format!("momentum_{a}")).collect();
+        format!("time,step,mass,{},kinetic_energy,internal_energy,total_energy\n", momentum.join(","))
+    }
+
+    fn create(dir: &Path, name: &str, dimension: usize) -> Result<Self, RunError> {
         let path = dir.join("history.csv");
         let mut history =
             fs::File::create(&path).map_err(|source| RunError::Io { path: path.clone(), source })?;
-        let axes = ["x", "y", "z"];
-        let momentum: Vec<String> = axes[..dimension].iter().map(|a| format!("momentum_{a}")).collect();
-        writeln!(
-            history,
-            "time,step,mass,{},kinetic_energy,internal_energy,total_energy",
-            momentum.join(",")
-        )
-        .map_err(|source| RunError::Io { path, source })?;
+        history
+            .write_all(Self::history_header(dimension).as_bytes())
+            .map_err(|source| RunError::Io { path, source })?;
         Ok(Self {
             dir: dir.to_path_buf(),
             xdmf: dir.join(format!("{name}.xdmf")),
             history,
             entries: Vec::new(),
+            written: Vec::new(),
+            dimension,
+        })
+    }
+
+    /// The output of an earlier run, cut back to what it had written up to time `t`.
+    fn reopen(dir: &Path, name: &str, dimension: usize, t: f64) -> Result<Self, RunError> {
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| RunError::Io { path, source }
+        };
+        let path = dir.join("history.csv");
+        let old = fs::read_to_string(&path).map_err(io(&path))?;
+        let mut kept = Self::history_header(dimension);
+        for line in old.lines().skip(1) {
+            let time: f64 = line.split(',').next().and_then(|v| v.parse().ok()).unwrap_or(f64::INFINITY);
+            if time <= t {
+                kept.push_str(line);
+                kept.push('\n');
+            }
+        }
+        fs::write(&path, kept).map_err(io(&path))?;
+        let history = fs::OpenOptions::new().append(true).open(&path).map_err(io(&path))?;
+        let mut snapshots: Vec<PathBuf> = fs::read_dir(dir)
+            .map_err(io(dir))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("snapshot_") && n.ends_with(".h5"))
+            })
+            .collect();
+        snapshots.sort();
+        let mut entries = Vec::new();
+        for p in snapshots {
+            let (header, fields) = read_snapshot(&p)?;
+            if header.time <= t {
+                let borrowed: Vec<Field<'_>> = fields.iter().map(|f| f.as_field()).collect();
+                let file_name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+                entries.push(XdmfEntry::from_snapshot(file_name, &header, &borrowed));
+            } else {
+                fs::remove_file(&p).map_err(io(&p))?;
+            }
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            xdmf: dir.join(format!("{name}.xdmf")),
+            history,
+            entries,
             written: Vec::new(),
             dimension,
         })
@@ -188,25 +510,8 @@ impl Output {
     }
 
     fn snapshot(&mut self, solver: &dyn Solver, compress: bool) -> Result<PathBuf, RunError> {
-        let s = solver.state();
-        let (n, d) = (solver.len(), s.dimension);
-        let header = Header {
-            time: solver.time(),
-            step: solver.steps(),
-            dimension: d,
-            formulation: solver.formulation().to_string(),
-            kernel: solver.kernel().to_string(),
-        };
-        let fields = [
-            Field { name: "position", shape: vec![n, d], data: FieldData::Real(&s.position) },
-            Field { name: "velocity", shape: vec![n, d], data: FieldData::Real(&s.velocity) },
-            Field { name: "density", shape: vec![n], data: FieldData::Real(&s.density) },
-            Field { name: "pressure", shape: vec![n], data: FieldData::Real(&s.pressure) },
-            Field { name: "internal_energy", shape: vec![n], data: FieldData::Real(&s.internal_energy) },
-            Field { name: "mass", shape: vec![n], data: FieldData::Real(&s.mass) },
-            Field { name: "smoothing_length", shape: vec![n], data: FieldData::Real(&s.smoothing_length) },
-            Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
-        ];
+        let state = solver.state();
+        let (header, fields) = snapshot_contents(solver, &state);
         let file_name = format!("snapshot_{:04}.h5", self.entries.len());
         let path = self.dir.join(&file_name);
         write_snapshot(&path, &header, &fields, compress)?;
@@ -215,5 +520,10 @@ impl Output {
             .map_err(|source| RunError::Io { path: self.xdmf.clone(), source })?;
         self.written.push(path.clone());
         Ok(path)
+    }
+
+    fn restart(&self, solver: &dyn Solver) -> Result<(), RunError> {
+        write_restart(&self.dir.join(RESTART_DIR), solver)?;
+        Ok(())
     }
 }

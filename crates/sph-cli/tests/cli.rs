@@ -92,7 +92,7 @@ fn an_unstable_run_exits_3_after_a_last_snapshot() {
 }
 
 /// Each malformed input: the override, and what the message must name.
-const BAD: [(&str, &str); 8] = [
+const BAD: [(&str, &str); 11] = [
     ("simulation.formulation=moving-frame", "moving-frame-form2"),
     ("simulation.kernel=gaussian", "wendland-c2"),
     ("simulation.courant=1.5", "simulation.courant"),
@@ -101,6 +101,9 @@ const BAD: [(&str, &str); 8] = [
     ("bodies.1.shape.min=[0.4]", "overlaps"),
     ("simulation.end_time=\"soon\"", "simulation.end_time"),
     ("materials.0.eos.gamma=0.9", "materials[0].eos.gamma"),
+    ("bodies.2.material=steel", "bodies[2].material"),
+    ("output.interval=-0.1", "output.interval"),
+    ("simulation.dimension=4", "simulation.dimension"),
 ];
 
 #[test]
@@ -130,4 +133,150 @@ fn an_unknown_key_in_the_file_is_reported_with_its_line() {
     let e = stderr(&o);
     assert!(e.contains("courrant") && e.contains(&format!("line {line}")), "{e}");
     assert!(!out.exists());
+}
+
+fn snapshot_bytes_equal(a: &Path, b: &Path) {
+    let (ha, fa) = read_snapshot(a).expect("read a");
+    let (hb, fb) = read_snapshot(b).expect("read b");
+    assert_eq!((ha.time, ha.step), (hb.time, hb.step));
+    assert_eq!(fa, fb, "{} and {} differ", a.display(), b.display());
+}
+
+/// Stop a run part-way (`max_steps`), restart it, and get the uninterrupted run's final state
+/// bit for bit.
+#[test]
+fn restart_reproduces_the_uninterrupted_run() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (whole, split) = (dir.path().join("whole"), dir.path().join("split"));
+    for f in ["conventional", "moving-frame-form1"] {
+        let set = format!("simulation.formulation={f}");
+        let o = sph(&["cases/sod.toml", "-o", whole.to_str().unwrap(), "-q", "--force", "--set", &set]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let o = sph(&[
+            "cases/sod.toml",
+            "-o",
+            split.to_str().unwrap(),
+            "-q",
+            "--force",
+            "--set",
+            &set,
+            "--set",
+            "simulation.max_steps=50",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(!split.join("snapshot_0003.h5").exists());
+        let o = sph(&["restart", split.to_str().unwrap(), "-q", "--set", "simulation.max_steps=1000000"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        // The split run has one extra snapshot, at the stop.
+        snapshot_bytes_equal(&whole.join("snapshot_0002.h5"), &split.join("snapshot_0003.h5"));
+    }
+}
+
+/// Ctrl-C stops between steps with exit code 130 after a snapshot and a restart file, and the
+/// restarted run ends where the uninterrupted one does.
+#[test]
+fn ctrl_c_writes_a_restart_file_and_exits_130() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("interrupted");
+    let fine = "simulation.spacing=0.0002";
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["cases/sod.toml", "-o", out.to_str().unwrap(), "-q", "--set", fine])
+        .current_dir(repo())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    // Wait until the run is under way (its first snapshot exists), then interrupt it.
+    let started = std::time::Instant::now();
+    while !out.join("snapshot_0000.h5").exists() && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill");
+    assert!(kill.success());
+    let o = child.wait_with_output().expect("wait");
+    if o.status.code() == Some(0) {
+        // The machine was fast enough to finish first: nothing to test.
+        return;
+    }
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(stderr(&o).contains("sph restart"), "{}", stderr(&o));
+    assert!(out.join("restart/state.h5").exists());
+    let o = sph(&["restart", out.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let last = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("snapshot_"))
+        .count();
+    let (header, _) = read_snapshot(&out.join(format!("snapshot_{:04}.h5", last - 1))).expect("read");
+    assert_eq!(header.time, 0.2);
+}
+
+#[test]
+fn rerunning_replaces_its_own_output_but_not_another_cases() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("o");
+    let o = sph(&["cases/sod.toml", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success());
+    let o = sph(&["cases/sod.toml", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("replacing the earlier output of `sod`"), "{}", stderr(&o));
+    let o = sph(&["cases/shock_tube_2d.toml", "-o", out.to_str().unwrap(), "-q"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("holds the output of case `sod`") && stderr(&o).contains("--force"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(out.join("sod.xdmf").exists(), "the other case's output was touched");
+    let o = sph(&["cases/shock_tube_2d.toml", "-o", out.to_str().unwrap(), "-q", "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("sod.xdmf").exists() && out.join("shock_tube_2d.xdmf").exists());
+}
+
+#[test]
+fn every_case_in_the_repository_checks_and_runs() {
+    let cases: Vec<PathBuf> = std::fs::read_dir(repo().join("cases"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    assert!(cases.len() >= 2);
+    for case in cases {
+        let o = sph(&["check", case.to_str().unwrap()]);
+        assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(text.contains("particles") && text.contains("steps to end_time"), "{text}");
+        let dir = tempfile::tempdir().expect("tempdir");
+        let o = sph(&[case.to_str().unwrap(), "-o", dir.path().to_str().unwrap(), "-q"]);
+        assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
+    }
+}
+
+#[test]
+fn check_writes_nothing_and_info_prints_the_fields() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let o = sph(&[
+        "check",
+        "cases/sod.toml",
+        "--set",
+        &format!("output.directory={}", dir.path().join("x").display()),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("left") && text.contains("50 particles (evolving)") && text.contains("(boundary)"),
+        "{text}"
+    );
+    assert!(!dir.path().join("x").exists());
+    let out = dir.path().join("run");
+    assert!(sph(&["cases/sod.toml", "-o", out.to_str().unwrap(), "-q"]).status.success());
+    let o = sph(&["info", out.join("snapshot_0002.h5").to_str().unwrap()]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("time 2e-1") && text.contains("/particles/density") && text.contains("[110]"),
+        "{text}"
+    );
+    let o = sph(&["info", "cases/sod.toml"]);
+    assert_eq!(o.status.code(), Some(2));
 }

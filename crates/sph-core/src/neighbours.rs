@@ -23,7 +23,7 @@ pub struct NeighbourList {
 }
 
 impl NeighbourList {
-    /// The neighbours of particle `i` (never `i` itself), in a fixed, thread-independent order.
+    /// The neighbours of particle `i` (never `i` itself), in increasing index order.
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
         &self.indices[self.offsets[i]..self.offsets[i + 1]]
@@ -167,6 +167,10 @@ impl<const D: usize> NeighbourSearch<D> {
                 row[k] = j;
                 k += 1;
             });
+            // Rows in index order: the pair sums then add the same terms in the same order
+            // whenever the list was built, so a restarted run repeats the uninterrupted one bit
+            // for bit (pairs in the skin contribute nothing).
+            row.sort_unstable();
         });
     }
 }

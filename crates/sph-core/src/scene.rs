@@ -11,8 +11,8 @@ use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, Tait};
 use crate::error::Instability;
 use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
-use crate::particles::Particles;
-use crate::simulation::{EnergyForm, Settings, Simulation};
+use crate::particles::{Particles, Thermo};
+use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation};
 use crate::summation::summation_density;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
@@ -81,6 +81,8 @@ pub trait Solver: Send {
     fn state(&self) -> State;
     /// Sets the velocities at the current time from a flat `N x D` array.
     fn set_velocity(&mut self, velocity: &[Real]) -> Result<(), String>;
+    /// Everything needed to continue this run exactly (see [`resume`]).
+    fn restart_state(&self) -> RestartState;
 }
 
 impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F> {
@@ -144,6 +146,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
         let v: Vec<Vector<D>> = velocity.chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
         self.set_synchronised_velocity(&v);
         Ok(())
+    }
+    fn restart_state(&self) -> RestartState {
+        self.checkpoint().into()
     }
 }
 
@@ -332,4 +337,168 @@ fn fill_body<const D: usize>(
         particles.push(x, velocity, mass, rho, e, h, k as i32, material as u16);
     }
     Ok(total)
+}
+
+/// A run's complete state in flat arrays, for restart files: what [`Checkpoint`] holds, with
+/// vectors as row-major `N x D` arrays.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RestartState {
+    /// Spatial dimension.
+    pub dimension: usize,
+    /// Number of evolving particles (they come first).
+    pub active: usize,
+    /// Simulated time.
+    pub time: Real,
+    /// Steps taken.
+    pub steps: u64,
+    /// `[last step, next stable step, first stable step]`.
+    pub step_sizes: [Real; 3],
+    /// Positions.
+    pub position: Vec<Real>,
+    /// The leapfrog's half-step velocities `v^{n-1/2}`.
+    pub velocity_half_step: Vec<Real>,
+    /// Accelerations `a^n`.
+    pub acceleration: Vec<Real>,
+    /// Density.
+    pub density: Vec<Real>,
+    /// Specific internal energy.
+    pub internal_energy: Vec<Real>,
+    /// Pressure.
+    pub pressure: Vec<Real>,
+    /// Sound speed.
+    pub sound_speed: Vec<Real>,
+    /// Artificial viscous pressure.
+    pub viscous_pressure: Vec<Real>,
+    /// Smoothing length.
+    pub smoothing_length: Vec<Real>,
+    /// Caps of the adaptive smoothing lengths (active particles).
+    pub smoothing_length_cap: Vec<Real>,
+    /// Mass.
+    pub mass: Vec<Real>,
+    /// Body id.
+    pub body: Vec<i32>,
+    /// Material index.
+    pub material: Vec<i32>,
+}
+
+impl<const D: usize> From<Checkpoint<D>> for RestartState {
+    fn from(c: Checkpoint<D>) -> Self {
+        let p = &c.particles;
+        let flat = |v: &[Vector<D>]| v.iter().flat_map(|x| x.iter().copied()).collect::<Vec<Real>>();
+        let thermo = |f: fn(&Thermo) -> Real| p.thermo.iter().map(f).collect::<Vec<Real>>();
+        RestartState {
+            dimension: D,
+            active: p.active,
+            time: c.time,
+            steps: c.steps,
+            step_sizes: [c.last_dt, c.next_dt, c.initial_dt],
+            position: flat(&p.position),
+            velocity_half_step: flat(&p.velocity),
+            acceleration: flat(&p.acceleration),
+            density: thermo(|t| t.density),
+            internal_energy: thermo(|t| t.internal_energy),
+            pressure: thermo(|t| t.pressure),
+            sound_speed: thermo(|t| t.sound_speed),
+            viscous_pressure: thermo(|t| t.viscous_pressure),
+            smoothing_length: p.smoothing_length.clone(),
+            smoothing_length_cap: c.smoothing_length_cap.clone(),
+            mass: p.mass.clone(),
+            body: p.body.clone(),
+            material: p.material.iter().map(|&m| m as i32).collect(),
+        }
+    }
+}
+
+impl RestartState {
+    fn checkpoint<const D: usize>(&self, materials: usize) -> Result<Checkpoint<D>, String> {
+        let n = self.mass.len();
+        let ok = self.dimension == D
+            && self.active <= n
+            && [&self.position, &self.velocity_half_step, &self.acceleration]
+                .iter()
+                .all(|v| v.len() == n * D)
+            && [
+                &self.density,
+                &self.internal_energy,
+                &self.pressure,
+                &self.sound_speed,
+                &self.viscous_pressure,
+            ]
+            .iter()
+            .chain([&&self.smoothing_length])
+            .all(|v| v.len() == n)
+            && self.smoothing_length_cap.len() == self.active
+            && self.body.len() == n
+            && self.material.len() == n
+            && self.material.iter().all(|&m| m >= 0 && (m as usize) < materials);
+        if !ok {
+            return Err(format!("the restart state does not fit a {D}-dimensional run of this case"));
+        }
+        let vectors = |v: &[Real]| v.chunks_exact(D).map(Vector::<D>::from_column_slice).collect::<Vec<_>>();
+        let particles = Particles {
+            position: vectors(&self.position),
+            velocity: vectors(&self.velocity_half_step),
+            acceleration: vectors(&self.acceleration),
+            mass: self.mass.clone(),
+            thermo: (0..n)
+                .map(|i| Thermo {
+                    density: self.density[i],
+                    internal_energy: self.internal_energy[i],
+                    pressure: self.pressure[i],
+                    sound_speed: self.sound_speed[i],
+                    viscous_pressure: self.viscous_pressure[i],
+                })
+                .collect(),
+            smoothing_length: self.smoothing_length.clone(),
+            body: self.body.clone(),
+            material: self.material.iter().map(|&m| m as u16).collect(),
+            active: self.active,
+        };
+        Ok(Checkpoint {
+            particles,
+            smoothing_length_cap: self.smoothing_length_cap.clone(),
+            time: self.time,
+            steps: self.steps,
+            last_dt: self.step_sizes[0],
+            next_dt: self.step_sizes[1],
+            initial_dt: self.step_sizes[2],
+        })
+    }
+}
+
+/// Continues the run of `case` from `state` (written by [`Solver::restart_state`]).
+pub fn resume(case: &Case, state: &RestartState) -> Result<Box<dyn Solver>, CaseError> {
+    case.validate()?;
+    fn with_kernel<const D: usize>(case: &Case, state: &RestartState) -> Result<Box<dyn Solver>, CaseError> {
+        match case.simulation.kernel {
+            KernelName::CubicSpline => with_formulation::<D, CubicSpline>(case, state),
+            KernelName::QuinticSpline => with_formulation::<D, QuinticSpline>(case, state),
+            KernelName::WendlandC2 => with_formulation::<D, WendlandC2>(case, state),
+            KernelName::WendlandC4 => with_formulation::<D, WendlandC4>(case, state),
+        }
+    }
+    fn with_formulation<const D: usize, K: Kernel>(
+        case: &Case,
+        state: &RestartState,
+    ) -> Result<Box<dyn Solver>, CaseError> {
+        match case.simulation.formulation {
+            FormulationName::Conventional => go::<D, K, Conventional>(case, state),
+            FormulationName::MovingFrameForm1 => go::<D, K, MovingFrameForm1>(case, state),
+            FormulationName::MovingFrameForm2 => go::<D, K, MovingFrameForm2>(case, state),
+        }
+    }
+    fn go<const D: usize, K: Kernel, F: Discretisation>(
+        case: &Case,
+        state: &RestartState,
+    ) -> Result<Box<dyn Solver>, CaseError> {
+        let materials: Vec<Eos> = case.materials.iter().map(|m| eos(&m.eos)).collect();
+        let checkpoint = state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;
+        Ok(Box::new(Simulation::<D, K, F>::resume(checkpoint, materials, settings(case))))
+    }
+    match case.simulation.dimension {
+        1 => with_kernel::<1>(case, state),
+        2 => with_kernel::<2>(case, state),
+        3 => with_kernel::<3>(case, state),
+        d => Err(CaseError::at("simulation.dimension", format!("must be 1, 2 or 3, not {d}"))),
+    }
 }

@@ -96,6 +96,8 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     last_dt: Real,
     /// The stable step for the next step, from the last kinematics.
     next_dt: Real,
+    /// The stable step at the start; a step below [`DT_COLLAPSE`] of it is an instability.
+    initial_dt: Real,
     _scheme: PhantomData<(K, F)>,
 }
 
@@ -135,6 +137,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             steps: 0,
             last_dt: 0.0,
             next_dt: Real::INFINITY,
+            initial_dt: Real::INFINITY,
             _scheme: PhantomData,
         };
         sim.forces();
@@ -154,8 +157,50 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 vnr.as_ref(),
             )
         });
+        sim.initial_dt = sim.next_dt;
         sim.check(0)?;
         Ok(sim)
+    }
+
+    /// Everything needed to continue this run bit for bit (see [`Simulation::resume`]).
+    pub fn checkpoint(&self) -> Checkpoint<D> {
+        Checkpoint {
+            particles: self.particles.clone(),
+            smoothing_length_cap: self.h_cap.clone(),
+            time: self.time,
+            steps: self.steps,
+            last_dt: self.last_dt,
+            next_dt: self.next_dt,
+            initial_dt: self.initial_dt,
+        }
+    }
+
+    /// Continues a run from a checkpoint. The neighbour list is rebuilt; its rows are in index
+    /// order whenever built, so the run repeats the uninterrupted one exactly.
+    pub fn resume(checkpoint: Checkpoint<D>, materials: Vec<Eos>, settings: Settings) -> Self {
+        let particles = checkpoint.particles;
+        let active = particles.active;
+        let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
+        // The skin only decides when the list is rebuilt, never what the sums add.
+        let mut search =
+            NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        search.build(&particles.position, active);
+        Self {
+            particles,
+            materials,
+            settings,
+            search,
+            kinematics: vec![Kinematics::default(); active],
+            stable_dt: vec![Real::INFINITY; active],
+            h_cap: checkpoint.smoothing_length_cap,
+            support,
+            time: checkpoint.time,
+            steps: checkpoint.steps,
+            last_dt: checkpoint.last_dt,
+            next_dt: checkpoint.next_dt,
+            initial_dt: checkpoint.initial_dt,
+            _scheme: PhantomData,
+        }
     }
 
     /// The particles.
@@ -401,16 +446,44 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 ),
             });
         }
-        if !(self.next_dt > 0.0 && self.next_dt.is_finite()) && p.active > 0 {
+        if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
+            let particle =
+                (0..p.active).min_by(|&a, &b| self.stable_dt[a].total_cmp(&self.stable_dt[b])).unwrap_or(0);
             return Err(Instability {
                 step,
                 time: self.time,
-                particle: 0,
-                reason: format!("the stable time step is {:e}", self.next_dt),
+                particle,
+                reason: format!(
+                    "the stable time step collapsed to {:e} (the first step was {:e}); this particle sets it",
+                    self.next_dt, self.initial_dt
+                ),
             });
         }
         Ok(())
     }
+}
+
+/// A stable step below this fraction of the first one stops the run as unstable.
+pub const DT_COLLAPSE: Real = 1e-6;
+
+/// The state a run continues from: the particles (with the leapfrog's half-step velocities and
+/// current accelerations), the smoothing-length caps, and the integrator's clock.
+#[derive(Clone, Debug)]
+pub struct Checkpoint<const D: usize> {
+    /// The particles.
+    pub particles: Particles<D>,
+    /// The largest smoothing length each active particle may adapt to.
+    pub smoothing_length_cap: Vec<Real>,
+    /// Simulated time.
+    pub time: Real,
+    /// Steps taken.
+    pub steps: u64,
+    /// The last step taken.
+    pub last_dt: Real,
+    /// The stable step for the next step.
+    pub next_dt: Real,
+    /// The stable step at the start of the run.
+    pub initial_dt: Real,
 }
 
 /// The cap on an adaptive smoothing length, relative to its initial value. Without it a particle
