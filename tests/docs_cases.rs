@@ -1,0 +1,35 @@
+//! `docs/cases.md` documents every key the case schema accepts: a case with every optional key
+//! set is serialised, and each key it holds must appear in the document as `key`.
+
+use sph_core::case::Case;
+
+#[test]
+fn every_case_key_is_documented() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/sod.toml")).expect("case");
+    let mut case = Case::from_toml_str(&text, &[]).expect("valid");
+    case.simulation.max_steps = Some(10);
+    case.output.directory = Some("out/x".into());
+    case.output.interval = Some(0.1);
+    case.bodies[0].spacing = Some(0.01);
+    case.bodies[0].velocity = Some(vec![0.0]);
+    case.bodies[0].internal_energy = Some(1.0);
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/cases.md")).expect("docs/cases.md");
+    let toml = case.to_toml();
+    let mut keys = Vec::new();
+    for line in toml.lines() {
+        let line = line.trim();
+        if let Some(section) = line.strip_prefix("[[").or(line.strip_prefix('[')) {
+            keys.extend(section.trim_end_matches(']').split('.').map(str::to_string));
+        } else if let Some((key, value)) = line.split_once(" = ") {
+            keys.push(key.to_string());
+            if let Some(inner) = value.strip_prefix('{') {
+                keys.extend(inner.split(", ").filter_map(|kv| kv.split_once(" = ")).map(|(k, _)| k.trim().to_string()));
+            }
+        }
+    }
+    assert!(keys.len() > 30, "{keys:?}");
+    for key in keys {
+        let documented = [format!("`{key}`"), format!("`[{key}]`"), format!("`[[{key}]]`"), format!("type = \"{key}")];
+        assert!(documented.iter().any(|d| docs.contains(d.as_str())), "docs/cases.md does not document `{key}`");
+    }
+}
