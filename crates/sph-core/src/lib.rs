@@ -18,6 +18,7 @@ pub mod particles;
 pub mod rates;
 pub mod scene;
 pub mod simulation;
+pub mod strength;
 pub mod summation;
 pub mod types;
 pub mod viscosity;
