@@ -13,8 +13,11 @@ fn every_case_key_is_documented() {
     case.bodies[0].spacing = Some(0.01);
     case.bodies[0].velocity = Some(vec![0.0]);
     case.bodies[0].internal_energy = Some(1.0);
-    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/cases.md")).expect("docs/cases.md");
-    let toml = case.to_toml();
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/cases.md"))
+        .expect("docs/cases.md");
+    let block =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/block.toml")).expect("case");
+    let toml = case.to_toml() + &Case::from_toml_str(&block, &[]).expect("valid").to_toml();
     let mut keys = Vec::new();
     for line in toml.lines() {
         let line = line.trim();
@@ -23,13 +26,22 @@ fn every_case_key_is_documented() {
         } else if let Some((key, value)) = line.split_once(" = ") {
             keys.push(key.to_string());
             if let Some(inner) = value.strip_prefix('{') {
-                keys.extend(inner.split(", ").filter_map(|kv| kv.split_once(" = ")).map(|(k, _)| k.trim().to_string()));
+                keys.extend(
+                    inner
+                        .split(", ")
+                        .filter_map(|kv| kv.split_once(" = "))
+                        .map(|(k, _)| k.trim().to_string()),
+                );
             }
         }
     }
     assert!(keys.len() > 30, "{keys:?}");
     for key in keys {
-        let documented = [format!("`{key}`"), format!("`[{key}]`"), format!("`[[{key}]]`"), format!("type = \"{key}")];
-        assert!(documented.iter().any(|d| docs.contains(d.as_str())), "docs/cases.md does not document `{key}`");
+        let documented =
+            [format!("`{key}`"), format!("`[{key}]`"), format!("`[[{key}]]`"), format!("type = \"{key}")];
+        assert!(
+            documented.iter().any(|d| docs.contains(d.as_str())),
+            "docs/cases.md does not document `{key}`"
+        );
     }
 }

@@ -287,6 +287,16 @@ pub fn snapshot_contents<'a>(solver: &dyn Solver, state: &'a State) -> (Header, 
         Field { name: "smoothing_length", shape: vec![n], data: FieldData::Real(&s.smoothing_length) },
         Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
     ];
+    let mut fields = fields;
+    if let Some(stress) = &s.stress {
+        fields.push(Field { name: "stress", shape: vec![n, d, d], data: FieldData::Real(stress) });
+    }
+    if let Some(v) = &s.von_mises {
+        fields.push(Field { name: "von_mises", shape: vec![n], data: FieldData::Real(v) });
+    }
+    if let Some(e) = &s.plastic_strain {
+        fields.push(Field { name: "plastic_strain", shape: vec![n], data: FieldData::Real(e) });
+    }
     (header, fields)
 }
 
@@ -327,6 +337,11 @@ pub fn write_restart(dir: &Path, solver: &dyn Solver) -> Result<(), SnapshotErro
         Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
         Field { name: "material", shape: vec![n], data: FieldData::Integer(&s.material) },
     ];
+    let mut fields = fields.to_vec();
+    if !s.deviatoric.is_empty() {
+        fields.push(real("deviatoric", vec![n, 3, 3], &s.deviatoric));
+        fields.push(real("plastic_strain", vec![n], &s.plastic_strain));
+    }
     write_snapshot(path, &header, &fields, false)?;
     // The integrator's clock, in a small text file beside it (`{:?}` prints each f64 exactly).
     let clock = format!(
@@ -404,6 +419,8 @@ pub fn read_restart(dir: &Path) -> Result<RestartState, RunError> {
         mass: take("mass")?,
         body: int.remove("body").ok_or_else(|| bad("body"))?,
         material: int.remove("material").ok_or_else(|| bad("material"))?,
+        deviatoric: real.remove("deviatoric").unwrap_or_default(),
+        plastic_strain: real.remove("plastic_strain").unwrap_or_default(),
     };
     Ok(state)
 }

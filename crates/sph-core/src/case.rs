@@ -39,6 +39,9 @@ pub struct Case {
     pub materials: Vec<MaterialSection>,
     /// Bodies of particles.
     pub bodies: Vec<BodySection>,
+    /// Pairs of bodies that meet through contact instead of as one continuum.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub contact: Vec<ContactSection>,
     /// What to write and where.
     #[serde(default)]
     pub output: OutputSection,
@@ -224,6 +227,49 @@ pub struct MaterialSection {
     pub name: String,
     /// Equation of state.
     pub eos: EosSection,
+    /// Strength (none: a fluid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strength: Option<StrengthSection>,
+}
+
+/// `materials.strength`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum StrengthSection {
+    /// Hypoelastic (Jaumann rate).
+    Elastic {
+        /// Shear modulus `G`.
+        shear_modulus: Real,
+    },
+    /// J2 plasticity with linear isotropic hardening.
+    ElasticPlastic {
+        /// Shear modulus `G`.
+        shear_modulus: Real,
+        /// Initial yield stress.
+        yield_stress: Real,
+        /// Plastic (hardening) modulus `H` (0: perfectly plastic).
+        hardening_modulus: Real,
+    },
+    /// The bilinear model from Young's modulus, Poisson's ratio, yield stress and tangent
+    /// modulus (`G = E / (2 (1 + nu))`, `H = E E_t / (E - E_t)`).
+    Bilinear {
+        /// Young's modulus `E`.
+        youngs_modulus: Real,
+        /// Poisson's ratio.
+        poisson_ratio: Real,
+        /// Initial yield stress.
+        yield_stress: Real,
+        /// Plastic tangent modulus `E_t < E`.
+        tangent_modulus: Real,
+    },
+}
+
+/// `[[contact]]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSection {
+    /// The two bodies' names.
+    pub bodies: [String; 2],
 }
 
 /// `materials.eos`.
@@ -441,6 +487,72 @@ impl Case {
                     positive(&format!("materials[{k}].eos.gamma"), gamma)?;
                 }
                 _ => {}
+            }
+        }
+        let solid = self.materials.iter().any(|m| m.strength.is_some());
+        for (k, m) in self.materials.iter().enumerate() {
+            let key = |f: &str| format!("materials[{k}].strength.{f}");
+            match m.strength {
+                Some(StrengthSection::Elastic { shear_modulus }) => {
+                    positive(&key("shear_modulus"), shear_modulus)?
+                }
+                Some(StrengthSection::ElasticPlastic { shear_modulus, yield_stress, hardening_modulus }) => {
+                    positive(&key("shear_modulus"), shear_modulus)?;
+                    positive(&key("yield_stress"), yield_stress)?;
+                    if !(hardening_modulus >= 0.0) {
+                        return Err(CaseError::at(key("hardening_modulus"), "must be non-negative"));
+                    }
+                }
+                Some(StrengthSection::Bilinear {
+                    youngs_modulus,
+                    poisson_ratio,
+                    yield_stress,
+                    tangent_modulus,
+                }) => {
+                    positive(&key("youngs_modulus"), youngs_modulus)?;
+                    positive(&key("yield_stress"), yield_stress)?;
+                    if !(poisson_ratio > -1.0 && poisson_ratio < 0.5) {
+                        return Err(CaseError::at(
+                            key("poisson_ratio"),
+                            format!("must be in (-1, 0.5), not {poisson_ratio}"),
+                        ));
+                    }
+                    if !(tangent_modulus >= 0.0 && tangent_modulus < youngs_modulus) {
+                        return Err(CaseError::at(
+                            key("tangent_modulus"),
+                            "must be at least 0 and below youngs_modulus",
+                        ));
+                    }
+                }
+                None => {}
+            }
+        }
+        if solid && self.simulation.energy == EnergyName::Symmetric {
+            return Err(CaseError::at(
+                "simulation.energy",
+                "the symmetric energy equation is for fluids only: use \"formulation\"",
+            ));
+        }
+        if solid && self.viscosity.model == ViscosityModel::Monaghan {
+            return Err(CaseError::at(
+                "viscosity.model",
+                "Monaghan viscosity is for fluids only here: use \"von-neumann-richtmyer\"",
+            ));
+        }
+        for (k, c) in self.contact.iter().enumerate() {
+            for name in &c.bodies {
+                if !self.bodies.iter().any(|b| &b.name == name) {
+                    return Err(CaseError::at(
+                        format!("contact[{k}].bodies"),
+                        format!("no body is named `{name}`"),
+                    ));
+                }
+            }
+            if c.bodies[0] == c.bodies[1] {
+                return Err(CaseError::at(
+                    format!("contact[{k}].bodies"),
+                    "a body cannot be in contact with itself",
+                ));
             }
         }
         if self.bodies.is_empty() {

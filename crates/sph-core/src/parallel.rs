@@ -38,6 +38,24 @@ where
         .for_each(|(i, (x, y))| f(i, x, y));
 }
 
+/// Calls `f(i, &mut a[i], &mut b[i], &mut c[i])` for every `i`, in parallel; equal lengths.
+#[inline]
+pub fn for_each_mut3<A, B, C, F>(a: &mut [A], b: &mut [B], c: &mut [C], f: F)
+where
+    A: Send,
+    B: Send,
+    C: Send,
+    F: Fn(usize, &mut A, &mut B, &mut C) + Sync + Send,
+{
+    debug_assert!(a.len() == b.len() && b.len() == c.len());
+    a.par_iter_mut()
+        .zip(b.par_iter_mut())
+        .zip(c.par_iter_mut())
+        .with_min_len(MIN_ITEMS_PER_TASK)
+        .enumerate()
+        .for_each(|(i, ((x, y), z))| f(i, x, y, z));
+}
+
 /// The minimum of `f(i)` over `0..n` (`+inf` for `n = 0`).
 #[inline]
 pub fn min_of<F>(n: usize, f: F) -> Real

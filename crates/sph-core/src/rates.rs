@@ -13,12 +13,14 @@
 //! chosen once per call by [`kinematics_dispatch`] and [`accelerations_dispatch`]; nothing
 //! branches on them per pair.
 
+use crate::contact::ContactPairs;
 use crate::formulation::Discretisation;
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::parallel;
 use crate::particles::Particles;
-use crate::types::{Real, Vector};
+use crate::strength::Tensor;
+use crate::types::{Matrix, Real, Vector};
 use crate::viscosity::Monaghan;
 
 /// What the first pair loop finds for one particle.
@@ -169,6 +171,105 @@ pub fn accelerations<const D: usize, K: Kernel, F: Discretisation, const MONAGHA
                     );
             }
             a += g * coefficient;
+            if F::MOVING_FRAME_TERM {
+                let v_ij = vi - v[j];
+                a -= v_ij * (m[j] / tj.density * v_ij.dot(&g));
+            }
+        }
+        *o = a;
+    });
+}
+
+/// The first pair loop of a solid scene: the velocity gradient in the formulation's own form,
+/// `L_i = -(1/rho_i) sum_j w_ij v_ij (x) gW` (at the half step, as [`kinematics`]), its trace
+/// giving the continuity rate. Pairs of bodies in contact do not couple.
+pub fn solid_kinematics<const D: usize, K: Kernel, F: Discretisation>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    half_dt: Real,
+    contact: &ContactPairs,
+    out: &mut [Kinematics],
+    gradient: &mut [Matrix<D>],
+) {
+    let x = &particles.position;
+    let v = &particles.velocity;
+    let m = &particles.mass;
+    let h = &particles.smoothing_length;
+    let th = &particles.thermo;
+    let body = &particles.body;
+    parallel::for_each_mut2(out, gradient, |i, o, l_out| {
+        let (xi, vi, hi, rho_i) = (x[i], v[i], h[i], th[i].density);
+        let mut l = Matrix::<D>::zeros();
+        let mut max_speed2: Real = 0.0;
+        for &j in list.of(i) {
+            let j = j as usize;
+            let v_ij = vi - v[j];
+            let x_ij = (xi - x[j]) - v_ij * half_dt;
+            let h_ij = 0.5 * (hi + h[j]);
+            let r2 = x_ij.norm_squared();
+            if r2 >= (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij) {
+                continue;
+            }
+            max_speed2 = max_speed2.max(v_ij.norm_squared());
+            if contact.separates(body[i], body[j]) {
+                continue;
+            }
+            let g = K::gradient::<D>(&x_ij, r2.sqrt(), h_ij);
+            l -= v_ij * g.transpose() * F::gradient_weight(m[j], rho_i, th[j].density);
+        }
+        *l_out = l / rho_i;
+        *o = Kinematics {
+            density_rate: -rho_i * l_out.trace(),
+            max_relative_speed: max_speed2.sqrt(),
+            pair_energy_rate: 0.0,
+        };
+    });
+}
+
+/// The momentum equation of a solid scene, with `sigma = -(p + q) I + S` (`S` the in-plane
+/// block of the 3 x 3 deviator), the moving-frame term where the formulation has it, and the
+/// contact force between bodies in contact.
+pub fn solid_accelerations<const D: usize, K: Kernel, F: Discretisation>(
+    particles: &Particles<D>,
+    deviatoric: &[Tensor],
+    list: &NeighbourList,
+    contact: &ContactPairs,
+    out: &mut [Vector<D>],
+) {
+    let x = &particles.position;
+    let v = &particles.velocity;
+    let m = &particles.mass;
+    let h = &particles.smoothing_length;
+    let th = &particles.thermo;
+    let body = &particles.body;
+    let stress = |i: usize| -> Matrix<D> {
+        let s = &deviatoric[i];
+        Matrix::<D>::from_fn(|r, c| s[(r, c)]) - Matrix::<D>::identity() * th[i].total_pressure()
+    };
+    parallel::for_each_mut(out, |i, o| {
+        let (xi, vi, hi, ti) = (x[i], v[i], h[i], th[i]);
+        let rho_i = ti.density;
+        let sigma_i = stress(i);
+        let mut a = Vector::<D>::zeros();
+        for &j in list.of(i) {
+            let j = j as usize;
+            let tj = th[j];
+            let x_ij = xi - x[j];
+            let h_ij = 0.5 * (hi + h[j]);
+            let r2 = x_ij.norm_squared();
+            if r2 >= (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij) {
+                continue;
+            }
+            let r = r2.sqrt();
+            let g = K::gradient::<D>(&x_ij, r, h_ij);
+            if contact.separates(body[i], body[j]) {
+                let rho = 0.5 * (rho_i + tj.density);
+                let p = contact.pressure(r, rho, 0.5 * (ti.sound_speed + tj.sound_speed));
+                a -= g * (m[j] * p * (1.0 / (rho_i * rho_i) + 1.0 / (tj.density * tj.density)));
+                continue;
+            }
+            let (wa, wb) = F::stress_weights(rho_i, tj.density);
+            a += (sigma_i * wa + stress(j) * wb) * g * m[j];
             if F::MOVING_FRAME_TERM {
                 let v_ij = vi - v[j];
                 a -= v_ij * (m[j] / tj.density * v_ij.dot(&g));

@@ -4,15 +4,17 @@
 
 use crate::case::{
     BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, InitialDensityName, KernelName,
-    Shape, SmoothingLengthName, ViscosityModel,
+    Shape, SmoothingLengthName, StrengthSection, ViscosityModel,
 };
+use crate::contact::ContactPairs;
 use crate::diagnostics::Diagnostics;
 use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, Tait};
 use crate::error::Instability;
 use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use crate::particles::{Particles, Thermo};
-use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation};
+use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation, SolidState};
+use crate::strength::{von_mises, Hypoelastic, J2Plasticity, Strength, Tensor};
 use crate::summation::summation_density;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
@@ -40,6 +42,12 @@ pub struct State {
     pub body: Vec<i32>,
     /// Number of evolving particles (they come first; the rest are boundary particles).
     pub active: usize,
+    /// Cauchy stress `-p I + S`, `N x D x D` (solid scenes).
+    pub stress: Option<Vec<Real>>,
+    /// Von Mises stress (solid scenes).
+    pub von_mises: Option<Vec<Real>>,
+    /// Equivalent plastic strain (solid scenes).
+    pub plastic_strain: Option<Vec<Real>>,
 }
 
 /// A running simulation behind a trait object, whatever its dimension, kernel and formulation.
@@ -136,6 +144,20 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
             smoothing_length: p.smoothing_length.clone(),
             body: p.body.clone(),
             active: p.active,
+            stress: self.solid().map(|solid| {
+                let mut out = Vec::with_capacity(p.len() * D * D);
+                for (s, th) in solid.deviatoric.iter().zip(&p.thermo) {
+                    for r in 0..D {
+                        for c in 0..D {
+                            let isotropic = if r == c { th.pressure + th.viscous_pressure } else { 0.0 };
+                            out.push(s[(r, c)] - isotropic);
+                        }
+                    }
+                }
+                out
+            }),
+            von_mises: self.solid().map(|solid| solid.deviatoric.iter().map(von_mises).collect()),
+            plastic_strain: self.solid().map(|solid| solid.plastic_strain.clone()),
         }
     }
     fn set_velocity(&mut self, velocity: &[Real]) -> Result<(), String> {
@@ -185,7 +207,14 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Result<Bo
     if case.simulation.initial_density == InitialDensityName::Summation {
         start_from_summation_density::<D, K>(case, &mut particles, &materials);
     }
-    let sim = Simulation::<D, K, F>::new(particles, materials, settings(case)).map_err(|e| CaseError {
+    let sim = Simulation::<D, K, F>::with_strength(
+        particles,
+        materials,
+        strengths(case),
+        contact_pairs(case),
+        settings(case),
+    )
+    .map_err(|e| CaseError {
         key: None,
         line: None,
         message: format!("the initial state is not physical: {e}"),
@@ -240,6 +269,49 @@ pub fn settings(case: &Case) -> Settings {
         },
         ..Settings::default()
     }
+}
+
+/// Each material's strength model.
+pub fn strengths(case: &Case) -> Vec<Strength> {
+    case.materials
+        .iter()
+        .map(|m| match m.strength {
+            None => Strength::None,
+            Some(StrengthSection::Elastic { shear_modulus }) => {
+                Strength::Elastic(Hypoelastic { shear_modulus })
+            }
+            Some(StrengthSection::ElasticPlastic { shear_modulus, yield_stress, hardening_modulus }) => {
+                Strength::Plastic(J2Plasticity { shear_modulus, yield_stress, hardening_modulus })
+            }
+            Some(StrengthSection::Bilinear {
+                youngs_modulus,
+                poisson_ratio,
+                yield_stress,
+                tangent_modulus,
+            }) => Strength::Plastic(J2Plasticity::bilinear(
+                youngs_modulus,
+                poisson_ratio,
+                yield_stress,
+                tangent_modulus,
+            )),
+        })
+        .collect()
+}
+
+/// The body pairs in contact, at the smallest particle spacing of the bodies involved.
+pub fn contact_pairs(case: &Case) -> ContactPairs {
+    let index = |name: &str| case.bodies.iter().position(|b| b.name == name).unwrap_or(0);
+    let pairs: Vec<(usize, usize)> =
+        case.contact.iter().map(|c| (index(&c.bodies[0]), index(&c.bodies[1]))).collect();
+    if pairs.is_empty() {
+        return ContactPairs::none();
+    }
+    let distance = pairs
+        .iter()
+        .flat_map(|&(a, b)| [a, b])
+        .map(|k| case.bodies[k].spacing.unwrap_or(case.simulation.spacing))
+        .fold(Real::INFINITY, Real::min);
+    ContactPairs::new(case.bodies.len(), &pairs, distance)
 }
 
 /// The equation of state of a material section.
@@ -379,6 +451,10 @@ pub struct RestartState {
     pub body: Vec<i32>,
     /// Material index.
     pub material: Vec<i32>,
+    /// Deviatoric stress, `N x 3 x 3` (solid scenes; empty otherwise).
+    pub deviatoric: Vec<Real>,
+    /// Equivalent plastic strain (solid scenes; empty otherwise).
+    pub plastic_strain: Vec<Real>,
 }
 
 impl<const D: usize> From<Checkpoint<D>> for RestartState {
@@ -405,6 +481,17 @@ impl<const D: usize> From<Checkpoint<D>> for RestartState {
             mass: p.mass.clone(),
             body: p.body.clone(),
             material: p.material.iter().map(|&m| m as i32).collect(),
+            deviatoric: c
+                .solid
+                .as_ref()
+                .map(|s| {
+                    s.deviatoric
+                        .iter()
+                        .flat_map(|t| t.transpose().iter().copied().collect::<Vec<_>>())
+                        .collect()
+                })
+                .unwrap_or_default(),
+            plastic_strain: c.solid.as_ref().map(|s| s.plastic_strain.clone()).unwrap_or_default(),
         }
     }
 }
@@ -462,6 +549,10 @@ impl RestartState {
             last_dt: self.step_sizes[0],
             next_dt: self.step_sizes[1],
             initial_dt: self.step_sizes[2],
+            solid: (!self.deviatoric.is_empty()).then(|| SolidState {
+                deviatoric: self.deviatoric.chunks_exact(9).map(|c| Tensor::from_row_slice(c)).collect(),
+                plastic_strain: self.plastic_strain.clone(),
+            }),
         })
     }
 }
@@ -493,7 +584,13 @@ pub fn resume(case: &Case, state: &RestartState) -> Result<Box<dyn Solver>, Case
     ) -> Result<Box<dyn Solver>, CaseError> {
         let materials: Vec<Eos> = case.materials.iter().map(|m| eos(&m.eos)).collect();
         let checkpoint = state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;
-        Ok(Box::new(Simulation::<D, K, F>::resume(checkpoint, materials, settings(case))))
+        Ok(Box::new(Simulation::<D, K, F>::resume(
+            checkpoint,
+            materials,
+            strengths(case),
+            contact_pairs(case),
+            settings(case),
+        )))
     }
     match case.simulation.dimension {
         1 => with_kernel::<1>(case, state),

@@ -24,6 +24,7 @@
 
 use std::marker::PhantomData;
 
+use crate::contact::ContactPairs;
 use crate::diagnostics::Diagnostics;
 use crate::eos::{Eos, EquationOfState};
 use crate::error::Instability;
@@ -33,6 +34,8 @@ use crate::neighbours::NeighbourSearch;
 use crate::parallel;
 use crate::particles::Particles;
 use crate::rates::{self, Kinematics};
+use crate::strength::{Strength, Tensor};
+use crate::types::Matrix;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
 
@@ -98,6 +101,16 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     next_dt: Real,
     /// The stable step at the start; a step below [`DT_COLLAPSE`] of it is an instability.
     initial_dt: Real,
+    /// Each material's strength (all `None` in a fluid scene).
+    strength: Vec<Strength>,
+    /// Deviatoric stress and plastic strain, in solid scenes only.
+    solid: Option<SolidState>,
+    /// Velocity gradients of the active particles (solid scenes; empty otherwise).
+    gradient: Vec<Matrix<D>>,
+    /// Which bodies meet through contact.
+    contact: ContactPairs,
+    /// Deviatoric power per active particle (solid scenes; scratch of the update).
+    deviatoric_work: Vec<Real>,
     _scheme: PhantomData<(K, F)>,
 }
 
@@ -105,16 +118,36 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// Starts a simulation at `t = 0`: evaluates the equation of state, builds the neighbour list,
     /// and computes the initial accelerations and stable step.
     pub fn new(
-        mut particles: Particles<D>,
+        particles: Particles<D>,
         materials: Vec<Eos>,
         settings: Settings,
     ) -> Result<Self, Instability> {
+        let strength = vec![Strength::None; materials.len()];
+        Self::with_strength(particles, materials, strength, ContactPairs::none(), settings)
+    }
+
+    /// Starts a simulation whose materials may have strength (`strength[k]` for material `k`)
+    /// and whose bodies may meet through `contact`. A scene is solid when any material has
+    /// strength; only then does it carry stress tensors and run the strength code.
+    pub fn with_strength(
+        mut particles: Particles<D>,
+        materials: Vec<Eos>,
+        strength: Vec<Strength>,
+        contact: ContactPairs,
+        settings: Settings,
+    ) -> Result<Self, Instability> {
         let active = particles.active;
+        let n = particles.len();
+        let solid = strength.iter().any(|s| *s != Strength::None);
         for t in particles.thermo.iter_mut().zip(&particles.material) {
             let (th, &mat) = t;
             let eos = &materials[mat as usize];
             th.pressure = eos.pressure(th.density, th.internal_energy);
-            th.sound_speed = eos.sound_speed(th.density, th.internal_energy, th.pressure);
+            th.sound_speed = with_shear(
+                eos.sound_speed(th.density, th.internal_energy, th.pressure),
+                strength[mat as usize].shear_modulus(),
+                th.density,
+            );
             th.viscous_pressure = 0.0;
         }
         let h_max = particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
@@ -133,6 +166,12 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             stable_dt: vec![Real::INFINITY; active],
             h_cap: particles_h_cap,
             support,
+            strength,
+            solid: solid
+                .then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] }),
+            gradient: if solid { vec![Matrix::<D>::zeros(); active] } else { Vec::new() },
+            deviatoric_work: if solid { vec![0.0; active] } else { Vec::new() },
+            contact,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,
@@ -172,12 +211,19 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             last_dt: self.last_dt,
             next_dt: self.next_dt,
             initial_dt: self.initial_dt,
+            solid: self.solid.clone(),
         }
     }
 
     /// Continues a run from a checkpoint. The neighbour list is rebuilt; its rows are in index
     /// order whenever built, so the run repeats the uninterrupted one exactly.
-    pub fn resume(checkpoint: Checkpoint<D>, materials: Vec<Eos>, settings: Settings) -> Self {
+    pub fn resume(
+        checkpoint: Checkpoint<D>,
+        materials: Vec<Eos>,
+        strength: Vec<Strength>,
+        contact: ContactPairs,
+        settings: Settings,
+    ) -> Self {
         let particles = checkpoint.particles;
         let active = particles.active;
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
@@ -199,6 +245,15 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             last_dt: checkpoint.last_dt,
             next_dt: checkpoint.next_dt,
             initial_dt: checkpoint.initial_dt,
+            strength,
+            gradient: if checkpoint.solid.is_some() {
+                vec![Matrix::<D>::zeros(); active]
+            } else {
+                Vec::new()
+            },
+            deviatoric_work: if checkpoint.solid.is_some() { vec![0.0; active] } else { Vec::new() },
+            solid: checkpoint.solid,
+            contact,
             _scheme: PhantomData,
         }
     }
@@ -317,7 +372,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.search.update(&self.particles.position, active, self.support);
         // 4. kinematics and the thermodynamic update.
         self.kinematics_pass(0.5 * dt);
-        self.update_thermo(dt);
+        if self.solid.is_some() {
+            self.update_solid(dt);
+        } else {
+            self.update_thermo(dt);
+        }
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
             self.support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
@@ -346,6 +405,17 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     }
 
     fn kinematics_pass(&mut self, half_dt: Real) {
+        if self.solid.is_some() {
+            rates::solid_kinematics::<D, K, F>(
+                &self.particles,
+                self.search.list(),
+                half_dt,
+                &self.contact,
+                &mut self.kinematics,
+                &mut self.gradient,
+            );
+            return;
+        }
         let symmetric = self.settings.energy == EnergyForm::Symmetric;
         let monaghan = self.monaghan();
         rates::kinematics_dispatch::<D, K, F>(
@@ -362,12 +432,21 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let active = self.particles.active;
         let monaghan = self.monaghan();
         let mut acceleration = std::mem::take(&mut self.particles.acceleration);
-        rates::accelerations_dispatch::<D, K, F>(
-            &self.particles,
-            self.search.list(),
-            monaghan.as_ref(),
-            &mut acceleration[..active],
-        );
+        match &self.solid {
+            Some(solid) => rates::solid_accelerations::<D, K, F>(
+                &self.particles,
+                &solid.deviatoric,
+                self.search.list(),
+                &self.contact,
+                &mut acceleration[..active],
+            ),
+            None => rates::accelerations_dispatch::<D, K, F>(
+                &self.particles,
+                self.search.list(),
+                monaghan.as_ref(),
+                &mut acceleration[..active],
+            ),
+        }
         self.particles.acceleration = acceleration;
     }
 
@@ -418,6 +497,74 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, vnr.as_ref());
         });
         self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
+    }
+
+    /// The solid counterpart of [`Self::update_thermo`]: density, viscous pressure, deviatoric
+    /// stress (Jaumann rate and the material's return map, from the formulation's own `L`),
+    /// energy with the time-centred work `(sigma - q I) : D`, pressure, wave speed, stable step.
+    fn update_solid(&mut self, dt: Real) {
+        let active = self.particles.active;
+        let vnr = self.von_neumann_richtmyer();
+        let courant = self.settings.courant;
+        let (materials, strength) = (&self.materials, &self.strength);
+        let (kin, gradient) = (&self.kinematics, &self.gradient);
+        let Some(solid) = self.solid.as_mut() else { return };
+        let p = &mut self.particles;
+        if let Some(eta) = self.settings.adaptive_smoothing {
+            let (thermo, mass, cap) = (&p.thermo, &p.mass, &self.h_cap);
+            parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
+                let rho = thermo[i].density + dt * kin[i].density_rate;
+                *h = (eta * (mass[i] / rho).abs().powf(1.0 / D as Real)).min(cap[i]);
+            });
+        }
+        let (h, material) = (&p.smoothing_length, &p.material);
+        let SolidState { deviatoric, plastic_strain } = solid;
+        // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
+        let work = &mut self.deviatoric_work;
+        parallel::for_each_mut3(
+            &mut deviatoric[..active],
+            &mut plastic_strain[..active],
+            work,
+            |i, s, eps, w| {
+                let l = crate::strength::embed(&gradient[i]);
+                let s_old = *s;
+                (*s, *eps) = strength[material[i] as usize].update(&s_old, *eps, &l, dt);
+                let d = (l + l.transpose()) * 0.5;
+                *w = ((s_old + *s) * 0.5).component_mul(&d).sum();
+            },
+        );
+        // 2. Density, energy (pressure work time-centred), pressure, wave speed, stable step.
+        let work = &self.deviatoric_work;
+        parallel::for_each_mut2(&mut p.thermo[..active], &mut self.stable_dt, |i, th, stable| {
+            let k = &kin[i];
+            let mat = material[i] as usize;
+            let eos = &materials[mat];
+            let rho_old = th.density;
+            let rho = rho_old + dt * k.density_rate;
+            let rho_mid = 0.5 * (rho_old + rho);
+            let div_v = gradient[i].trace();
+            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
+            let (a, b) = eos.affine(rho);
+            let kappa = 0.5 * dt * div_v / rho_mid;
+            let e = (th.internal_energy - kappa * (th.pressure + a + 2.0 * q) + dt * work[i] / rho_mid)
+                / (1.0 + kappa * b);
+            let pressure = eos.pressure(rho, e);
+            let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
+            *th = crate::particles::Thermo {
+                density: rho,
+                internal_energy: e,
+                pressure,
+                sound_speed: c,
+                viscous_pressure: q,
+            };
+            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, vnr.as_ref());
+        });
+        self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
+    }
+
+    /// The deviatoric stress and plastic strain of a solid scene.
+    pub fn solid(&self) -> Option<&SolidState> {
+        self.solid.as_ref()
     }
 
     /// Stops the run at the first particle whose state is not physical.
@@ -484,6 +631,28 @@ pub struct Checkpoint<const D: usize> {
     pub next_dt: Real,
     /// The stable step at the start of the run.
     pub initial_dt: Real,
+    /// Deviatoric stress and plastic strain (solid scenes).
+    pub solid: Option<SolidState>,
+}
+
+/// The state only a solid scene carries: per particle, the 3 x 3 deviatoric stress (plane or
+/// uniaxial strain) and the equivalent plastic strain.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolidState {
+    /// Deviatoric stress `S`.
+    pub deviatoric: Vec<Tensor>,
+    /// Equivalent plastic strain.
+    pub plastic_strain: Vec<Real>,
+}
+
+/// The longitudinal wave speed `sqrt(c^2 + 4G / (3 rho))` from the bulk sound speed `c`.
+#[inline]
+fn with_shear(c: Real, shear_modulus: Real, rho: Real) -> Real {
+    if shear_modulus > 0.0 {
+        (c * c + 4.0 * shear_modulus / (3.0 * rho)).sqrt()
+    } else {
+        c
+    }
 }
 
 /// The cap on an adaptive smoothing length, relative to its initial value. Without it a particle

@@ -40,3 +40,41 @@ pub fn deviator(a: &Tensor) -> Tensor {
 pub fn von_mises(s: &Tensor) -> crate::types::Real {
     (1.5 * s.component_mul(s).sum()).sqrt()
 }
+
+/// The strength model of a material, chosen once per material at set-up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Strength {
+    /// A fluid: no deviatoric stress.
+    None,
+    /// Hypoelastic solid.
+    Elastic(Hypoelastic),
+    /// Elastic-plastic solid (J2, linear hardening).
+    Plastic(J2Plasticity),
+}
+
+impl Strength {
+    /// The shear modulus (zero for a fluid).
+    pub fn shear_modulus(&self) -> crate::types::Real {
+        match self {
+            Strength::None => 0.0,
+            Strength::Elastic(m) => m.shear_modulus,
+            Strength::Plastic(m) => m.shear_modulus,
+        }
+    }
+
+    /// The deviatoric stress and plastic strain after `dt` at velocity gradient `l`.
+    #[inline]
+    pub fn update(
+        &self,
+        s: &Tensor,
+        plastic_strain: crate::types::Real,
+        l: &Tensor,
+        dt: crate::types::Real,
+    ) -> (Tensor, crate::types::Real) {
+        match self {
+            Strength::None => (Tensor::zeros(), plastic_strain),
+            Strength::Elastic(m) => (m.update(s, l, dt), plastic_strain),
+            Strength::Plastic(m) => m.update(s, plastic_strain, l, dt),
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! The paper's block impact (cases/block.toml): two steel blocks meeting at 200 m/s, in contact,
+//! per formulation. Pins mirror symmetry about y = 0, zero y-momentum, the rebound and
+//! separation, where the plastic strain is, and the paper's comparison: the kinetic-energy
+//! histories of the conventional and moving-frame forms differ by less than 1.5% of the initial
+//! kinetic energy (measured: 0.23% for form 1 and 0.22% for form 2).
+
+use sph_core::case::Case;
+use sph_core::scene::{self, State};
+
+const FORMULATIONS: [&str; 3] = ["conventional", "moving-frame-form1", "moving-frame-form2"];
+
+struct Run {
+    times: Vec<f64>,
+    kinetic: Vec<f64>,
+    momentum_y: Vec<f64>,
+    upper_vy: Vec<f64>,
+    gap: Vec<f64>,
+    initial: State,
+    last: State,
+}
+
+fn run(formulation: &str) -> Run {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/block.toml")).expect("case");
+    let case = Case::from_toml_str(&text, &[format!("simulation.formulation={formulation}")]).expect("valid");
+    let mut s = scene::build(&case).expect("build");
+    let initial = s.state();
+    let mut r = Run {
+        times: vec![],
+        kinetic: vec![],
+        momentum_y: vec![],
+        upper_vy: vec![],
+        gap: vec![],
+        initial: initial.clone(),
+        last: initial,
+    };
+    for t in case.output_times() {
+        s.advance_to(t).expect("stable");
+        let st = s.state();
+        let d = s.diagnostics();
+        let upper: Vec<usize> = (0..st.body.len()).filter(|&i| st.body[i] == 0).collect();
+        let lower: Vec<usize> = (0..st.body.len()).filter(|&i| st.body[i] == 1).collect();
+        let y = |i: usize| st.position[2 * i + 1];
+        r.times.push(t);
+        r.kinetic.push(d.kinetic_energy);
+        r.momentum_y.push(d.momentum[1]);
+        r.upper_vy.push(upper.iter().map(|&i| st.velocity[2 * i + 1]).sum::<f64>() / upper.len() as f64);
+        let low = upper.iter().map(|&i| y(i)).fold(f64::INFINITY, f64::min);
+        let high = lower.iter().map(|&i| y(i)).fold(f64::NEG_INFINITY, f64::max);
+        r.gap.push(low - high);
+        r.last = st;
+    }
+    r
+}
+
+#[test]
+fn block_impact_per_formulation() {
+    let runs: Vec<(&str, Run)> = FORMULATIONS.iter().map(|&f| (f, run(f))).collect();
+    let ke0 = 0.5 * 6.24 * 0.01 * 0.01;
+    for (f, r) in &runs {
+        let st = &r.last;
+        // Mirror symmetry: the particle of the lower block that started at (x, -y) is at the
+        // mirror image of the upper one that started at (x, y), with mirrored velocity.
+        let n = st.body.len();
+        let mut worst: f64 = 0.0;
+        for i in (0..n).filter(|&i| st.body[i] == 0) {
+            let (x0, y0) = (r.initial.position[2 * i], r.initial.position[2 * i + 1]);
+            let j = (0..n)
+                .find(|&j| {
+                    st.body[j] == 1
+                        && (r.initial.position[2 * j] - x0).abs() < 1e-12
+                        && (r.initial.position[2 * j + 1] + y0).abs() < 1e-12
+                })
+                .expect("a mirror particle");
+            worst = worst
+                .max((st.position[2 * i] - st.position[2 * j]).abs())
+                .max((st.position[2 * i + 1] + st.position[2 * j + 1]).abs())
+                .max((st.velocity[2 * i] - st.velocity[2 * j]).abs() / 0.01)
+                .max((st.velocity[2 * i + 1] + st.velocity[2 * j + 1]).abs() / 0.01);
+        }
+        println!("{f}: mirror asymmetry {worst:.2e}");
+        assert!(worst < 1e-10, "{f}: the impact is not mirror-symmetric ({worst:e})");
+        // y-momentum stays zero relative to the initial momentum magnitude 0.0624.
+        let p_max = r.momentum_y.iter().fold(0.0f64, |a, p| a.max(p.abs()));
+        assert!(p_max < 1e-12 * 0.0624, "{f}: y-momentum reached {p_max:e}");
+        // Rebound: the upper block's mean v_y changes sign; then the blocks separate.
+        let k = r.upper_vy.iter().position(|&v| v > 0.0).expect("the upper block rebounds");
+        println!(
+            "{f}: rebound by t = {}, final mean v_y {:+.5}, gap {:.4} -> {:.4}",
+            r.times[k],
+            r.upper_vy.last().unwrap(),
+            r.gap[0],
+            r.gap.last().unwrap()
+        );
+        assert!(r.times[k] < 2.5);
+        assert!(r.gap.last().unwrap() > &(r.gap[0] + 0.002), "{f}: the blocks do not separate");
+        // Plastic strain: at the impact face, more than twice that at the far (free) ends.
+        let eps = st.plastic_strain.as_ref().expect("a solid scene reports plastic strain");
+        let mean = |pick: &dyn Fn(f64) -> bool| {
+            let v: Vec<f64> =
+                (0..n).filter(|&i| pick(st.position[2 * i + 1].abs())).map(|i| eps[i]).collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        };
+        let (face, far) = (mean(&|y| y < 0.05), mean(&|y| y > 0.3));
+        println!("{f}: plastic strain at the face {face:.4}, at the free ends {far:.4}");
+        assert!(face > 0.01 && face > 2.0 * far, "{f}: face {face}, far ends {far}");
+        assert!(st.von_mises.as_ref().unwrap().iter().all(|v| v.is_finite()));
+    }
+    let conventional = &runs[0].1;
+    for (f, r) in &runs[1..] {
+        let worst =
+            r.kinetic.iter().zip(&conventional.kinetic).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / ke0;
+        println!(
+            "{f}: kinetic-energy history differs from conventional by at most {:.3}% of the initial",
+            100.0 * worst
+        );
+        assert!(worst < 0.015, "{f}: {worst}");
+    }
+}
