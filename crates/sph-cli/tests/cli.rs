@@ -280,3 +280,41 @@ fn check_writes_nothing_and_info_prints_the_fields() {
     let o = sph(&["info", "cases/sod.toml"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// The same for a solid scene (stress and plastic strain in the restart folder).
+#[test]
+fn restart_reproduces_the_uninterrupted_block_impact() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (whole, split) = (dir.path().join("whole"), dir.path().join("split"));
+    let end = "simulation.end_time=0.5";
+    let o = sph(&["cases/block.toml", "-o", whole.to_str().unwrap(), "-q", "--set", end]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = sph(&[
+        "cases/block.toml",
+        "-o",
+        split.to_str().unwrap(),
+        "-q",
+        "--set",
+        end,
+        "--set",
+        "simulation.max_steps=9",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = sph(&["restart", split.to_str().unwrap(), "-q", "--set", "simulation.max_steps=1000000"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let count = |d: &Path| {
+        std::fs::read_dir(d)
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("snapshot_"))
+            .count()
+    };
+    let (a, b) = (count(&whole), count(&split));
+    assert_eq!(b, a + 1, "the split run has one extra snapshot, at the stop");
+    snapshot_bytes_equal(
+        &whole.join(format!("snapshot_{:04}.h5", a - 1)),
+        &split.join(format!("snapshot_{:04}.h5", b - 1)),
+    );
+    let (_, fields) = read_snapshot(&whole.join(format!("snapshot_{:04}.h5", a - 1))).unwrap();
+    let stress = fields.iter().find(|f| f.name == "stress").expect("a stress field");
+    assert_eq!(stress.shape, vec![2000, 2, 2]);
+}

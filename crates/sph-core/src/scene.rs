@@ -517,7 +517,9 @@ impl RestartState {
             && self.smoothing_length_cap.len() == self.active
             && self.body.len() == n
             && self.material.len() == n
-            && self.material.iter().all(|&m| m >= 0 && (m as usize) < materials);
+            && self.material.iter().all(|&m| m >= 0 && (m as usize) < materials)
+            && (self.deviatoric.is_empty()
+                || (self.deviatoric.len() == 9 * n && self.plastic_strain.len() == n));
         if !ok {
             return Err(format!("the restart state does not fit a {D}-dimensional run of this case"));
         }
