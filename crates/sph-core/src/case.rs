@@ -288,6 +288,17 @@ pub enum EosSection {
         /// Reference density.
         reference_density: Real,
     },
+    /// Mie-Grueneisen with a linear `U_s(u_p)` Hugoniot.
+    MieGruneisen {
+        /// Reference density.
+        reference_density: Real,
+        /// Bulk sound speed `c0`.
+        sound_speed: Real,
+        /// Slope `s` of `U_s = c0 + s u_p`.
+        slope: Real,
+        /// Grueneisen coefficient `Gamma0`.
+        gamma: Real,
+    },
     /// Tait's law.
     Tait {
         /// Reference density.
@@ -480,6 +491,12 @@ impl Case {
                 EosSection::Linear { bulk_modulus, reference_density } => {
                     positive(&format!("materials[{k}].eos.bulk_modulus"), bulk_modulus)?;
                     positive(&format!("materials[{k}].eos.reference_density"), reference_density)?;
+                }
+                EosSection::MieGruneisen { reference_density, sound_speed, slope, gamma } => {
+                    positive(&format!("materials[{k}].eos.reference_density"), reference_density)?;
+                    positive(&format!("materials[{k}].eos.sound_speed"), sound_speed)?;
+                    positive(&format!("materials[{k}].eos.slope"), slope)?;
+                    positive(&format!("materials[{k}].eos.gamma"), gamma)?;
                 }
                 EosSection::Tait { reference_density, sound_speed, gamma } => {
                     positive(&format!("materials[{k}].eos.reference_density"), reference_density)?;

@@ -8,7 +8,7 @@ use crate::case::{
 };
 use crate::contact::ContactPairs;
 use crate::diagnostics::Diagnostics;
-use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, Tait};
+use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, MieGruneisen, Tait};
 use crate::error::Instability;
 use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
@@ -323,6 +323,9 @@ pub fn eos(section: &EosSection) -> Eos {
         }
         EosSection::Tait { reference_density, sound_speed, gamma } => {
             Eos::Tait(Tait { reference_density, sound_speed, gamma })
+        }
+        EosSection::MieGruneisen { reference_density, sound_speed, slope, gamma } => {
+            Eos::MieGruneisen(MieGruneisen { reference_density, sound_speed, slope, gamma })
         }
     }
 }

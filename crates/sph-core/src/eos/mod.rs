@@ -9,10 +9,12 @@ use crate::types::Real;
 
 mod ideal_gas;
 mod linear;
+mod mie_gruneisen;
 mod tait;
 
 pub use ideal_gas::IdealGas;
 pub use linear::LinearPolynomial;
+pub use mie_gruneisen::MieGruneisen;
 pub use tait::Tait;
 
 /// An equation of state affine in the specific internal energy.
@@ -39,6 +41,8 @@ pub enum Eos {
     Linear(LinearPolynomial),
     /// Tait's law for weakly compressible liquids.
     Tait(Tait),
+    /// Mie-Grueneisen (linear `U_s(u_p)` Hugoniot) for metals at impact speeds.
+    MieGruneisen(MieGruneisen),
 }
 
 impl EquationOfState for Eos {
@@ -48,6 +52,7 @@ impl EquationOfState for Eos {
             Eos::IdealGas(m) => m.affine(rho),
             Eos::Linear(m) => m.affine(rho),
             Eos::Tait(m) => m.affine(rho),
+            Eos::MieGruneisen(m) => m.affine(rho),
         }
     }
 
@@ -57,6 +62,7 @@ impl EquationOfState for Eos {
             Eos::IdealGas(m) => m.sound_speed(rho, e, p),
             Eos::Linear(m) => m.sound_speed(rho, e, p),
             Eos::Tait(m) => m.sound_speed(rho, e, p),
+            Eos::MieGruneisen(m) => m.sound_speed(rho, e, p),
         }
     }
 }
