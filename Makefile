@@ -1,20 +1,27 @@
 # The project's commands. `make test` is the one test command (README, CI): it creates the
-# Python virtual environment if needed, then runs every Rust test and every Python test.
+# Python virtual environment if needed, installs the Python module `sph` into it, then runs every
+# Rust test and every Python test.
 
 VENV := .venv
 PYTHON := $(VENV)/bin/python
 CARGO ?= cargo
 
-.PHONY: test rust-test python-test venv sod clean
+.PHONY: test rust-test python-test python-module venv sod clean
 
 test: rust-test python-test
 
 rust-test:
 	$(CARGO) test --release --workspace
 
-python-test: venv
+python-test: python-module
 	$(CARGO) build --release --bin sph
 	$(PYTHON) -m pytest -q tests/python
+
+# The README's install line, into .venv. The build shares the workspace's target/ (and so the
+# HDF5 built from source for the CLI) instead of one of its own; after the first build it takes
+# seconds.
+python-module: venv
+	CARGO_TARGET_DIR=$(CURDIR)/target $(PYTHON) -m pip install --disable-pip-version-check ./crates/sph-py
 
 venv: $(VENV)/.installed
 

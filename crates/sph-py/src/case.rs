@@ -1,0 +1,234 @@
+//! `sph.Case`: a newtype around [`Case`], read from TOML (a file or a string) or from a Python
+//! dict, and changed with the same `key=value` overrides as the CLI's `--set`.
+
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use sph_core::case::{Case, CaseError};
+
+use crate::detached;
+use crate::errors::{case_error, case_error_with_message};
+
+/// A simulation case: what the TOML case files of the `sph` command describe.
+///
+/// Build one with `Case.from_toml(path)`, `Case.from_str(text)` or `Case.from_dict(d)`; change it
+/// with `case.set(key, value)`. Every case is validated when it is made and after each change,
+/// with the same checks and messages as the `sph` command (a `CaseError` otherwise).
+#[pyclass(module = "sph", name = "Case")]
+#[derive(Clone)]
+pub struct PyCase(pub Case);
+
+#[pymethods]
+impl PyCase {
+    /// Reads a case file. `overrides` are `key=value` strings applied as the CLI's `--set`.
+    ///
+    /// As in the CLI, a case without `simulation.name` is named after the file's stem, and the
+    /// error messages start with `in PATH: `, exactly as `sph PATH` prints them after `error: `.
+    #[staticmethod]
+    #[pyo3(signature = (path, overrides = Vec::new()), text_signature = "(path, overrides=())")]
+    fn from_toml(py: Python<'_>, path: PathBuf, overrides: Vec<String>) -> PyResult<Self> {
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            let error = CaseError { key: None, line: None, message: String::new() };
+            case_error_with_message(py, &error, format!("cannot read the case {}: {e}", path.display()))
+        })?;
+        let mut case = detached(py, || Case::from_toml_str(&text, &overrides))?
+            .map_err(|e| case_error_with_message(py, &e, format!("in {}: {e}", path.display())))?;
+        if case.simulation.name.is_none() {
+            case.simulation.name = path.file_stem().and_then(|s| s.to_str()).map(str::to_string);
+        }
+        Ok(Self(case))
+    }
+
+    /// Parses a case from TOML text. `overrides` are `key=value` strings applied as `--set`.
+    #[staticmethod]
+    #[pyo3(signature = (text, overrides = Vec::new()), text_signature = "(text, overrides=())")]
+    fn from_str(py: Python<'_>, text: &str, overrides: Vec<String>) -> PyResult<Self> {
+        detached(py, || Case::from_toml_str(text, &overrides))?.map(Self).map_err(|e| case_error(py, &e))
+    }
+
+    /// Builds a case from a dict with the layout of a case file (nested dicts for tables, lists
+    /// of dicts for `materials` and `bodies`), e.g. `Case.from_dict(case.to_dict())`.
+    ///
+    /// Values may be str, bool, int, float, lists, tuples, dicts, numpy scalars and arrays.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let table = to_toml(d.as_any(), "").map_err(|e| case_error(py, &e))?;
+        let text = toml::to_string(&table).map_err(|e| {
+            case_error(py, &CaseError { key: None, line: None, message: format!("cannot form a case: {e}") })
+        })?;
+        // The lines of the generated text mean nothing to the caller: report the key alone.
+        detached(py, || Case::from_toml_str(&text, &[]))?
+            .map(Self)
+            .map_err(|e| case_error(py, &CaseError { line: None, ..e }))
+    }
+
+    /// Sets one value, with the same keys, parsing and validation as the CLI's `--set`.
+    ///
+    /// `case.set("simulation.formulation", "moving-frame-form2")` is
+    /// `--set simulation.formulation=moving-frame-form2`: a str value is read as the text after
+    /// `=` (TOML if it parses, else a bare string), so `case.set("simulation.courant", "0.3")`
+    /// sets a number. Other values (int, float, bool, lists) are set as they are. Array elements
+    /// go by index (`bodies.0.density`). `case.set("key=value")` works too. On error the case is
+    /// unchanged and a `CaseError` says what to fix.
+    #[pyo3(signature = (key, value = None))]
+    fn set(&mut self, py: Python<'_>, key: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let assignment = match value {
+            None => key.to_string(),
+            Some(value) => {
+                if key.contains('=') {
+                    let error = CaseError::at(key, "give either `key=value` or a key and a value, not both");
+                    return Err(case_error(py, &error));
+                }
+                let text = match value.cast::<PyString>() {
+                    Ok(s) => s.to_str()?.to_string(),
+                    Err(_) => to_toml(value, key).map_err(|e| case_error(py, &e))?.to_string(),
+                };
+                format!("{key}={text}")
+            }
+        };
+        let case = &mut self.0;
+        detached(py, || case.set(&assignment))?.map_err(|e| case_error(py, &e))
+    }
+
+    /// The case as TOML text (what the CLI writes as `run.toml`).
+    fn to_toml(&self) -> String {
+        self.0.to_toml()
+    }
+
+    /// The case as a dict with the layout of a case file (defaults filled in).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let value = toml::Value::try_from(&self.0)
+            .map_err(|e| crate::errors::SphError::new_err(format!("cannot convert the case: {e}")))?;
+        to_python(py, &value)
+    }
+
+    /// A copy of this case (changing one does not change the other).
+    fn copy(&self) -> Self {
+        self.clone()
+    }
+
+    /// The output times, increasing, ending with `simulation.end_time`: where `Simulation.run`
+    /// calls its callback and where the CLI writes snapshots (besides the initial one).
+    #[getter]
+    fn output_times(&self) -> Vec<f64> {
+        self.0.output_times()
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.0.simulation;
+        format!(
+            "Case(name={:?}, dimension={}, formulation={:?}, kernel={:?}, end_time={})",
+            s.name.as_deref().unwrap_or(""),
+            s.dimension,
+            serde_name(&s.formulation),
+            serde_name(&s.kernel),
+            s.end_time
+        )
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<PyCase>().is_ok_and(|o| o.borrow().0 == self.0)
+    }
+
+    fn __copy__(&self) -> Self {
+        self.clone()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.clone()
+    }
+}
+
+/// The case-file name of an enum value (what it serialises to), for `__repr__`.
+fn serde_name<T: serde::Serialize>(value: &T) -> String {
+    match toml::Value::try_from(value) {
+        Ok(toml::Value::String(s)) => s,
+        _ => String::from("?"),
+    }
+}
+
+/// Joins a dotted key path the way serde_path_to_error reports keys (`bodies[0].density`).
+fn child(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+/// Converts a Python value to a TOML value; `path` names it in errors.
+fn to_toml(value: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, CaseError> {
+    let key = if path.is_empty() { "." } else { path };
+    let fail = |what: String| CaseError::at(key, what);
+    if value.is_none() {
+        return Err(fail("is None, which TOML cannot hold: leave the key out instead".to_string()));
+    }
+    if value.is_instance_of::<PyBool>() {
+        return value.extract::<bool>().map(toml::Value::Boolean).map_err(|e| fail(e.to_string()));
+    }
+    if value.is_instance_of::<PyInt>() {
+        return value
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| fail("is an integer too large for TOML (64 bits)".to_string()));
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return value.extract::<f64>().map(toml::Value::Float).map_err(|e| fail(e.to_string()));
+    }
+    if let Ok(s) = value.cast::<PyString>() {
+        return s.to_str().map(|s| toml::Value::String(s.to_string())).map_err(|e| fail(e.to_string()));
+    }
+    if let Ok(d) = value.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, v) in d.iter() {
+            let Ok(k) = k.extract::<String>() else {
+                return Err(fail(format!("has the key {k}, which is not a str")));
+            };
+            let item = to_toml(&v, &child(path, &k))?;
+            table.insert(k, item);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let mut array = Vec::new();
+        for (i, item) in value.try_iter().map_err(|e| fail(e.to_string()))?.enumerate() {
+            let item = item.map_err(|e| fail(e.to_string()))?;
+            array.push(to_toml(&item, &format!("{key}[{i}]"))?);
+        }
+        return Ok(toml::Value::Array(array));
+    }
+    // numpy scalars and arrays (and anything else with `tolist`) become Python values first.
+    if let Ok(plain) = value.call_method0("tolist") {
+        if !plain.is(value) {
+            return to_toml(&plain, path);
+        }
+    }
+    let type_name = value.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".to_string());
+    Err(fail(format!("has a value of type {type_name}, which a case cannot hold")))
+}
+
+/// Converts a TOML value to the Python value of the same shape.
+fn to_python<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(a) => {
+            let list = PyList::empty(py);
+            for item in a {
+                list.append(to_python(py, item)?)?;
+            }
+            list.into_any()
+        }
+        toml::Value::Table(t) => {
+            let dict = PyDict::new(py);
+            for (k, v) in t {
+                dict.set_item(k, to_python(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
