@@ -192,14 +192,33 @@ def test_state_arrays_have_the_right_shapes_and_dtypes():
         assert a.shape == (n,) and a.dtype == np.float64, name
     assert sim.body.shape == (n,) and sim.body.dtype == np.int32
     assert set(np.unique(sim.body)) == {0, 1, 2, 3}
-    # Gas scenes have no stress until solid mechanics lands.
-    assert sim.stress is None and sim.plastic_strain is None
+    # Gas scenes carry no stress.
+    assert sim.stress is None and sim.plastic_strain is None and sim.von_mises is None
+    assert "stress" not in sim.state()
     assert sim.time == 0.0 and sim.step_count == 0 and sim.dt > 0
     assert sim.formulation == "conventional" and sim.kernel == "cubic-spline"
 
     tube = sph.Simulation(sph.Case.from_toml(ROOT / "cases" / "shock_tube_2d.toml"))
     assert tube.position.shape == (len(tube), 2) == tube.velocity.shape
     assert tube.diagnostics()["momentum"].shape == (2,)
+
+
+def test_solid_scenes_carry_stress_equal_to_the_cli(tmp_path):
+    # The paper's block impact (cases/block.toml, steel with strength), shortened.
+    out = tmp_path / "block"
+    run_cli(ROOT / "cases" / "block.toml", "--output", out, "--quiet", "--set", "simulation.end_time=0.3")
+    sim = sph.Simulation(sph.Case.from_toml(ROOT / "cases" / "block.toml", ["simulation.end_time=0.3"]))
+    n = len(sim)
+    assert sim.stress.shape == (n, 2, 2) and sim.stress.dtype == np.float64
+    assert sim.plastic_strain.shape == (n,) == sim.von_mises.shape
+    sim.run()
+    state = sim.state()
+    with h5py.File(sorted(out.glob("snapshot_*.h5"))[-1], "r") as f:
+        assert f.attrs["time"] == sim.time == 0.3
+        for name in FIELDS + ["stress", "von_mises", "plastic_strain"]:
+            assert np.array_equal(f["particles"][name][()], state[name]), name
+    assert np.array_equal(sim.stress, state["stress"]) and np.any(sim.stress != 0)
+    assert np.allclose(sim.stress, np.swapaxes(sim.stress, 1, 2), rtol=0, atol=1e-15)  # Cauchy: symmetric
 
 
 def test_state_arrays_are_copies():

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-use numpy::ndarray::{Array1, Array2};
+use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -95,6 +95,15 @@ fn vectors<'py>(py: Python<'py>, values: Vec<f64>, dimension: usize) -> PyResult
     let n = values.len().checked_div(dimension).unwrap_or(0);
     let array = Array2::from_shape_vec((n, dimension), values)
         .map_err(|e| SphError::new_err(format!("internal error: a state array has the wrong length: {e}")))?;
+    Ok(array.into_pyarray(py).into_any())
+}
+
+/// A numpy array of shape `N x D x D` from a flat row-major vector.
+fn tensors<'py>(py: Python<'py>, values: Vec<f64>, dimension: usize) -> PyResult<Bound<'py, PyAny>> {
+    let n = values.len().checked_div(dimension * dimension).unwrap_or(0);
+    let array = Array3::from_shape_vec((n, dimension, dimension), values).map_err(|e| {
+        SphError::new_err(format!("internal error: a stress array has the wrong length: {e}"))
+    })?;
     Ok(array.into_pyarray(py).into_any())
 }
 
@@ -330,23 +339,32 @@ impl PySimulation {
         Ok(scalars(py, self.copy_state(py)?.body))
     }
 
-    /// Cauchy stress, N x D x D, for scenes with solids; None for gas scenes, which have no
-    /// deviatoric stress (solid mechanics is not in the solver yet, so this is always None).
+    /// Cauchy stress `-p I + S`, float64 array N x D x D (a copy), in scenes with a material
+    /// that has strength; None in gas scenes, which carry no stress.
     #[getter]
-    fn stress(&self) -> Option<Py<PyAny>> {
-        None
+    fn stress<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let s = self.copy_state(py)?;
+        s.stress.map(|values| tensors(py, values, s.dimension)).transpose()
     }
 
-    /// Equivalent plastic strain, N, for scenes with plastic solids; None for gas scenes (solid
-    /// mechanics is not in the solver yet, so this is always None).
+    /// Equivalent plastic strain, float64 array N (a copy), in scenes with strength; None in gas
+    /// scenes.
     #[getter]
-    fn plastic_strain(&self) -> Option<Py<PyAny>> {
-        None
+    fn plastic_strain<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        Ok(self.copy_state(py)?.plastic_strain.map(|values| scalars(py, values)))
+    }
+
+    /// Von Mises equivalent stress, float64 array N (a copy), in scenes with strength; None in
+    /// gas scenes.
+    #[getter]
+    fn von_mises<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        Ok(self.copy_state(py)?.von_mises.map(|values| scalars(py, values)))
     }
 
     /// The whole state at once: a dict with the arrays of a snapshot (`position`, `velocity`,
-    /// `density`, `pressure`, `internal_energy`, `mass`, `smoothing_length`, `body`) and `time`,
-    /// `step`, `dimension`, `formulation`, `kernel`; the same keys as `sph.read_snapshot`.
+    /// `density`, `pressure`, `internal_energy`, `mass`, `smoothing_length`, `body`, and in
+    /// scenes with strength `stress`, `von_mises`, `plastic_strain`) and `time`, `step`,
+    /// `dimension`, `formulation`, `kernel`; the same keys as `sph.read_snapshot`.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let (s, time, step, formulation, kernel) =
             self.with_solver(py, |s| (s.state(), s.time(), s.steps(), s.formulation(), s.kernel()))?;
@@ -360,6 +378,15 @@ impl PySimulation {
         out.set_item("mass", scalars(py, s.mass))?;
         out.set_item("smoothing_length", scalars(py, s.smoothing_length))?;
         out.set_item("body", scalars(py, s.body))?;
+        if let Some(stress) = s.stress {
+            out.set_item("stress", tensors(py, stress, d)?)?;
+        }
+        if let Some(von_mises) = s.von_mises {
+            out.set_item("von_mises", scalars(py, von_mises))?;
+        }
+        if let Some(plastic_strain) = s.plastic_strain {
+            out.set_item("plastic_strain", scalars(py, plastic_strain))?;
+        }
         out.set_item("time", time)?;
         out.set_item("step", step)?;
         out.set_item("dimension", d)?;

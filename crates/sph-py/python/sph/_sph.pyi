@@ -170,10 +170,13 @@ class Simulation:
         """Body index of each particle, N."""
     @property
     def stress(self) -> _Floats | None:
-        """Cauchy stress, N x D x D; None for gas scenes (always, until solids land)."""
+        """Cauchy stress, N x D x D, in scenes with strength; None in gas scenes."""
     @property
     def plastic_strain(self) -> _Floats | None:
-        """Equivalent plastic strain, N; None for gas scenes (always, until solids land)."""
+        """Equivalent plastic strain, N, in scenes with strength; None in gas scenes."""
+    @property
+    def von_mises(self) -> _Floats | None:
+        """Von Mises equivalent stress, N, in scenes with strength; None in gas scenes."""
     def state(self) -> dict[str, Any]:
         """Every state array and the header values, with the keys of ``read_snapshot``."""
     def diagnostics(self) -> _Diagnostics:
