@@ -101,7 +101,7 @@ fn moving_frame_form2_converges_where_neighbour_densities_differ_less() {
 fn moving_frame_form2_fails_on_the_papers_case() {
     // At 100 and 400 particles it either stops with a clean instability report naming the
     // particle, or ends far from the solution: refining does not help, the defect is in the
-    // equations. (Measured: it stops at step 56 at every resolution, at the contact.)
+    // equations. (Measured: it stops at step 51 at every resolution, at the contact.)
     let form1 = bound("moving-frame-form1", PAPER, 100);
     for n in [100, 400] {
         match run_sod("moving-frame-form2", n, PAPER, &[]) {
