@@ -372,6 +372,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.search.update(&self.particles.position, active, self.support);
         // 4. kinematics and the thermodynamic update.
         self.kinematics_pass(0.5 * dt);
+        self.adapt_smoothing_lengths(dt);
         if self.solid.is_some() {
             self.update_solid(dt);
         } else {
@@ -450,6 +451,19 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.particles.acceleration = acceleration;
     }
 
+    /// With adaptive smoothing, `h^{n+1} = eta (m / rho^{n+1})^(1/D)`, capped.
+    fn adapt_smoothing_lengths(&mut self, dt: Real) {
+        let Some(eta) = self.settings.adaptive_smoothing else { return };
+        let active = self.particles.active;
+        let kin = &self.kinematics;
+        let p = &mut self.particles;
+        let (thermo, mass, cap) = (&p.thermo, &p.mass, &self.h_cap);
+        parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
+            let rho = thermo[i].density + dt * kin[i].density_rate;
+            *h = (eta * (mass[i] / rho).abs().powf(1.0 / D as Real)).min(cap[i]);
+        });
+    }
+
     /// Density, viscous pressure, energy, pressure and sound speed at `t^{n+1}`, and each
     /// particle's stable step.
     fn update_thermo(&mut self, dt: Real) {
@@ -460,13 +474,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let materials = &self.materials;
         let kin = &self.kinematics;
         let p = &mut self.particles;
-        if let Some(eta) = self.settings.adaptive_smoothing {
-            let (thermo, mass, cap) = (&p.thermo, &p.mass, &self.h_cap);
-            parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
-                let rho = thermo[i].density + dt * kin[i].density_rate;
-                *h = (eta * (mass[i] / rho).abs().powf(1.0 / D as Real)).min(cap[i]);
-            });
-        }
         let (h, material) = (&p.smoothing_length, &p.material);
         parallel::for_each_mut2(&mut p.thermo[..active], &mut self.stable_dt, |i, th, stable| {
             let eos = &materials[material[i] as usize];
@@ -510,13 +517,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let (kin, gradient) = (&self.kinematics, &self.gradient);
         let Some(solid) = self.solid.as_mut() else { return };
         let p = &mut self.particles;
-        if let Some(eta) = self.settings.adaptive_smoothing {
-            let (thermo, mass, cap) = (&p.thermo, &p.mass, &self.h_cap);
-            parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
-                let rho = thermo[i].density + dt * kin[i].density_rate;
-                *h = (eta * (mass[i] / rho).abs().powf(1.0 / D as Real)).min(cap[i]);
-            });
-        }
         let (h, material) = (&p.smoothing_length, &p.material);
         let SolidState { deviatoric, plastic_strain } = solid;
         // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
