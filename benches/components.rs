@@ -253,6 +253,7 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
                     s.neighbours().list(),
                     0.5 * s.last_dt(),
                     &contact,
+                    None,
                     &mut kin,
                     &mut gradient,
                 )
@@ -263,6 +264,7 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
                     &s.solid().expect("a solid scene").deviatoric,
                     s.neighbours().list(),
                     &contact,
+                    None,
                     None,
                     &mut acceleration,
                 )
@@ -300,6 +302,7 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
                 sim.neighbours().list(),
                 half_dt,
                 &contact,
+                None,
                 &mut kin,
                 &mut gradient,
             )
@@ -313,6 +316,7 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
                 deviatoric,
                 sim.neighbours().list(),
                 &contact,
+                None,
                 None,
                 &mut acceleration,
             )

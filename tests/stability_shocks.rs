@@ -164,10 +164,11 @@ fn error_grows_with_the_relative_velocity_of_colliding_streams() {
 
 #[test]
 fn block_impact_from_the_papers_speed_to_twenty_times_it() {
-    // Every formulation runs every speed to the end, but above 0.05 cm/us per block the run is
-    // no longer sound: particles of one block pass through each other (closest pair below 0.05
-    // dx) and, at 0.2 cm/us, the mirror symmetry about y = 0 is lost to round-off growth and the
-    // energy error is 10% (conventional) to 60% (form 2).
+    // Every formulation runs every speed to the end but form 2 at 0.2 cm/us, which the energy
+    // guard stops (its energy error would reach 60% of KE0 by 2.5 us). Above 0.05 cm/us per
+    // block the run is no longer sound: particles of one block pass through each other (closest
+    // pair below 0.05 dx) and, at 0.2 cm/us, the mirror symmetry about y = 0 is lost to round-off
+    // growth and the energy error is 10% (conventional) to 20% (form 1).
     for f in FORMULATIONS {
         let mut shares = vec![];
         for speed in [0.01, 0.05, 0.1, 0.2] {
@@ -186,7 +187,12 @@ fn block_impact_from_the_papers_speed_to_twenty_times_it() {
                 r.outcome.term_share,
                 r.term_upper
             );
-            assert!(r.outcome.ok(), "{f}, {speed}: {}", r.outcome.status());
+            if f == "moving-frame-form2" && speed == 0.2 {
+                let e = r.outcome.failure.as_ref().expect("the energy guard stops form 2 at 0.2 cm/us");
+                assert!(e.reason.contains("total energy grew"), "{}", e.reason);
+            } else {
+                assert!(r.outcome.ok(), "{f}, {speed}: {}", r.outcome.status());
+            }
             shares.push(r.outcome.term_share);
             if speed <= 0.05 {
                 assert!(r.asymmetry < 1e-8, "{f}, {speed}: asymmetry {}", r.asymmetry);
@@ -196,7 +202,7 @@ fn block_impact_from_the_papers_speed_to_twenty_times_it() {
             } else {
                 assert!(min_pair < 0.05, "{f}, {speed}: particles no longer interpenetrate ({min_pair})");
             }
-            if speed == 0.2 {
+            if speed == 0.2 && r.outcome.ok() {
                 assert!(
                     r.asymmetry > 1e-3,
                     "{f}: the impact stays symmetric at 0.2 cm/us: update docs/stability.md"
@@ -234,8 +240,13 @@ fn courant_limits_and_a_clean_stop() {
             );
             assert!(r.finite, "{f}, C = {c}: a NaN got into the state");
             if f == "moving-frame-form1" && c >= 1.2 {
+                // A negative density, or (at C = 2) the energy guard a few steps before it.
                 let e = r.outcome.failure.as_ref().expect("form 1 stops above C = 1.1");
-                assert!(e.reason.contains("density -") && e.step > 0, "{}", e.reason);
+                assert!(
+                    (e.reason.contains("density -") || e.reason.contains("total energy grew")) && e.step > 0,
+                    "{}",
+                    e.reason
+                );
             } else {
                 assert!(r.outcome.ok(), "{f}, C = {c}: {}", r.outcome.status());
                 if c <= 1.1 {
@@ -246,22 +257,26 @@ fn courant_limits_and_a_clean_stop() {
     }
     // The block: energy conserved within 5% of KE0 up to C = 1.1 (2%; at 1.2 it is 4% or 15%
     // depending on where the output times clip the steps); above, the contact blows the blocks
-    // apart in the first microsecond (C = 1.4: +40% to +75%, C = 2: +3000% to +6500%) and
-    // nothing stops the run: the instability detector checks signs and NaNs, not energy. The
-    // measured failure, pinned.
+    // apart in the first microsecond (without the energy guard: C = 1.4 +40% to +75%, C = 2
+    // +3000% to +6500%, every particle still physical). The energy guard stops those runs
+    // cleanly, at 25% growth, before anything turns NaN.
     for f in FORMULATIONS {
         for c in [0.6, 1.1, 1.4, 2.0] {
             let r = courant_block(f, c, 2.5);
             println!("block, {f}, C = {c}: {}, energy {:+.2e} of KE0", r.outcome.status(), r.energy_error);
-            assert!(r.outcome.ok() && r.finite, "{f}, C = {c}: {}", r.outcome.status());
+            assert!(r.finite, "{f}, C = {c}: a NaN got into the state");
             if c <= 1.1 {
+                assert!(r.outcome.ok(), "{f}, C = {c}: {}", r.outcome.status());
                 assert!(r.energy_error.abs() < 0.05, "{f}, C = {c}: energy {}", r.energy_error);
             } else {
+                let e = r.outcome.failure.as_ref().expect("the energy guard stops the blow-up");
                 assert!(
-                    r.energy_error > 0.3,
-                    "{f}, C = {c}: the blow-up is gone ({}): update docs/stability.md",
-                    r.energy_error
+                    e.reason.contains("total energy grew") && e.reason.contains("simulation.courant"),
+                    "{f}, C = {c}: {}",
+                    e.reason
                 );
+                // Within the first few steps: growth 36% at step 6 (C = 1.4), 270% at step 2 (C = 2).
+                assert!(r.energy_error > 0.25 && e.step <= 10, "{f}, C = {c}: step {}", e.step);
             }
         }
     }

@@ -99,7 +99,8 @@ fn artificial_stress_stops_the_pairing_but_feeds_energy_in() {
     // by 6% of KE0 at 0.02 cm/us (1.5% without it) and by 30-40% at 0.05 cm/us (3% without);
     // and where the tension is large it becomes violent: the bar at 0.05 /us ends with 15 to 50
     // times its kinetic energy (form 2 stops), and the clamped plate blows up within 70 us even
-    // at the gentle tip speed of 0.002 cm/us, where it holds without it.
+    // at the gentle tip speed of 0.002 cm/us, where it holds without it (the energy guard stops
+    // it at 25% growth, about 20 us in; before the guard it ran on to a NaN near 70 us).
     // The measured failures, pinned (docs/stability.md).
     assert!(artificial_stress_available(), "the [artificial_stress] section is gone");
     for f in FORMULATIONS {
@@ -136,6 +137,12 @@ fn artificial_stress_stops_the_pairing_but_feeds_energy_in() {
         let (_, plate, _) = plate_swing("conventional", w, 250.0, 25, true);
         show(&plate);
         let e = plate.outcome.failure.as_ref().expect("the plate with artificial stress blows up");
-        assert!(e.step > 1000 && e.time < 100.0, "it now stops at step {}, t = {}", e.step, e.time);
+        assert!(
+            e.step > 100 && e.time < 100.0 && e.reason.contains("total energy grew"),
+            "it now stops at step {}, t = {}: {}",
+            e.step,
+            e.time,
+            e.reason
+        );
     }
 }

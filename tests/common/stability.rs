@@ -16,7 +16,6 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use sph_core::case::{Case, FormulationName, InitialDensityName, KernelName};
-use sph_core::eos::EquationOfState;
 use sph_core::exact::riemann::{Primitive, RiemannProblem, Solution};
 use sph_core::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use sph_core::kernel::{CubicSpline, Kernel};
@@ -190,24 +189,7 @@ fn typed_run<const D: usize, F: Discretisation>(
     }
     // As scene::build: the summation density of the lattice, keeping each body's pressure.
     if case.simulation.initial_density == InitialDensityName::Summation {
-        let mut rho = vec![0.0; particles.active];
-        summation_density::<D, CubicSpline>(
-            &particles.position,
-            &particles.mass,
-            &particles.smoothing_length,
-            &mut rho,
-        );
-        for (i, &r) in rho.iter().enumerate() {
-            let body = &case.bodies[particles.body[i] as usize];
-            let th = &mut particles.thermo[i];
-            th.density = r;
-            if let (Some(p), None) = (body.pressure, body.internal_energy) {
-                let (a, b) = materials[particles.material[i] as usize].affine(r);
-                if b != 0.0 {
-                    th.internal_energy = ((p - a) / b).max(0.0);
-                }
-            }
-        }
+        scene::start_from_summation_density::<D, CubicSpline>(case, &mut particles, &materials);
     }
     let contact = scene::contact_pairs(case);
     let sim = Simulation::<D, CubicSpline, F>::with_strength(

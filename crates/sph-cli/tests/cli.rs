@@ -91,8 +91,56 @@ fn an_unstable_run_exits_3_after_a_last_snapshot() {
     assert!(header.time > 0.0 && header.time < 0.2);
 }
 
+/// A step past the stability limit: the block impact at Courant 2 gains energy (270% of its
+/// kinetic energy in two steps) while every particle still looks physical. The energy guard
+/// stops it with exit 3, naming the key to change, before anything turns NaN; with the guard
+/// off the same run goes on to its end.
+#[test]
+fn an_energy_blow_up_exits_3_naming_the_courant_number() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("on");
+    // Outputs every 0.5 us: at the case's 0.1 us the output times clip the step back to stable.
+    let o = sph(&[
+        "cases/block.toml",
+        "-o",
+        out.to_str().unwrap(),
+        "--set",
+        "simulation.courant=2.0",
+        "--set",
+        "output.interval=0.5",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("total energy grew") && e.contains("simulation.courant") && e.contains("particle"),
+        "{e}"
+    );
+    let (header, fields) = read_snapshot(&out.join("snapshot_0001.h5")).expect("the last snapshot");
+    assert!(header.time > 0.0 && header.time < 1.0, "{}", header.time);
+    for f in &fields {
+        if let sph_cli::snapshot::OwnedData::Real(values) = &f.data {
+            assert!(values.iter().all(|x| x.is_finite()), "{} holds a NaN", f.name);
+        }
+    }
+    let off = dir.path().join("off");
+    let o = sph(&[
+        "cases/block.toml",
+        "-o",
+        off.to_str().unwrap(),
+        "--set",
+        "simulation.courant=2.0",
+        "--set",
+        "output.interval=0.5",
+        "--set",
+        "simulation.energy_growth_limit=0",
+        "--set",
+        "simulation.end_time=0.5",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
 /// Each malformed input: the override, and what the message must name.
-const BAD: [(&str, &str); 11] = [
+const BAD: [(&str, &str); 12] = [
     ("simulation.formulation=moving-frame", "moving-frame-form2"),
     ("simulation.kernel=gaussian", "wendland-c2"),
     ("simulation.courant=2.5", "simulation.courant"),
@@ -104,6 +152,7 @@ const BAD: [(&str, &str); 11] = [
     ("bodies.2.material=steel", "bodies[2].material"),
     ("output.interval=-0.1", "output.interval"),
     ("simulation.dimension=4", "simulation.dimension"),
+    ("simulation.energy_growth_limit=-1", "simulation.energy_growth_limit"),
 ];
 
 #[test]

@@ -90,6 +90,16 @@ pub struct SimulationSection {
     /// The discrete energy equation.
     #[serde(default)]
     pub energy: EnergyName,
+    /// The instability detector's energy guard: the run stops (exit 3) when the total energy
+    /// has grown by more than this fraction of its initial scale (kinetic plus absolute
+    /// internal energy). `0` turns the guard off. It is off by itself where boundary particles
+    /// move (they do work) or the scene starts with no energy.
+    #[serde(default = "default_energy_growth_limit")]
+    pub energy_growth_limit: Real,
+}
+
+fn default_energy_growth_limit() -> Real {
+    crate::simulation::DEFAULT_ENERGY_GROWTH_LIMIT
 }
 
 fn default_eta() -> Real {
@@ -538,6 +548,15 @@ impl Case {
         if !(s.courant > 0.0 && s.courant <= 2.0) {
             return Err(CaseError::at("simulation.courant", format!("must be in (0, 2], not {}", s.courant)));
         }
+        if !(s.energy_growth_limit >= 0.0 && s.energy_growth_limit.is_finite()) {
+            return Err(CaseError::at(
+                "simulation.energy_growth_limit",
+                format!(
+                    "must be a non-negative fraction (0 turns the guard off), not {}",
+                    s.energy_growth_limit
+                ),
+            ));
+        }
         let v = &self.viscosity;
         for (key, value) in [
             ("viscosity.linear", v.linear),
@@ -629,12 +648,6 @@ impl Case {
             return Err(CaseError::at(
                 "simulation.energy",
                 "the symmetric energy equation is for fluids only: use \"formulation\"",
-            ));
-        }
-        if solid && self.viscosity.model == ViscosityModel::Monaghan {
-            return Err(CaseError::at(
-                "viscosity.model",
-                "Monaghan viscosity is for fluids only here: use \"von-neumann-richtmyer\"",
             ));
         }
         for (k, c) in self.contact.iter().enumerate() {

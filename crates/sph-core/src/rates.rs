@@ -189,6 +189,34 @@ pub fn solid_kinematics<const D: usize, K: Kernel, F: Discretisation>(
     list: &NeighbourList,
     half_dt: Real,
     contact: &ContactPairs,
+    monaghan: Option<&Monaghan>,
+    out: &mut [Kinematics],
+    gradient: &mut [Matrix<D>],
+) {
+    match monaghan {
+        None => solid_kinematics_with::<D, K, F, false>(
+            particles,
+            list,
+            half_dt,
+            contact,
+            &Monaghan::default(),
+            out,
+            gradient,
+        ),
+        Some(mg) => {
+            solid_kinematics_with::<D, K, F, true>(particles, list, half_dt, contact, mg, out, gradient)
+        }
+    }
+}
+
+/// [`solid_kinematics`] with the work of Monaghan's viscosity, `sum_j m_j Pi_ij v_ij . gW / 2`,
+/// compiled in or out (`MONAGHAN`).
+fn solid_kinematics_with<const D: usize, K: Kernel, F: Discretisation, const MONAGHAN: bool>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    half_dt: Real,
+    contact: &ContactPairs,
+    monaghan: &Monaghan,
     out: &mut [Kinematics],
     gradient: &mut [Matrix<D>],
 ) {
@@ -199,9 +227,11 @@ pub fn solid_kinematics<const D: usize, K: Kernel, F: Discretisation>(
     let th = &particles.thermo;
     let body = &particles.body;
     parallel::for_each_mut2(out, gradient, |i, o, l_out| {
-        let (xi, vi, hi, rho_i) = (x[i], v[i], h[i], th[i].density);
+        let (xi, vi, hi, ti) = (x[i], v[i], h[i], th[i]);
+        let rho_i = ti.density;
         let mut l = Matrix::<D>::zeros();
         let mut max_speed2: Real = 0.0;
+        let mut energy = 0.0;
         for &j in list.of(i) {
             let j = j as usize;
             let v_ij = vi - v[j];
@@ -217,12 +247,23 @@ pub fn solid_kinematics<const D: usize, K: Kernel, F: Discretisation>(
             }
             let g = K::gradient::<D>(&x_ij, r2.sqrt(), h_ij);
             l -= v_ij * g.transpose() * F::gradient_weight(m[j], rho_i, th[j].density);
+            if MONAGHAN {
+                let tj = th[j];
+                let pi = monaghan.pi(
+                    v_ij.dot(&x_ij),
+                    r2,
+                    h_ij,
+                    0.5 * (ti.sound_speed + tj.sound_speed),
+                    0.5 * (rho_i + tj.density),
+                );
+                energy += 0.5 * m[j] * pi * v_ij.dot(&g);
+            }
         }
         *l_out = l / rho_i;
         *o = Kinematics {
             density_rate: -rho_i * l_out.trace(),
             max_relative_speed: max_speed2.sqrt(),
-            pair_energy_rate: 0.0,
+            pair_energy_rate: energy,
         };
     });
 }
@@ -236,31 +277,35 @@ pub fn solid_accelerations<const D: usize, K: Kernel, F: Discretisation>(
     list: &NeighbourList,
     contact: &ContactPairs,
     artificial: Option<(&ArtificialStress, &[Matrix<D>])>,
+    monaghan: Option<&Monaghan>,
     out: &mut [Vector<D>],
 ) {
-    match artificial {
-        None => solid_accelerations_with::<D, K, F, false>(
-            particles,
-            deviatoric,
-            list,
-            contact,
-            (&ArtificialStress::default(), &[]),
-            out,
-        ),
-        Some(artificial) => {
-            solid_accelerations_with::<D, K, F, true>(particles, deviatoric, list, contact, artificial, out)
-        }
+    let none = (&ArtificialStress::default(), &[][..]);
+    let (p, s, l, c) = (particles, deviatoric, list, contact);
+    let mg = monaghan.copied().unwrap_or_default();
+    match (artificial, monaghan.is_some()) {
+        (None, false) => solid_accelerations_with::<D, K, F, false, false>(p, s, l, c, none, &mg, out),
+        (None, true) => solid_accelerations_with::<D, K, F, false, true>(p, s, l, c, none, &mg, out),
+        (Some(a), false) => solid_accelerations_with::<D, K, F, true, false>(p, s, l, c, a, &mg, out),
+        (Some(a), true) => solid_accelerations_with::<D, K, F, true, true>(p, s, l, c, a, &mg, out),
     }
 }
 
-/// [`solid_accelerations`] with the artificial stress `sum_j m_j (R_i + R_j) f_ij^n gW` compiled
-/// in or out (`TENSILE`).
-fn solid_accelerations_with<const D: usize, K: Kernel, F: Discretisation, const TENSILE: bool>(
+/// [`solid_accelerations`] with the artificial stress `sum_j m_j (R_i + R_j) f_ij^n gW`
+/// (`TENSILE`) and Monaghan's viscosity `-sum_j m_j Pi_ij gW` (`MONAGHAN`) compiled in or out.
+fn solid_accelerations_with<
+    const D: usize,
+    K: Kernel,
+    F: Discretisation,
+    const TENSILE: bool,
+    const MONAGHAN: bool,
+>(
     particles: &Particles<D>,
     deviatoric: &[Tensor],
     list: &NeighbourList,
     contact: &ContactPairs,
     (model, r_art): (&ArtificialStress, &[Matrix<D>]),
+    monaghan: &Monaghan,
     out: &mut [Vector<D>],
 ) {
     let x = &particles.position;
@@ -300,6 +345,16 @@ fn solid_accelerations_with<const D: usize, K: Kernel, F: Discretisation, const 
             if TENSILE {
                 let f = model.factor(K::value::<D>(r, h_ij), K::value::<D>(model.spacing, h_ij));
                 a += (r_art[i] + r_art[j]) * g * (m[j] * f);
+            }
+            if MONAGHAN {
+                let pi = monaghan.pi(
+                    (vi - v[j]).dot(&x_ij),
+                    r2,
+                    h_ij,
+                    0.5 * (ti.sound_speed + tj.sound_speed),
+                    0.5 * (rho_i + tj.density),
+                );
+                a -= g * (m[j] * pi);
             }
             if F::MOVING_FRAME_TERM {
                 let v_ij = vi - v[j];

@@ -229,7 +229,7 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Result<Bo
 
 /// Replaces the active particles' densities by their summation densities, keeping each body's
 /// given pressure (or internal energy).
-fn start_from_summation_density<const D: usize, K: Kernel>(
+pub fn start_from_summation_density<const D: usize, K: Kernel>(
     case: &Case,
     particles: &mut Particles<D>,
     materials: &[Eos],
@@ -277,6 +277,8 @@ pub fn settings(case: &Case) -> Settings {
             exponent: a.exponent,
             spacing: smallest_spacing(case),
         }),
+        energy_growth_limit: (case.simulation.energy_growth_limit > 0.0)
+            .then_some(case.simulation.energy_growth_limit),
         ..Settings::default()
     }
 }

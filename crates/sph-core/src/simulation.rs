@@ -12,7 +12,8 @@
 //!    form because every equation of state is affine in `e`; then `p^{n+1}`, `c^{n+1}`;
 //! 5. **forces** (pair loop 2, at `x^{n+1}`): `a^{n+1}`;
 //! 6. **stable step** for the next step, `dt_i = C h_i / (Q_i + sqrt(Q_i^2 + c_i^2) + max_j |v_ij|)`
-//!    (Q: the viscous signal speed). Relative rather than absolute speed keeps the step, and so
+//!    (Q: the von Neumann-Richtmyer signal speed; with Monaghan's viscosity the denominator is
+//!    `c_i + max_j |v_ij| + 1.2 (alpha c_i + beta max_j |v_ij|)`). Relative rather than absolute speed keeps the step, and so
 //!    the whole run, invariant under a uniform translation.
 //!
 //! This is the scheme of explicit finite element codes (Belytschko, Liu and Moran 2000, box 6.1),
@@ -74,6 +75,31 @@ pub struct Settings {
     pub adaptive_smoothing: Option<Real>,
     /// Monaghan's artificial stress against the tensile instability (solid scenes); `None`: off.
     pub artificial_stress: Option<ArtificialStress>,
+    /// `Some(f)`: stop the run as unstable once the total energy has grown by more than `f`
+    /// times its initial scale (see [`EnergyGuard`]); `None`: off.
+    pub energy_growth_limit: Option<Real>,
+}
+
+/// The default of [`Settings::energy_growth_limit`]. Conservative runs stay within a few percent
+/// (the block impact at Courant 1.1: 2%, at 1.2: 4 to 15%); a step past the stability limit
+/// gains 40% of the initial energy within a microsecond and thousands of percent soon after
+/// (docs/stability.md).
+pub const DEFAULT_ENERGY_GROWTH_LIMIT: Real = 0.25;
+
+/// The energy half of the instability detector. A run whose total energy `E` (kinetic plus
+/// internal, of the active particles) rises above `E_0 + f S`, with `S` the initial kinetic plus
+/// absolute internal energy, is unstable, even while every particle still looks physical: this is
+/// how a step too long for the scene shows before anything turns NaN. It applies only where
+/// nothing outside the active particles does work: the boundary particles are at rest (rigid
+/// walls and contact are conservative). Growth is checked; losses are dissipation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnergyGuard {
+    /// The total energy at the start of the run (or of its resumption).
+    pub initial: Real,
+    /// The scale `S` the growth is measured in.
+    pub scale: Real,
+    /// The fraction `f`.
+    pub limit: Real,
 }
 
 impl Default for Settings {
@@ -85,6 +111,7 @@ impl Default for Settings {
             skin_fraction: 0.2,
             adaptive_smoothing: None,
             artificial_stress: None,
+            energy_growth_limit: Some(DEFAULT_ENERGY_GROWTH_LIMIT),
         }
     }
 }
@@ -110,6 +137,8 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     next_dt: Real,
     /// The stable step at the start; a step below [`DT_COLLAPSE`] of it is an instability.
     initial_dt: Real,
+    /// The energy guard, where it applies.
+    energy_guard: Option<EnergyGuard>,
     /// Each material's strength (all `None` in a fluid scene).
     strength: Vec<Strength>,
     /// Deviatoric stress and plastic strain, in solid scenes only.
@@ -194,11 +223,12 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             last_dt: 0.0,
             next_dt: Real::INFINITY,
             initial_dt: Real::INFINITY,
+            energy_guard: None,
             _scheme: PhantomData,
         };
         sim.forces();
         sim.kinematics_pass(0.0);
-        let (courant, vnr) = (sim.settings.courant, sim.von_neumann_richtmyer());
+        let (courant, viscosity) = (sim.settings.courant, sim.settings.viscosity);
         let p = &sim.particles;
         let kin = &sim.kinematics;
         sim.next_dt = parallel::min_of(active, |i| {
@@ -210,11 +240,12 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 th.sound_speed,
                 kin[i].max_relative_speed,
                 div_v,
-                vnr.as_ref(),
+                &viscosity,
             )
         });
         sim.initial_dt = sim.next_dt;
         sim.check(0)?;
+        sim.energy_guard = sim.new_energy_guard();
         Ok(sim)
     }
 
@@ -250,7 +281,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let mut search =
             NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
         search.build(&particles.position, active);
-        Self {
+        let mut sim = Self {
             particles,
             materials,
             settings,
@@ -275,8 +306,35 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             walls,
             solid: checkpoint.solid,
             contact,
+            energy_guard: None,
             _scheme: PhantomData,
+        };
+        sim.energy_guard = sim.new_energy_guard();
+        sim
+    }
+
+    /// The energy guard of this state, if [`Settings::energy_growth_limit`] asks for one and the
+    /// scene allows it (boundary particles at rest, some energy to measure growth against).
+    fn new_energy_guard(&self) -> Option<EnergyGuard> {
+        let limit = self.settings.energy_growth_limit?;
+        let p = &self.particles;
+        if p.velocity[p.active..].iter().any(|v| v.norm_squared() > 0.0) {
+            return None;
         }
+        let half = 0.5 * self.last_dt;
+        let (mut initial, mut scale) = (0.0, 0.0);
+        for i in 0..p.active {
+            let kinetic = 0.5 * p.mass[i] * (p.velocity[i] + p.acceleration[i] * half).norm_squared();
+            let internal = p.mass[i] * p.thermo[i].internal_energy;
+            initial += kinetic + internal;
+            scale += kinetic + internal.abs();
+        }
+        (scale > 0.0 && scale.is_finite()).then_some(EnergyGuard { initial, scale, limit })
+    }
+
+    /// The energy guard in force, if any.
+    pub fn energy_guard(&self) -> Option<EnergyGuard> {
+        self.energy_guard
     }
 
     /// The particles.
@@ -428,11 +486,13 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 
     fn kinematics_pass(&mut self, half_dt: Real) {
         if self.solid.is_some() {
+            let monaghan = self.monaghan();
             rates::solid_kinematics::<D, K, F>(
                 &self.particles,
                 self.search.list(),
                 half_dt,
                 &self.contact,
+                monaghan.as_ref(),
                 &mut self.kinematics,
                 &mut self.gradient,
             );
@@ -473,6 +533,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                     self.search.list(),
                     &self.contact,
                     artificial.as_ref().map(|m| (m, self.artificial.as_slice())),
+                    monaghan.as_ref(),
                     &mut acceleration[..active],
                 )
             }
@@ -517,6 +578,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     fn update_thermo(&mut self, dt: Real) {
         let active = self.particles.active;
         let vnr = self.von_neumann_richtmyer();
+        let viscosity = self.settings.viscosity;
         let symmetric = self.settings.energy == EnergyForm::Symmetric;
         let courant = self.settings.courant;
         let materials = &self.materials;
@@ -549,7 +611,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 sound_speed: c,
                 viscous_pressure: q,
             };
-            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, vnr.as_ref());
+            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, &viscosity);
         });
         self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
     }
@@ -560,6 +622,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     fn update_solid(&mut self, dt: Real) {
         let active = self.particles.active;
         let vnr = self.von_neumann_richtmyer();
+        let viscosity = self.settings.viscosity;
         let courant = self.settings.courant;
         let (materials, strength) = (&self.materials, &self.strength);
         let (kin, gradient) = (&self.kinematics, &self.gradient);
@@ -594,7 +657,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
             let (a, b) = eos.affine(rho);
             let kappa = 0.5 * dt * div_v / rho_mid;
-            let e = (th.internal_energy - kappa * (th.pressure + a + 2.0 * q) + dt * work[i] / rho_mid)
+            let e = (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
+                + dt * (work[i] / rho_mid + k.pair_energy_rate))
                 / (1.0 + kappa * b);
             let pressure = eos.pressure(rho, e);
             let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
@@ -605,7 +669,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 sound_speed: c,
                 viscous_pressure: q,
             };
-            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, vnr.as_ref());
+            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, &viscosity);
         });
         self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
     }
@@ -640,6 +704,36 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                     p.position[i].as_slice()
                 ),
             });
+        }
+        if let Some(guard) = self.energy_guard {
+            // Serial, in particle order: the step it stops at does not depend on the threads.
+            let half = 0.5 * self.last_dt;
+            let (mut energy, mut fastest, mut top) = (0.0, 0, -1.0);
+            for i in 0..p.active {
+                let v2 = (p.velocity[i] + p.acceleration[i] * half).norm_squared();
+                energy += p.mass[i] * (0.5 * v2 + p.thermo[i].internal_energy);
+                if v2 > top {
+                    (fastest, top) = (i, v2);
+                }
+            }
+            let growth = (energy - guard.initial) / guard.scale;
+            if growth > guard.limit {
+                return Err(Instability {
+                    step,
+                    time: self.time,
+                    particle: fastest,
+                    reason: format!(
+                        "the total energy grew by {:.0}% of its initial scale {:.4e} (the limit, \
+                         simulation.energy_growth_limit, is {}%): the step is too long for this \
+                         scene (lower simulation.courant) or the formulation is unstable here; \
+                         this is the fastest particle, at speed {:.4e}",
+                        100.0 * growth,
+                        guard.scale,
+                        100.0 * guard.limit,
+                        top.sqrt()
+                    ),
+                });
+            }
         }
         if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
             let particle =
@@ -725,10 +819,18 @@ fn stable_step(
     c: Real,
     relative_speed: Real,
     div_v: Real,
-    vnr: Option<&VonNeumannRichtmyer>,
+    viscosity: &Viscosity,
 ) -> Real {
-    let q = vnr.map_or(0.0, |m| m.signal_speed(c, div_v, h));
-    let speed = q + (q * q + c * c).sqrt() + relative_speed;
+    let speed = match viscosity {
+        Viscosity::VonNeumannRichtmyer(m) => {
+            let q = m.signal_speed(c, div_v, h);
+            q + (q * q + c * c).sqrt() + relative_speed
+        }
+        // Monaghan (1992): the viscous term's own signal speed `1.2 (alpha c + beta mu)`, with
+        // the largest relative speed for `mu`.
+        Viscosity::Monaghan(m) => c + relative_speed + 1.2 * (m.alpha * c + m.beta * relative_speed),
+        Viscosity::None => c + relative_speed,
+    };
     if speed > 0.0 {
         courant * h / speed
     } else {

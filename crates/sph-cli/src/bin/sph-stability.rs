@@ -1095,10 +1095,12 @@ fn tension(r: &mut Report, head: &mut Headline) {
             "The artificial stress does what it is for where the tension is moderate: the bar at \
              0.01 and 0.02 /us keeps its lattice (closest pair {:.2} to {:.2}). But it adds \
              energy: its force has no counterpart in the energy equation, so its work is new \
-             energy. The block rebound gains {} of KE0 at 0.02 cm/us ({} without) and {} at 0.05 \
-             cm/us (conventional); and in strong tension it turns violent: the bar at 0.05 /us \
-             gains {} of its kinetic energy (form 2 stops). In the plate even the gentle swing \
-             (tip 0.002 cm/us, which keeps its lattice without it) blows up within 70 us: {}.",
+             energy. The block rebound gains {} of KE0 at 0.02 cm/us ({} without); at 0.05 cm/us \
+             (conventional, {} when it stops) and in strong tension the energy guard stops the \
+             run at 25% growth: the bar at 0.05 /us ({}; before the guard it ran on to 15 to 50 \
+             times its kinetic energy). In the plate even the gentle swing (tip 0.002 cm/us, \
+             which keeps its lattice without it) is stopped by the guard (before it, it blew up \
+             within 70 us): {}.",
             as_pairs.0,
             as_pairs.1,
             pe(rebound_energy.1),
@@ -1441,7 +1443,9 @@ fn time_step(r: &mut Report, head: &mut Headline) {
             if c == 2.0 && *f == "conventional" {
                 head.block_courant_blowup = block.energy_error;
             }
-            if block.outcome.ok() && block.energy_error > 0.3 {
+            let guarded =
+                block.outcome.failure.as_ref().is_some_and(|e| e.reason.contains("total energy grew"));
+            if guarded {
                 blowup_from = Some(blowup_from.map_or(c, |b: Real| b.min(c)));
             }
             let cell = |o: &Outcome, v: String| {
@@ -1495,13 +1499,15 @@ fn time_step(r: &mut Report, head: &mut Headline) {
         .collect();
     r.para(&format!(
         "Courant limits: {}. Every stop is clean: the solver returns an `Instability` naming the \
-         step, time and particle (a negative density in each case here), and no state it stops \
-         with holds a NaN (checked for every run of the sweep); the CLI exits with code 3 and its \
-         last snapshot is finite (`crates/sph-cli/tests/stability_cli.rs` runs the `sph` binary on \
-         Toro 3 with form 2 and on Sod with form 1 at C = 1.2). But the detector misses the \
-         block's instability: from C = {} the contact blows the blocks apart in the first \
-         microsecond (energy +30% of KE0 or more; C = 2: {}, conventional) and the run completes, \
-         because the checks are for signs and NaNs, not for energy.",
+         step, time and particle, and no state it stops with holds a NaN (checked for every run \
+         of the sweep); the CLI exits with code 3 and its last snapshot is finite \
+         (`crates/sph-cli/tests/stability_cli.rs` runs the `sph` binary on Toro 3 with form 2 and \
+         on Sod with form 1 at C = 1.2; `cli.rs` on the block at C = 2). The gas runs stop on a \
+         negative density. The block from C = {} stops on the energy guard \
+         (`simulation.energy_growth_limit`, default 25% of the initial kinetic plus internal \
+         energy) within the first microsecond (C = 2, conventional: {} of KE0 when it stops), \
+         while every particle still looks physical: there the contact blows the blocks apart, and \
+         before the guard the run completed with +40% to +6500% of KE0.",
         limits.join("; "),
         blowup_from.map_or("-".into(), |c| format!("{c}")),
         pe(head.block_courant_blowup)
@@ -1599,20 +1605,23 @@ fn defects(r: &mut Report, head: &Headline) {
             head.lattice_efold * 1.4f64.sqrt() / 0.025
         ),
         format!(
-            "**The instability detector misses energy blow-ups**: the block from C = {} gains 30% \
-             or more of its kinetic energy in the first microsecond ({} at C = 2) and completes \
-             without an error (the checks are for signs and NaNs). A check on the growth of the \
-             total energy of a scene without walls would catch it.",
+            "**Fixed: the instability detector missed energy blow-ups.** The block from C = {} \
+             gained 30% or more of its kinetic energy in the first microsecond and completed \
+             without an error, the checks being for signs and NaNs only. The energy guard now \
+             stops it ({} of KE0 at the stop at C = 2). It stays off where boundary particles \
+             move, because their work is not accounted.",
             head.block_blowup_from.map_or("-".into(), |c| format!("{c}")),
             pe(head.block_courant_blowup)
         ),
         if head.artificial.2 {
             format!(
                 "**The artificial stress is missing from the energy equation, and goes \
-                 unstable**: its work appears as new energy (block rebound at 0.05 cm/us: {}; \
-                 bar at 0.05 /us: {}), and the gently swinging plate, stable without it, blows up \
-                 with it ({}). Monaghan (2000) adds the matching term to de/dt; the stable step \
-                 does not account for the term's stiffness either.",
+                 unstable**: its work appears as new energy, until the energy guard stops the run \
+                 (block rebound at 0.05 cm/us: {}; bar at 0.05 /us: {}); the gently swinging \
+                 plate, stable without it, is stopped with it ({}). Monaghan (2000) adds the \
+                 matching term to de/dt, which would only move the error into the internal \
+                 energy (the linear equation of state ignores it); the stable step does not \
+                 account for the term's stiffness either.",
                 pe(head.artificial.0),
                 pe(head.artificial.1),
                 head.artificial_plate.join("; ")
