@@ -623,7 +623,9 @@ fn relative_velocity(r: &mut Report, head: &mut Headline) {
                 format!("{:.0}", row.outcome.seconds),
             ]);
             let step = if dx < 0.015 { 3 } else { 1 };
-            csv.extend(row.profile.iter().step_by(step).map(|(rr, rho)| format!("{f},{dx},{rr:.5},{rho:.5}")));
+            csv.extend(
+                row.profile.iter().step_by(step).map(|(rr, rho)| format!("{f},{dx},{rr:.5},{rho:.5}")),
+            );
         }
     }
     r.table(
