@@ -60,3 +60,22 @@ fn total_energy_drift_per_formulation_and_energy_equation() {
         drift("conventional", "symmetric")
     );
 }
+
+/// A moving wall does work, which the energy guard must not take for an instability: Sod with
+/// its left wall driven in as a piston at speed 2 gains more than the guard's 25% of the initial
+/// energy, and runs to the end, because the guard is off where boundary particles move.
+#[test]
+fn a_pistons_work_is_not_an_instability() {
+    use sph_core::case::Case;
+    use sph_core::scene;
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/sod.toml")).expect("case");
+    let o = ["bodies.2.velocity=[2.0]".to_string(), "simulation.end_time=0.1".to_string()];
+    let case = Case::from_toml_str(&text, &o).expect("valid");
+    assert_eq!(case.bodies[2].name, "left-wall");
+    let mut s = scene::build(&case).expect("build");
+    let e0 = s.diagnostics().total_energy();
+    s.advance_to(0.1).expect("the piston's work stops the run");
+    let gain = s.diagnostics().total_energy() / e0 - 1.0;
+    println!("energy gained from the piston: {:+.1}%", 100.0 * gain);
+    assert!(gain > 0.25, "the piston did too little work ({gain}) to test the guard");
+}
