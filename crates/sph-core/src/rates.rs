@@ -19,7 +19,7 @@ use crate::formulation::Discretisation;
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::parallel;
-use crate::particles::Particles;
+use crate::particles::{Particles, Thermo};
 use crate::strength::Tensor;
 use crate::types::{Matrix, Real, Vector};
 use crate::viscosity::Monaghan;
@@ -53,6 +53,13 @@ pub fn kinematics_dispatch<const D: usize, K: Kernel, F: Discretisation>(
         (true, false) => kinematics::<D, K, F, true, false>(particles, list, half_dt, &m, out),
         (true, true) => kinematics::<D, K, F, true, true>(particles, list, half_dt, &m, out),
     }
+}
+
+/// Monaghan's `Pi_ij` of a pair from `v_ij . x_ij`, `r^2`, the mean smoothing length and the
+/// two particles' states (mean sound speed and density).
+#[inline(always)]
+fn pair_pi(monaghan: &Monaghan, vx: Real, r2: Real, h_ij: Real, ti: &Thermo, tj: &Thermo) -> Real {
+    monaghan.pi(vx, r2, h_ij, 0.5 * (ti.sound_speed + tj.sound_speed), 0.5 * (ti.density + tj.density))
 }
 
 /// The first pair loop for particles `0..out.len()`.
@@ -101,13 +108,7 @@ pub fn kinematics<
                 energy += 0.5 * m[j] * (pi_over_rho2 + pj_over_rho2) * vg;
             }
             if MONAGHAN {
-                let pi = monaghan.pi(
-                    v_ij.dot(&x_ij),
-                    r2,
-                    h_ij,
-                    0.5 * (ti.sound_speed + tj.sound_speed),
-                    0.5 * (rho_i + tj.density),
-                );
+                let pi = pair_pi(monaghan, v_ij.dot(&x_ij), r2, h_ij, &ti, &tj);
                 energy += 0.5 * m[j] * pi * vg;
             }
         }
@@ -162,14 +163,7 @@ pub fn accelerations<const D: usize, K: Kernel, F: Discretisation, const MONAGHA
             let mut coefficient = -m[j] * (wa * p_i + wb * tj.total_pressure());
             if MONAGHAN {
                 let v_ij = vi - v[j];
-                coefficient -= m[j]
-                    * monaghan.pi(
-                        v_ij.dot(&x_ij),
-                        r2,
-                        h_ij,
-                        0.5 * (ti.sound_speed + tj.sound_speed),
-                        0.5 * (rho_i + tj.density),
-                    );
+                coefficient -= m[j] * pair_pi(monaghan, v_ij.dot(&x_ij), r2, h_ij, &ti, &tj);
             }
             a += g * coefficient;
             if F::MOVING_FRAME_TERM {
@@ -249,13 +243,7 @@ fn solid_kinematics_with<const D: usize, K: Kernel, F: Discretisation, const MON
             l -= v_ij * g.transpose() * F::gradient_weight(m[j], rho_i, th[j].density);
             if MONAGHAN {
                 let tj = th[j];
-                let pi = monaghan.pi(
-                    v_ij.dot(&x_ij),
-                    r2,
-                    h_ij,
-                    0.5 * (ti.sound_speed + tj.sound_speed),
-                    0.5 * (rho_i + tj.density),
-                );
+                let pi = pair_pi(monaghan, v_ij.dot(&x_ij), r2, h_ij, &ti, &tj);
                 energy += 0.5 * m[j] * pi * v_ij.dot(&g);
             }
         }
@@ -347,13 +335,7 @@ fn solid_accelerations_with<
                 a += (r_art[i] + r_art[j]) * g * (m[j] * f);
             }
             if MONAGHAN {
-                let pi = monaghan.pi(
-                    (vi - v[j]).dot(&x_ij),
-                    r2,
-                    h_ij,
-                    0.5 * (ti.sound_speed + tj.sound_speed),
-                    0.5 * (rho_i + tj.density),
-                );
+                let pi = pair_pi(monaghan, (vi - v[j]).dot(&x_ij), r2, h_ij, &ti, &tj);
                 a -= g * (m[j] * pi);
             }
             if F::MOVING_FRAME_TERM {
