@@ -129,3 +129,39 @@ fn rigid_rotation_keeps_the_interior_unstressed_but_not_the_free_surface() {
         assert!(r.energy_change.abs() < 0.01, "{f}: energy {}", r.energy_change);
     }
 }
+
+/// The cure named above: with the kernel-gradient correction (`simulation.gradient_correction =
+/// "bonet-lok"`) the velocity gradient of a rigid rotation is exact at the free surface too, so
+/// the surface stays as unstressed as the interior and the angular momentum holds.
+#[test]
+fn rigid_rotation_with_the_gradient_correction_leaves_the_free_surface_unstressed() {
+    let omega = 0.035;
+    let corrected = ["simulation.gradient_correction=bonet-lok".to_string()];
+    for f in FORMULATIONS {
+        let r = rigid_square_with(f, Motion::Rotation(omega), 20.0, 10, &corrected);
+        println!(
+            "{f}, corrected: first step: von Mises / (2 G omega dt) interior {:.2e}, surface {:.2e}; \
+             over 0.7 rad: von Mises interior {:.2e}, surface {:.2e} Mbar (centrifugal {:.2e}), velocity \
+             error {:.2e} of the rim speed, energy {:+.2e} of KE0, angular momentum {:+.2e}",
+            r.stress_first_step.0,
+            r.stress_first_step.1,
+            r.stress.0,
+            r.stress.1,
+            r.centrifugal,
+            r.velocity_error,
+            r.energy_change,
+            r.angular_momentum_change
+        );
+        assert!(r.outcome.ok(), "{f}: {}", r.outcome.status());
+        let w_dt = omega * r.outcome.dt_range.0;
+        // The surface now differs from the interior only by the integrator's O(omega dt).
+        assert!(r.stress_first_step.1 < w_dt, "{f}: surface {}", r.stress_first_step.1);
+        assert!(r.stress.1 < 3.0 * r.centrifugal, "{f}: the surface stress is {} Mbar", r.stress.1);
+        assert!(
+            r.angular_momentum_change.abs() < 0.01,
+            "{f}: angular momentum {}",
+            r.angular_momentum_change
+        );
+        assert!(r.energy_change.abs() < 0.01, "{f}: energy {}", r.energy_change);
+    }
+}

@@ -72,8 +72,9 @@ fn the_clamped_plate_pairs_when_it_bends_hard() {
         assert!(gentle.outcome.ok() && gentle.onset.is_none() && gentle.min_tension > 0.75, "{f}");
     }
     // Conventional over three periods: the lattice holds, energy is conserved, but the plate
-    // swings at less than half the thin-plate frequency (the measured failure: period 488 us
-    // against 228 us; docs/stability.md).
+    // swings too slowly: period 318 us against 228 us from thin-plate theory (docs/stability.md).
+    // It was 488 us while the clamp's boundary particles carried no stress; the rest is the
+    // free-surface deficiency (the gradient correction gives 286 us) and zero-energy modes.
     let (long, gentle, tip) = plate("conventional", 700.0, 70, false);
     show(&gentle);
     assert!(gentle.outcome.ok() && gentle.onset.is_none() && gentle.min_tension > 0.75);
@@ -85,7 +86,7 @@ fn the_clamped_plate_pairs_when_it_bends_hard() {
         long.drift_per_period, long.max_deviation, long.period
     );
     assert!(long.drift_per_period.abs() < 1e-3 && long.max_deviation < 0.01, "{long:?}");
-    assert!(period > 1.8 * long.period && period < 2.4 * long.period, "period {period}");
+    assert!(period > 1.25 * long.period && period < 1.55 * long.period, "period {period}");
     let (_, hard, _) = plate_swing("conventional", 0.005, 250.0, 25, false);
     show(&hard);
     assert!(hard.onset.is_some() && hard.min_tension < 0.1, "{}", hard.min_tension);

@@ -160,3 +160,42 @@ fn monaghan_viscosity_in_a_solid_dissipates_into_internal_energy() {
     let worst = mirror_asymmetry(&initial, &st);
     assert!(worst < 1e-10, "the impact is not mirror-symmetric ({worst:e})");
 }
+
+/// The kernel-gradient correction (Bonet and Lok 1999) changes the pair force from
+/// `(a sigma_i + b sigma_j) gW` to `(a sigma_i C_i + b sigma_j C_j) gW`, still antisymmetric in
+/// the pair: y-momentum stays zero to round-off, the impact mirror-symmetric, and the blocks still
+/// rebound, with the total energy conserved as well as without it.
+#[test]
+fn the_gradient_correction_keeps_momentum_and_symmetry_in_the_block_impact() {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/block.toml")).expect("case");
+    for f in FORMULATIONS {
+        let o = [format!("simulation.formulation={f}"), "simulation.gradient_correction=bonet-lok".into()];
+        let case = Case::from_toml_str(&text, &o).expect("valid");
+        let mut s = scene::build(&case).expect("build");
+        let (d0, initial) = (s.diagnostics(), s.state());
+        let mut worst_p: f64 = 0.0;
+        let mut rebound = false;
+        for t in case.output_times() {
+            s.advance_to(t).expect("stable");
+            worst_p = worst_p.max(s.diagnostics().momentum[1].abs());
+            let st = s.state();
+            let upper: Vec<usize> = (0..st.body.len()).filter(|&i| st.body[i] == 0).collect();
+            let vy = upper.iter().map(|&i| st.velocity[2 * i + 1]).sum::<f64>() / upper.len() as f64;
+            rebound |= vy > 0.0;
+        }
+        let d = s.diagnostics();
+        let drift = (d.total_energy() - d0.total_energy()) / d0.kinetic_energy;
+        let asymmetry = mirror_asymmetry(&initial, &s.state());
+        println!(
+            "{f}, corrected: max |P_y| {worst_p:.2e}, mirror asymmetry {asymmetry:.1e}, energy drift \
+             {drift:+.2e} of KE0, KE/KE0 at 2.5 us {:.3}, steps {}",
+            d.kinetic_energy / d0.kinetic_energy,
+            s.steps()
+        );
+        assert!(worst_p < 1e-12 * 0.5 * 6.24 * 0.01, "{f}: P_y {worst_p}");
+        assert!(asymmetry < 1e-10, "{f}: not mirror-symmetric ({asymmetry:e})");
+        assert!(rebound, "{f}: the upper block did not rebound");
+        assert!(drift.abs() < 0.03, "{f}: energy drift {drift}");
+    }
+}

@@ -725,11 +725,23 @@ pub struct RigidRow {
 }
 
 const SQUARE_HALF: Real = 0.2;
-const STEEL_SHEAR: Real = 0.8076923076923077;
+pub const STEEL_SHEAR: Real = 0.8076923076923077;
 
 /// Runs the elastic square in `motion` to `t_end` with `formulation`, sampling `samples` times.
 pub fn rigid_square(formulation: &str, motion: Motion, t_end: Real, samples: usize) -> RigidRow {
+    rigid_square_with(formulation, motion, t_end, samples, &[])
+}
+
+/// [`rigid_square`] with more case overrides (`key=value`).
+pub fn rigid_square_with(
+    formulation: &str,
+    motion: Motion,
+    t_end: Real,
+    samples: usize,
+    extra: &[String],
+) -> RigidRow {
     let mut o = motion.overrides();
+    o.extend_from_slice(extra);
     o.push(format!("simulation.formulation={formulation}"));
     o.push(format!("simulation.end_time={t_end:e}"));
     let case = case("stability_square", &o);

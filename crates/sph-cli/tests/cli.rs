@@ -140,7 +140,7 @@ fn an_energy_blow_up_exits_3_naming_the_courant_number() {
 }
 
 /// Each malformed input: the override, and what the message must name.
-const BAD: [(&str, &str); 12] = [
+const BAD: [(&str, &str); 14] = [
     ("simulation.formulation=moving-frame", "moving-frame-form2"),
     ("simulation.kernel=gaussian", "wendland-c2"),
     ("simulation.courant=2.5", "simulation.courant"),
@@ -153,6 +153,8 @@ const BAD: [(&str, &str); 12] = [
     ("output.interval=-0.1", "output.interval"),
     ("simulation.dimension=4", "simulation.dimension"),
     ("simulation.energy_growth_limit=-1", "simulation.energy_growth_limit"),
+    ("simulation.gradient_correction=bonet-lok", "simulation.gradient_correction"),
+    ("simulation.gradient_correction=shepard", "bonet-lok"),
 ];
 
 #[test]

@@ -96,6 +96,9 @@ pub struct SimulationSection {
     /// move (they do work) or the scene starts with no energy.
     #[serde(default = "default_energy_growth_limit")]
     pub energy_growth_limit: Real,
+    /// The kernel-gradient correction (solid scenes).
+    #[serde(default)]
+    pub gradient_correction: GradientCorrectionName,
 }
 
 fn default_energy_growth_limit() -> Real {
@@ -163,6 +166,18 @@ pub enum SmoothingLengthName {
     Constant,
     /// `h = eta (m / rho)^(1/D)`, following the density.
     Adaptive,
+}
+
+/// Kernel-gradient correction names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum GradientCorrectionName {
+    /// The plain kernel gradient.
+    #[default]
+    None,
+    /// Bonet and Lok's (1999) corrected gradient `B_i^-T gW`, in the velocity gradient and the
+    /// momentum equation alike: exact for linear velocity fields, free surfaces included.
+    BonetLok,
 }
 
 /// Energy equation names in case files.
@@ -643,6 +658,12 @@ impl Case {
                 }
                 None => {}
             }
+        }
+        if !solid && self.simulation.gradient_correction != GradientCorrectionName::None {
+            return Err(CaseError::at(
+                "simulation.gradient_correction",
+                "applies to solids only: give a material a `strength`, or set it to \"none\"",
+            ));
         }
         if solid && self.simulation.energy == EnergyName::Symmetric {
             return Err(CaseError::at(

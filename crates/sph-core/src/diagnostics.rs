@@ -1,5 +1,6 @@
-//! Conserved quantities of the evolving (active) particles; boundary particles are held and
-//! their constant mass and energy are left out.
+//! Conserved quantities of the active (moving) particles; boundary particles are held and their
+//! constant mass is left out. (In a solid scene the boundary particles' stress evolves, and
+//! `Simulation::diagnostics` adds their internal energy.)
 
 use crate::particles::Particles;
 use crate::types::{Real, Vector};

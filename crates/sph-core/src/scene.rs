@@ -4,8 +4,8 @@
 
 use crate::artificial_stress::ArtificialStress;
 use crate::case::{
-    BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, InitialDensityName, KernelName,
-    Shape, SmoothingLengthName, StrengthSection, ViscosityModel,
+    BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, GradientCorrectionName,
+    InitialDensityName, KernelName, Shape, SmoothingLengthName, StrengthSection, ViscosityModel,
 };
 use crate::contact::ContactPairs;
 use crate::diagnostics::Diagnostics;
@@ -42,7 +42,8 @@ pub struct State {
     pub smoothing_length: Vec<Real>,
     /// Body id.
     pub body: Vec<i32>,
-    /// Number of evolving particles (they come first; the rest are boundary particles).
+    /// Number of active particles, integrated in time (they come first; the rest are boundary
+    /// particles, moved with their prescribed velocity).
     pub active: usize,
     /// Cauchy stress `-p I + S`, `N x D x D` (solid scenes).
     pub stress: Option<Vec<Real>>,
@@ -279,6 +280,7 @@ pub fn settings(case: &Case) -> Settings {
         }),
         energy_growth_limit: (case.simulation.energy_growth_limit > 0.0)
             .then_some(case.simulation.energy_growth_limit),
+        gradient_correction: case.simulation.gradient_correction != GradientCorrectionName::None,
         ..Settings::default()
     }
 }

@@ -78,6 +78,9 @@ pub struct Settings {
     /// `Some(f)`: stop the run as unstable once the total energy has grown by more than `f`
     /// times its initial scale (see [`EnergyGuard`]); `None`: off.
     pub energy_growth_limit: Option<Real>,
+    /// Correct the kernel gradient after Bonet and Lok (1999), in the velocity gradient and the
+    /// momentum equation alike (solid scenes; see [`rates::solid_kinematics`]).
+    pub gradient_correction: bool,
 }
 
 /// The default of [`Settings::energy_growth_limit`]. Conservative runs stay within a few percent
@@ -112,6 +115,7 @@ impl Default for Settings {
             adaptive_smoothing: None,
             artificial_stress: None,
             energy_growth_limit: Some(DEFAULT_ENERGY_GROWTH_LIMIT),
+            gradient_correction: false,
         }
     }
 }
@@ -143,8 +147,18 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     strength: Vec<Strength>,
     /// Deviatoric stress and plastic strain, in solid scenes only.
     solid: Option<SolidState>,
-    /// Velocity gradients of the active particles (solid scenes; empty otherwise).
+    /// The particles whose density and stress evolve: all of them in a solid scene (a clamp of
+    /// boundary particles is part of the body and carries stress, only its motion is
+    /// prescribed), the active ones otherwise.
+    evolving: usize,
+    /// Velocity gradients of the evolving particles (solid scenes; empty otherwise).
     gradient: Vec<Matrix<D>>,
+    /// Gradient correction `C_i` of every particle (solid scenes; the identity where it is off,
+    /// and for boundary particles).
+    correction: Vec<Matrix<D>>,
+    /// `sigma_i C_i` of every particle, the stress the momentum equation's pair loop reads
+    /// (solid scenes; scratch of the force evaluation).
+    pair_stress: Vec<Matrix<D>>,
     /// Which bodies meet through contact.
     contact: ContactPairs,
     /// Deviatoric power per active particle (solid scenes; scratch of the update).
@@ -196,9 +210,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
         let h_max = particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         let support = K::SUPPORT * h_max;
+        let evolving = if solid { n } else { active };
         let mut search =
             NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
-        search.build(&particles.position, active);
+        search.build(&particles.position, evolving);
         let particles_h_cap: Vec<Real> =
             particles.smoothing_length[..active].iter().map(|h| MAX_SMOOTHING_GROWTH * h).collect();
         let mut sim = Self {
@@ -206,15 +221,18 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             materials,
             settings,
             search,
-            kinematics: vec![Kinematics::default(); active],
-            stable_dt: vec![Real::INFINITY; active],
+            kinematics: vec![Kinematics::default(); evolving],
+            stable_dt: vec![Real::INFINITY; evolving],
             h_cap: particles_h_cap,
             support,
             strength,
             solid: solid
                 .then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] }),
-            gradient: if solid { vec![Matrix::<D>::zeros(); active] } else { Vec::new() },
-            deviatoric_work: if solid { vec![0.0; active] } else { Vec::new() },
+            evolving,
+            gradient: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
+            correction: if solid { vec![Matrix::<D>::identity(); n] } else { Vec::new() },
+            pair_stress: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
+            deviatoric_work: if solid { vec![0.0; n] } else { Vec::new() },
             artificial: artificial_scratch(solid, &settings, n),
             walls,
             contact,
@@ -226,12 +244,13 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             energy_guard: None,
             _scheme: PhantomData,
         };
-        sim.forces();
+        // The kinematics first: they find the gradient correction the forces use.
         sim.kinematics_pass(0.0);
+        sim.forces();
         let (courant, viscosity) = (sim.settings.courant, sim.settings.viscosity);
         let p = &sim.particles;
         let kin = &sim.kinematics;
-        sim.next_dt = parallel::min_of(active, |i| {
+        sim.next_dt = parallel::min_of(evolving, |i| {
             let th = &p.thermo[i];
             let div_v = -kin[i].density_rate / th.density;
             stable_step(
@@ -241,7 +260,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 kin[i].max_relative_speed,
                 div_v,
                 &viscosity,
-            )
+            ) / kin[i].gradient_gain.max(1.0).sqrt()
         });
         sim.initial_dt = sim.next_dt;
         sim.check(0)?;
@@ -275,19 +294,20 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     ) -> Self {
         let particles = checkpoint.particles;
         let n = particles.len();
-        let active = particles.active;
+        let solid = checkpoint.solid.is_some();
+        let evolving = if solid { n } else { particles.active };
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         // The skin only decides when the list is rebuilt, never what the sums add.
         let mut search =
             NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
-        search.build(&particles.position, active);
+        search.build(&particles.position, evolving);
         let mut sim = Self {
             particles,
             materials,
             settings,
             search,
-            kinematics: vec![Kinematics::default(); active],
-            stable_dt: vec![Real::INFINITY; active],
+            kinematics: vec![Kinematics::default(); evolving],
+            stable_dt: vec![Real::INFINITY; evolving],
             h_cap: checkpoint.smoothing_length_cap,
             support,
             time: checkpoint.time,
@@ -296,13 +316,12 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             next_dt: checkpoint.next_dt,
             initial_dt: checkpoint.initial_dt,
             strength,
-            gradient: if checkpoint.solid.is_some() {
-                vec![Matrix::<D>::zeros(); active]
-            } else {
-                Vec::new()
-            },
-            deviatoric_work: if checkpoint.solid.is_some() { vec![0.0; active] } else { Vec::new() },
-            artificial: artificial_scratch(checkpoint.solid.is_some(), &settings, n),
+            evolving,
+            gradient: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
+            correction: if solid { vec![Matrix::<D>::identity(); n] } else { Vec::new() },
+            pair_stress: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
+            deviatoric_work: if solid { vec![0.0; n] } else { Vec::new() },
+            artificial: artificial_scratch(solid, &settings, n),
             walls,
             solid: checkpoint.solid,
             contact,
@@ -322,7 +341,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             return None;
         }
         let half = 0.5 * self.last_dt;
-        let (mut initial, mut scale) = (0.0, 0.0);
+        let held = self.held_internal_energy();
+        let (mut initial, mut scale) = (held, held.abs());
         for i in 0..p.active {
             let kinetic = 0.5 * p.mass[i] * (p.velocity[i] + p.acceleration[i] * half).norm_squared();
             let internal = p.mass[i] * p.thermo[i].internal_energy;
@@ -330,6 +350,13 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             scale += kinetic + internal.abs();
         }
         (scale > 0.0 && scale.is_finite()).then_some(EnergyGuard { initial, scale, limit })
+    }
+
+    /// The internal energy `sum m e` of the evolving boundary particles (a solid's clamp stores
+    /// strain energy), serially in particle order.
+    fn held_internal_energy(&self) -> Real {
+        let p = &self.particles;
+        (p.active..self.evolving).map(|i| p.mass[i] * p.thermo[i].internal_energy).sum()
     }
 
     /// The energy guard in force, if any.
@@ -394,7 +421,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 
     /// Conserved quantities of the active particles at the current time.
     pub fn diagnostics(&self) -> Diagnostics {
-        Diagnostics::of(&self.particles, &self.synchronised_velocity())
+        let mut d = Diagnostics::of(&self.particles, &self.synchronised_velocity());
+        d.internal_energy += self.held_internal_energy();
+        d
     }
 
     /// Advances to exactly `t_end`.
@@ -448,7 +477,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             }
         }
         // 3. neighbours.
-        self.search.update(&self.particles.position, active, self.support);
+        self.search.update(&self.particles.position, self.evolving, self.support);
         // 4. kinematics and the thermodynamic update.
         self.kinematics_pass(0.5 * dt);
         self.adapt_smoothing_lengths(dt);
@@ -460,7 +489,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
             self.support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
-            self.search.update(&self.particles.position, active, self.support);
+            self.search.update(&self.particles.position, self.evolving, self.support);
         }
         // 5. forces.
         self.forces();
@@ -493,8 +522,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 half_dt,
                 &self.contact,
                 monaghan.as_ref(),
+                self.settings.gradient_correction,
                 &mut self.kinematics,
                 &mut self.gradient,
+                &mut self.correction,
             );
             return;
         }
@@ -527,9 +558,16 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                     }
                     None => None,
                 };
+                let (th, s, c) = (&self.particles.thermo, &solid.deviatoric, &self.correction);
+                let corrected = self.settings.gradient_correction;
+                parallel::for_each_mut(&mut self.pair_stress, |i, t| {
+                    let sigma = Matrix::<D>::from_fn(|r, k| s[i][(r, k)])
+                        - Matrix::<D>::identity() * th[i].total_pressure();
+                    *t = if corrected { sigma * c[i] } else { sigma };
+                });
                 rates::solid_accelerations::<D, K, F>(
                     &self.particles,
-                    &solid.deviatoric,
+                    &self.pair_stress,
                     self.search.list(),
                     &self.contact,
                     artificial.as_ref().map(|m| (m, self.artificial.as_slice())),
@@ -620,7 +658,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// stress (Jaumann rate and the material's return map, from the formulation's own `L`),
     /// energy with the time-centred work `(sigma - q I) : D`, pressure, wave speed, stable step.
     fn update_solid(&mut self, dt: Real) {
-        let active = self.particles.active;
+        let evolving = self.evolving;
         let vnr = self.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
         let courant = self.settings.courant;
@@ -633,8 +671,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
         let work = &mut self.deviatoric_work;
         parallel::for_each_mut3(
-            &mut deviatoric[..active],
-            &mut plastic_strain[..active],
+            &mut deviatoric[..evolving],
+            &mut plastic_strain[..evolving],
             work,
             |i, s, eps, w| {
                 let l = crate::strength::embed(&gradient[i]);
@@ -646,7 +684,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         );
         // 2. Density, energy (pressure work time-centred), pressure, wave speed, stable step.
         let work = &self.deviatoric_work;
-        parallel::for_each_mut2(&mut p.thermo[..active], &mut self.stable_dt, |i, th, stable| {
+        parallel::for_each_mut2(&mut p.thermo[..evolving], &mut self.stable_dt, |i, th, stable| {
             let k = &kin[i];
             let mat = material[i] as usize;
             let eos = &materials[mat];
@@ -669,7 +707,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 sound_speed: c,
                 viscous_pressure: q,
             };
-            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, &viscosity);
+            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, &viscosity)
+                / k.gradient_gain.max(1.0).sqrt();
         });
         self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
     }
@@ -708,7 +747,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         if let Some(guard) = self.energy_guard {
             // Serial, in particle order: the step it stops at does not depend on the threads.
             let half = 0.5 * self.last_dt;
-            let (mut energy, mut fastest, mut top) = (0.0, 0, -1.0);
+            let (mut energy, mut fastest, mut top) = (self.held_internal_energy(), 0, -1.0);
             for i in 0..p.active {
                 let v2 = (p.velocity[i] + p.acceleration[i] * half).norm_squared();
                 energy += p.mass[i] * (0.5 * v2 + p.thermo[i].internal_energy);
@@ -736,8 +775,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             }
         }
         if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
-            let particle =
-                (0..p.active).min_by(|&a, &b| self.stable_dt[a].total_cmp(&self.stable_dt[b])).unwrap_or(0);
+            let particle = (0..self.stable_dt.len())
+                .min_by(|&a, &b| self.stable_dt[a].total_cmp(&self.stable_dt[b]))
+                .unwrap_or(0);
             return Err(Instability {
                 step,
                 time: self.time,

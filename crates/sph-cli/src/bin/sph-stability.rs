@@ -1307,8 +1307,11 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
     );
     r.csv("long.csv", "case,formulation,periods,energy", &csv);
     r.progress("plate diagnosis");
-    let quarter = [clamped_quarter_period(0.02), clamped_quarter_period(0.01)];
-    let free = [free_plate_period(0.02), free_plate_period(0.01)];
+    let quarter = [clamped_quarter_period(0.02, false), clamped_quarter_period(0.01, false)];
+    let free = [free_plate_period(0.02, false), free_plate_period(0.01, false)];
+    let quarter_corrected = [clamped_quarter_period(0.02, true), clamped_quarter_period(0.01, true)];
+    let free_corrected = [free_plate_period(0.02, true), free_plate_period(0.01, true)];
+    let p1 = |p: Option<Real>| p.map_or("-".into(), |p| format!("{p:.1}"));
     let free_theory = 2.0 * std::f64::consts::PI
         / (4.730f64.powi(2) / 4.0 * (2.1 / 0.91 * 0.04 / (12.0 * 7.8) as Real).sqrt());
     r.para(&format!(
@@ -1319,17 +1322,33 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
          dx = 0.01 (theory 228 us). A free-free plate of the same size, started in its first \
          symmetric bending mode through the API, swings with a period of {} and {} us at the two \
          spacings (thin-plate theory {:.1} us). So the plate is too soft in bending, and refining \
-         makes it softer. Candidate causes, not separated here: the boundary-particle clamp \
-         carries no stress (it cannot hold a moment); the free-surface kernel deficiency of \
-         section 1 (half the plate's particle rows lie within 2h of a surface); and lattice \
-         disorder, which sets in sooner on finer lattices.",
+         makes it softer. Three causes, separated: (1) *the clamp*. Its boundary particles used to \
+         carry no stress, so the root held no moment (the clamped period was 488 us); they now \
+         evolve density and stress like the body, with only their motion prescribed. (2) *The \
+         free-surface kernel deficiency* of section 1: with the kernel-gradient correction \
+         (`simulation.gradient_correction = \"bonet-lok\"`) the same runs give {:.0} and {:.0} us \
+         clamped and {} and {} us free; the correction also gives the free plate's stretching \
+         mode the plate wave speed (period 0.9% short, against 3.7% long without; \
+         tests/validation_gradient_correction.rs), so what is \
+         left is not the surfaces. (3) *Zero-energy modes*: the error still grows on the finer \
+         lattice. A displacement fit over each particle's nearest neighbours shows strains 2 to \
+         8 times what the stress holds, while the stress matches the kernel-weighted strain \
+         exactly: the lattice deforms in patterns the kernel sums do not see. A trial hourglass \
+         damping of the part of v_ij that L does not explain (not kept: it also damped the swing \
+         and its work was not accounted) brought the free plate to 38.6 and 39.3 us at the two \
+         spacings, nearly independent of dx. Hourglass control (Ganzenmueller 2015) or stress \
+         points are the cures to build.",
         e2(drift),
         head.plate_period_ratio,
         quarter[0],
         quarter[1],
-        free[0].map_or("-".into(), |p| format!("{p:.1}")),
-        free[1].map_or("-".into(), |p| format!("{p:.1}")),
-        free_theory
+        p1(free[0]),
+        p1(free[1]),
+        free_theory,
+        quarter_corrected[0],
+        quarter_corrected[1],
+        p1(free_corrected[0]),
+        p1(free_corrected[1]),
     ));
     r.image("energy_drift.png", "Total energy change over the initial kinetic energy against time in periods: the 1D bar (60 periods) and the clamped plate");
     r.image(
@@ -1341,8 +1360,12 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
 /// Four times the time at which the clamped plate's tip (swinging at tip speed 0.002 cm/us,
 /// conventional) first reaches its largest displacement, at spacing `dx`: a quarter-period
 /// estimate of the period that needs no full swing.
-fn clamped_quarter_period(dx: Real) -> Real {
-    let o = vec![format!("simulation.spacing={dx}"), "simulation.end_time=250.0".to_string()];
+fn clamped_quarter_period(dx: Real, corrected: bool) -> Real {
+    let o = vec![
+        format!("simulation.spacing={dx}"),
+        "simulation.end_time=250.0".to_string(),
+        correction(corrected),
+    ];
     let case = case("stability_plate", &o);
     let out = run(&case, plain(&case).expect("builds"), &Plan::every(250.0, 100).keep());
     let (tip, y0) = tip_of(&out.initial, 0.1);
@@ -1353,8 +1376,9 @@ fn clamped_quarter_period(dx: Real) -> Real {
 
 /// The period of the free plate (the clamp removed) started with `v_y = w ((x - 1)^2 - 1/3)`,
 /// near its first symmetric bending mode, from the tip's displacement relative to the middle.
-fn free_plate_period(dx: Real) -> Option<Real> {
+fn free_plate_period(dx: Real, corrected: bool) -> Option<Real> {
     let o = vec![
+        correction(corrected),
         format!("simulation.spacing={dx}"),
         "simulation.end_time=120.0".to_string(),
         "bodies.0.velocity=[0.0,0.0]".into(),
@@ -1382,6 +1406,11 @@ fn free_plate_period(dx: Real) -> Option<Real> {
         .collect();
     let times: Vec<Real> = out.samples.iter().map(|s| s.time).collect();
     measured_period(&times, &signal)
+}
+
+/// The override choosing the kernel-gradient correction or not.
+fn correction(corrected: bool) -> String {
+    format!("simulation.gradient_correction={}", if corrected { "bonet-lok" } else { "none" })
 }
 
 /// The particle at the plate's far end at mid-thickness `y_mid`, and its initial y.
@@ -1593,8 +1622,9 @@ fn defects(r: &mut Report, head: &Headline) {
             "**Rigid rotation is not preserved at free surfaces** (all formulations): the surface \
              particles see a shear strain rate of about {:.2} omega, so a rotating free body \
              builds spurious stress {:.0} times the centrifugal one and loses {:.0}% of its \
-             angular momentum in 0.7 rad. Cure: a kernel-gradient (first-order) correction of the \
-             velocity gradient.",
+             angular momentum in 0.7 rad. Cure, now an option: the kernel-gradient correction \
+             (`simulation.gradient_correction = \"bonet-lok\"`), with which the surface stays as \
+             unstressed as the interior (tests/stability_rigid_motion.rs).",
             head.rotation.0,
             head.rotation_stress_ratio,
             -100.0 * head.rotation.1
@@ -1633,8 +1663,10 @@ fn defects(r: &mut Report, head: &Headline) {
         },
         format!(
             "**The plate's bending frequency is off**: the clamped plate swings with {:.2} times \
-             the thin-plate period, worse on finer lattices; cause not yet isolated (clamp of \
-             stress-free boundary particles, free-surface deficiency, lattice disorder).",
+             the thin-plate period, worse on finer lattices. Fixed: the clamp now carries stress \
+             (it was 2.14 times). The kernel-gradient correction removes the free-surface part. \
+             Left: zero-energy modes of the kernel sums, which need hourglass control (section \
+             5).",
             head.plate_period_ratio
         ),
         "**Form 2** stops on every problem that puts much denser neighbours next to a particle \
