@@ -2,41 +2,72 @@
 //! 227 m/s; at 80 us the finite-element references give an impact-face radius of 7.12 mm (Simo
 //! 1992; 7.11 Zienkiewicz 1998, 7.22 Foulk 2021) and a length of 21.42 to 21.48 mm.
 //!
-//! Measured (the case as committed: dx = 0.4 mm, h = 2 dx, 16,848 particles, 666 steps):
-//! conventional length 20.59 mm (-4.0%), face radius 6.79 mm (-4.6%), max plastic strain 3.31,
-//! energy +3.2%; moving-frame form 1: 20.74 mm (-3.3%), 6.81 mm (-4.4%), 2.46, -1.6%. The face
-//! radius is within the 5% the issue asks, by a thin margin. The length is short
-//! by about 4% with every variant tried (h = 1.3, 1.6 or 2 dx; dx = 0.4 or 0.32 mm; cubic or
-//! Wendland kernel; with or without artificial viscosity: 20.55 to 20.70 mm), against the 3%
-//! the issue asks: that gap is open (issue #3's note), so the length bound here is a regression
-//! bound at 5%, not the target.
+//! Measured (the case as committed: dx = 0.4 mm, h = 2 dx, 16,848 particles, conventional):
+//! - with the kernel-gradient correction (`simulation.gradient_correction = "bonet-lok"`, the
+//!   case's setting): length 21.37 mm (-0.4%), face radius 6.96 mm (-2.2%), max plastic strain
+//!   4.10, energy +0.4%, mean axial speed -5e-5 cm/us at the end: within the issue's 3% and 5%;
+//! - without it: length 20.59 mm (-4.0%), face radius 6.79 mm (-4.6%), energy +3.2%. The bar's
+//!   free surface is where the plain kernel sum is wrong, and the length was short by 3-4% with
+//!   every resolution, kernel, smoothing length and viscosity tried; pinned here so that the
+//!   difference the correction makes stays visible.
 
 #[path = "common/taylor_bar.rs"]
 mod taylor_bar;
 
-#[test]
-fn taylor_bar_conventional_against_finite_elements() {
-    let run = taylor_bar::run(&["simulation.formulation=conventional".to_string()], 10.0).expect("stable");
-    let (length, radius) = (run.length(), run.radius());
+/// Runs the case with `overrides`, prints what it measured, and returns the run.
+fn measured(overrides: &[&str]) -> taylor_bar::TaylorRun {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let run = taylor_bar::run(&o, 10.0).expect("stable");
     println!(
-        "{} particles, {} steps, {:.1} s: length {length:.2} mm, face radius {radius:.2} mm, max plastic strain {:.2}, energy {:.4e} -> {:.4e}, mean v_z {:.2e}",
-        run.particles, run.steps, run.wall_seconds, run.max_plastic_strain, run.energy.0, run.energy.1, run.final_axial_velocity
+        "{overrides:?}: {} particles, {} steps, {:.1} s: length {:.2} mm, face radius {:.2} mm, max plastic \
+         strain {:.2}, energy {:.4e} -> {:.4e}, mean v_z {:.2e}",
+        run.particles,
+        run.steps,
+        run.wall_seconds,
+        run.length(),
+        run.radius(),
+        run.max_plastic_strain,
+        run.energy.0,
+        run.energy.1,
+        run.final_axial_velocity
     );
     for (t, l, r) in &run.history {
         println!("  t = {t:4.0} us: length {l:.2} mm, face radius {r:.2} mm");
     }
+    run
+}
+
+#[test]
+fn taylor_bar_conventional_against_finite_elements() {
+    let run = measured(&["simulation.formulation=conventional"]);
+    let (length, radius) = (run.length(), run.radius());
+    assert!((length / 21.45 - 1.0).abs() < 0.03, "length {length:.2} mm is not within 3% of 21.45 mm");
     assert!((radius / 7.12 - 1.0).abs() < 0.05, "face radius {radius:.2} mm is not within 5% of 7.12 mm");
-    assert!((length / 21.45 - 1.0).abs() < 0.05, "length {length:.2} mm is not within 5% of 21.45 mm");
-    // The bar has stopped: its mean axial speed is a few per cent of the impact speed at most.
+    // The bar has stopped: its mean axial speed is below 1% of the impact speed.
     assert!(
-        run.final_axial_velocity.abs() < 0.05 * 0.0227,
+        run.final_axial_velocity.abs() < 0.01 * 0.0227,
         "still moving at {:.2e}",
         run.final_axial_velocity
     );
     // The plastic strain concentrates at the face: finite elements give about 3 there.
     assert!((2.0..4.5).contains(&run.max_plastic_strain), "max plastic strain {}", run.max_plastic_strain);
-    // The wall is conservative and the energy equation time-centred: energy moves by a few per
-    // cent (+3.2% measured; it falls with the Courant number, as the time error does).
+    // The wall is conservative and the energy equation time-centred (+0.4% measured).
+    let drift = (run.energy.1 - run.energy.0) / run.energy.0;
+    assert!(drift.abs() < 0.02, "energy drift {drift:+.3}");
+}
+
+#[test]
+fn taylor_bar_without_the_gradient_correction_is_short() {
+    let run = measured(&["simulation.formulation=conventional", "simulation.gradient_correction=none"]);
+    let (length, radius) = (run.length(), run.radius());
+    assert!((radius / 7.12 - 1.0).abs() < 0.05, "face radius {radius:.2} mm is not within 5% of 7.12 mm");
+    // The measured failure, pinned: 20.59 mm, 4% short.
+    assert!(length > 20.3 && length < 20.9, "length {length:.2} mm: update the notes if this moved");
+    assert!(
+        run.final_axial_velocity.abs() < 0.05 * 0.0227,
+        "still moving at {:.2e}",
+        run.final_axial_velocity
+    );
     let drift = (run.energy.1 - run.energy.0) / run.energy.0;
     assert!(drift.abs() < 0.05, "energy drift {drift:+.3}");
 }

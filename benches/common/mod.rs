@@ -51,7 +51,12 @@ pub fn block(formulation: &str, dx: f64) -> Case {
 pub fn taylor_bar(formulation: &str) -> Case {
     case(
         "taylor_bar.toml",
-        &[format!("simulation.formulation={formulation}"), "simulation.spacing=0.0275".into()],
+        &[
+            format!("simulation.formulation={formulation}"),
+            "simulation.spacing=0.0275".into(),
+            // The plain kernel gradient, as in docs/performance.md (the case corrects it).
+            "simulation.gradient_correction=none".into(),
+        ],
     )
 }
 
