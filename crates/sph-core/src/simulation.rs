@@ -151,18 +151,10 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     /// boundary particles is part of the body and carries stress, only its motion is
     /// prescribed), the active ones otherwise.
     evolving: usize,
-    /// Velocity gradients of the evolving particles (solid scenes; empty otherwise).
-    gradient: Vec<Matrix<D>>,
-    /// Gradient correction `C_i` of every particle (solid scenes; the identity where it is off,
-    /// and for boundary particles).
-    correction: Vec<Matrix<D>>,
-    /// `sigma_i C_i` of every particle, the stress the momentum equation's pair loop reads
-    /// (solid scenes; scratch of the force evaluation).
-    pair_stress: Vec<Matrix<D>>,
+    /// Per-particle scratch of the solid pair loops (empty in a fluid scene).
+    scratch: SolidScratch<D>,
     /// Which bodies meet through contact.
     contact: ContactPairs,
-    /// Deviatoric power per active particle (solid scenes; scratch of the update).
-    deviatoric_work: Vec<Real>,
     /// Rigid walls.
     walls: Vec<Wall<D>>,
     /// Artificial stress tensors `R_i` of all particles (when enabled; empty otherwise).
@@ -229,10 +221,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             solid: solid
                 .then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] }),
             evolving,
-            gradient: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
-            correction: if solid { vec![Matrix::<D>::identity(); n] } else { Vec::new() },
-            pair_stress: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
-            deviatoric_work: if solid { vec![0.0; n] } else { Vec::new() },
+            scratch: SolidScratch::new(solid, n),
             artificial: artificial_scratch(solid, &settings, n),
             walls,
             contact,
@@ -317,10 +306,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             initial_dt: checkpoint.initial_dt,
             strength,
             evolving,
-            gradient: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
-            correction: if solid { vec![Matrix::<D>::identity(); n] } else { Vec::new() },
-            pair_stress: if solid { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
-            deviatoric_work: if solid { vec![0.0; n] } else { Vec::new() },
+            scratch: SolidScratch::new(solid, n),
             artificial: artificial_scratch(solid, &settings, n),
             walls,
             solid: checkpoint.solid,
@@ -524,8 +510,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 monaghan.as_ref(),
                 self.settings.gradient_correction,
                 &mut self.kinematics,
-                &mut self.gradient,
-                &mut self.correction,
+                &mut self.scratch.gradient,
+                &mut self.scratch.correction,
             );
             return;
         }
@@ -558,16 +544,16 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                     }
                     None => None,
                 };
-                let (th, s, c) = (&self.particles.thermo, &solid.deviatoric, &self.correction);
+                let (th, s, c) = (&self.particles.thermo, &solid.deviatoric, &self.scratch.correction);
                 let corrected = self.settings.gradient_correction;
-                parallel::for_each_mut(&mut self.pair_stress, |i, t| {
+                parallel::for_each_mut(&mut self.scratch.pair_stress, |i, t| {
                     let sigma = Matrix::<D>::from_fn(|r, k| s[i][(r, k)])
                         - Matrix::<D>::identity() * th[i].total_pressure();
                     *t = if corrected { sigma * c[i] } else { sigma };
                 });
                 rates::solid_accelerations::<D, K, F>(
                     &self.particles,
-                    &self.pair_stress,
+                    &self.scratch.pair_stress,
                     self.search.list(),
                     &self.contact,
                     artificial.as_ref().map(|m| (m, self.artificial.as_slice())),
@@ -663,13 +649,13 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let viscosity = self.settings.viscosity;
         let courant = self.settings.courant;
         let (materials, strength) = (&self.materials, &self.strength);
-        let (kin, gradient) = (&self.kinematics, &self.gradient);
+        let (kin, gradient) = (&self.kinematics, &self.scratch.gradient);
         let Some(solid) = self.solid.as_mut() else { return };
         let p = &mut self.particles;
         let (h, material) = (&p.smoothing_length, &p.material);
         let SolidState { deviatoric, plastic_strain } = solid;
         // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
-        let work = &mut self.deviatoric_work;
+        let work = &mut self.scratch.deviatoric_work;
         parallel::for_each_mut3(
             &mut deviatoric[..evolving],
             &mut plastic_strain[..evolving],
@@ -683,7 +669,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             },
         );
         // 2. Density, energy (pressure work time-centred), pressure, wave speed, stable step.
-        let work = &self.deviatoric_work;
+        let work = &self.scratch.deviatoric_work;
         parallel::for_each_mut2(&mut p.thermo[..evolving], &mut self.stable_dt, |i, th, stable| {
             let k = &kin[i];
             let mat = material[i] as usize;
@@ -789,6 +775,32 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             });
         }
         Ok(())
+    }
+}
+
+/// The per-particle arrays of the solid pair loops, all particles long in a solid scene and empty
+/// in a fluid one.
+#[derive(Clone, Debug)]
+struct SolidScratch<const D: usize> {
+    /// Velocity gradients `L_i`.
+    gradient: Vec<Matrix<D>>,
+    /// Gradient corrections `C_i` (the identity where the correction is off).
+    correction: Vec<Matrix<D>>,
+    /// `sigma_i C_i`, the stress the momentum equation's pair loop reads.
+    pair_stress: Vec<Matrix<D>>,
+    /// Deviatoric power `(S^n + S^{n+1})/2 : D`.
+    deviatoric_work: Vec<Real>,
+}
+
+impl<const D: usize> SolidScratch<D> {
+    fn new(solid: bool, n: usize) -> Self {
+        let n = if solid { n } else { 0 };
+        Self {
+            gradient: vec![Matrix::<D>::zeros(); n],
+            correction: vec![Matrix::<D>::identity(); n],
+            pair_stress: vec![Matrix::<D>::zeros(); n],
+            deviatoric_work: vec![0.0; n],
+        }
     }
 }
 
