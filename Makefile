@@ -10,8 +10,11 @@ CARGO ?= cargo
 
 test: rust-test python-test
 
+# The benches are compiled too (not run: benchmarks measure, tests assert), so that an API
+# change cannot leave them broken.
 rust-test:
 	$(CARGO) test --release --workspace
+	$(CARGO) bench --workspace --no-run
 
 python-test: python-module
 	$(CARGO) build --release --bin sph

@@ -243,6 +243,8 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
         let mut stepped = sim.clone();
         let mut kin = vec![Kinematics::default(); active];
         let mut gradient = vec![Matrix::<2>::zeros(); active];
+        let mut correction = vec![Matrix::<2>::identity(); active];
+        let mut stress = vec![Matrix::<2>::zeros(); sim.particles().len()];
         let mut acceleration = vec![Vector::<2>::zeros(); active];
         let pieces = interleaved_pieces(
             &mut stepped,
@@ -254,16 +256,25 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
                     0.5 * s.last_dt(),
                     &contact,
                     None,
+                    false,
                     &mut kin,
                     &mut gradient,
+                    &mut correction,
                 )
             },
             &mut |s: &Sim| {
+                // sigma = S - (p + q) I per particle, as the solver builds it before the loop.
+                let (th, dev) = (&s.particles().thermo, &s.solid().expect("a solid scene").deviatoric);
+                for (i, t) in stress.iter_mut().enumerate() {
+                    *t = Matrix::<2>::from_fn(|r, k| dev[i][(r, k)])
+                        - Matrix::<2>::identity() * th[i].total_pressure();
+                }
                 rates::solid_accelerations::<2, CubicSpline, Conventional>(
                     s.particles(),
-                    &s.solid().expect("a solid scene").deviatoric,
+                    &stress,
                     s.neighbours().list(),
                     &contact,
+                    None,
                     None,
                     None,
                     &mut acceleration,
@@ -294,6 +305,7 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
     let half_dt = 0.5 * sim.last_dt();
     let mut kin = vec![Kinematics::default(); active];
     let mut gradient = vec![Matrix::<2>::zeros(); active];
+    let mut correction = vec![Matrix::<2>::identity(); active];
     let mut acceleration = vec![Vector::<2>::zeros(); active];
     group.bench_function("kinematics", |b| {
         b.iter(|| {
@@ -303,19 +315,27 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
                 half_dt,
                 &contact,
                 None,
+                false,
                 &mut kin,
                 &mut gradient,
+                &mut correction,
             )
         })
     });
-    let deviatoric = &sim.solid().expect("a solid scene").deviatoric;
+    let (th, dev) = (&sim.particles().thermo, &sim.solid().expect("a solid scene").deviatoric);
+    let stress: Vec<Matrix<2>> = (0..sim.particles().len())
+        .map(|i| {
+            Matrix::<2>::from_fn(|r, k| dev[i][(r, k)]) - Matrix::<2>::identity() * th[i].total_pressure()
+        })
+        .collect();
     group.bench_function("forces", |b| {
         b.iter(|| {
             rates::solid_accelerations::<2, CubicSpline, Conventional>(
                 sim.particles(),
-                deviatoric,
+                &stress,
                 sim.neighbours().list(),
                 &contact,
+                None,
                 None,
                 None,
                 &mut acceleration,

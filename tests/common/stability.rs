@@ -1347,10 +1347,7 @@ pub fn plate_swing(
         .unwrap_or(0);
     let y0 = s0.position[2 * tip + 1];
     let tip_y: Vec<Real> = outcome.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
-    let e = 2.1 / (1.0 - 0.09);
-    let k = 1.875 / 2.0;
-    let omega = (e * 0.04 * k * k * k * k / (12.0 * 7.8) as Real).sqrt();
-    let period = 2.0 * std::f64::consts::PI / omega;
+    let period = clamped_plate_theory();
     let label = format!("clamped plate, tip {} cm/us", 2.0 * w);
     let long = long_row(formulation, label.clone(), period, outcome.clone());
     let tension = tension_row(formulation, label, artificial, outcome);
@@ -1690,4 +1687,156 @@ pub fn form2_on_sod() -> Form2Failure {
 /// Numbers in scientific notation with two decimals, for messages.
 pub fn sci(values: &[Real]) -> String {
     values.iter().map(|v| format!("{v:+.2e}")).collect::<Vec<_>>().join(", ")
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plate diagnosis: the bending period on two lattices, clamped and free
+
+/// The override choosing the kernel-gradient correction or not.
+pub fn correction(corrected: bool) -> String {
+    format!("simulation.gradient_correction={}", if corrected { "bonet-lok" } else { "none" })
+}
+
+/// The particle at the plate's far end at mid-thickness `y_mid`, and its initial y.
+pub fn tip_of(s0: &State, y_mid: Real) -> (usize, Real) {
+    let tip = (0..s0.active)
+        .max_by(|&a, &b| {
+            let score = |i: usize| s0.position[2 * i] - (s0.position[2 * i + 1] - y_mid).abs();
+            score(a).total_cmp(&score(b))
+        })
+        .unwrap_or(0);
+    (tip, s0.position[2 * tip + 1])
+}
+
+/// Four times the time at which the clamped plate's tip (swinging at tip speed 0.002 cm/us,
+/// conventional) first reaches its largest displacement, at spacing `dx` with the overrides
+/// `extra`: a quarter-period estimate of the period that needs no full swing.
+pub fn clamped_quarter_period(dx: Real, extra: &[String]) -> Real {
+    let mut o = vec![format!("simulation.spacing={dx}"), "simulation.end_time=250.0".to_string()];
+    o.extend_from_slice(extra);
+    let case = case("stability_plate", &o);
+    let out = run(&case, plain(&case).expect("builds"), &Plan::every(250.0, 100).keep());
+    let (tip, y0) = tip_of(&out.initial, 0.1);
+    let ys: Vec<Real> = out.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
+    let k = (0..ys.len()).max_by(|&a, &b| ys[a].total_cmp(&ys[b])).unwrap_or(0);
+    4.0 * out.samples[k].time
+}
+
+/// The thin-plate period of the free-free plate (2 x 0.2 cm, steel, plane strain) in its first
+/// symmetric bending mode.
+pub fn free_plate_theory() -> Real {
+    let e = 2.1 / (1.0 - 0.09);
+    2.0 * std::f64::consts::PI / (4.730f64.powi(2) / 4.0 * (e * 0.04 / (12.0 * 7.8) as Real).sqrt())
+}
+
+/// The factor by which shear deformation and rotary inertia lengthen a bending period of the
+/// 2.0 x 0.2 cm steel plate (plane strain) over thin-plate theory, to first order (Timoshenko):
+/// `1 / (1 - (beta L)^2 (r/L)^2 (1 + E'/(kappa G)) / 2)`, `r^2 = H^2/12`, `kappa = 5/6`, exact for
+/// simply supported ends and an estimate for others. 1.043 for the free plate's first mode
+/// (`beta L = 4.730`), 1.007 for the clamped one's (1.875).
+pub fn timoshenko_factor(beta_l: Real) -> Real {
+    let (length, thickness) = (2.0, 0.2);
+    let (e, g) = (2.1 / (1.0 - 0.09), STEEL_SHEAR);
+    let slenderness = thickness * thickness / 12.0 / (length * length);
+    1.0 / (1.0 - 0.5 * beta_l * beta_l * slenderness * (1.0 + e / (5.0 / 6.0 * g)))
+}
+
+/// The thin-plate period of the clamped plate (2.0 x 0.2 cm steel, plane strain): 228 us.
+pub fn clamped_plate_theory() -> Real {
+    let e = 2.1 / (1.0 - 0.09);
+    let k = 1.875 / 2.0;
+    2.0 * std::f64::consts::PI / (e * 0.04 * k * k * k * k / (12.0 * 7.8) as Real).sqrt()
+}
+
+/// How the clamped plate swung.
+#[derive(Clone, Debug)]
+pub struct ClampedPlate {
+    /// The tip's period, if it swung through two upward crossings.
+    pub period: Option<Real>,
+    /// The largest change of the total energy over the initial kinetic energy.
+    pub energy_change: Real,
+    /// The run.
+    pub outcome: Outcome,
+}
+
+/// The clamped plate of the case swinging with `v_y = w x` (w = 0.001 /us) at spacing `dx` with
+/// the overrides `extra`, for `t_end` us, sampled every 2 us.
+pub fn clamped_plate(dx: Real, extra: &[String], t_end: Real) -> ClampedPlate {
+    let mut o = vec![format!("simulation.spacing={dx}"), format!("simulation.end_time={t_end:e}")];
+    o.extend_from_slice(extra);
+    let case = case("stability_plate", &o);
+    let out = run(&case, plain(&case).expect("builds"), &Plan::every(t_end, (t_end / 2.0) as usize).keep());
+    let (tip, y0) = tip_of(&out.initial, 0.1);
+    let ys: Vec<Real> = out.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
+    let ts: Vec<Real> = out.samples.iter().map(|s| s.time).collect();
+    let e0 = out.first().total();
+    ClampedPlate {
+        period: measured_period(&ts, &ys),
+        energy_change: out.samples.iter().map(|s| (s.total() - e0).abs()).fold(0.0, Real::max)
+            / out.first().kinetic,
+        outcome: out,
+    }
+}
+
+/// How the free plate swung.
+#[derive(Clone, Debug)]
+pub struct FreePlate {
+    /// The measured period (from the tip's displacement relative to the middle), if it swung
+    /// through two upward crossings.
+    pub period: Option<Real>,
+    /// The swing's amplitude (half the range of that signal) in the last period over that in the
+    /// first.
+    pub amplitude_ratio: Real,
+    /// The largest change of the total energy over the initial kinetic energy.
+    pub energy_change: Real,
+    /// The run.
+    pub outcome: Outcome,
+}
+
+/// The free plate (the clamp removed) started with `v_y = w ((x - 1)^2 - 1/3)`, near its first
+/// symmetric bending mode, at spacing `dx` with the overrides `extra`, for `t_end` us.
+pub fn free_plate(dx: Real, extra: &[String], t_end: Real) -> FreePlate {
+    let mut o = vec![
+        format!("simulation.spacing={dx}"),
+        format!("simulation.end_time={t_end:e}"),
+        "bodies.0.velocity=[0.0,0.0]".into(),
+        "bodies.0.velocity_gradient=[[0.0,0.0],[0.0,0.0]]".into(),
+    ];
+    o.extend_from_slice(extra);
+    let mut case = case("stability_plate", &o);
+    case.bodies.truncate(1);
+    let w = 0.002;
+    let field = move |x: &[Real], _body: i32| Some(vec![0.0, w * ((x[0] - 1.0).powi(2) - 1.0 / 3.0)]);
+    let built = typed(&case, &Typed { velocity: Some(&field), without_term: false }).expect("builds");
+    let out = run(&case, built, &Plan::every(t_end, (2.0 * t_end) as usize).keep());
+    let s0 = &out.initial;
+    let (tip, tip0) = tip_of(s0, 0.1);
+    let mid = (0..s0.active)
+        .min_by(|&a, &b| {
+            let score = |i: usize| (s0.position[2 * i] - 1.0).abs() + (s0.position[2 * i + 1] - 0.1).abs();
+            score(a).total_cmp(&score(b))
+        })
+        .unwrap_or(0);
+    let mid0 = s0.position[2 * mid + 1];
+    let signal: Vec<Real> = out
+        .states
+        .iter()
+        .map(|st| (st.position[2 * tip + 1] - tip0) - (st.position[2 * mid + 1] - mid0))
+        .collect();
+    let times: Vec<Real> = out.samples.iter().map(|s| s.time).collect();
+    let period = measured_period(&times, &signal);
+    let swing = |a: Real, b: Real| {
+        let inside = || times.iter().zip(&signal).filter(move |(t, _)| **t >= a && **t <= b).map(|(_, y)| *y);
+        0.5 * (inside().fold(Real::MIN, Real::max) - inside().fold(Real::MAX, Real::min))
+    };
+    let p = period.unwrap_or(free_plate_theory());
+    let end = times.last().copied().unwrap_or(0.0);
+    let ke0 = out.first().kinetic;
+    let e0 = out.first().total();
+    FreePlate {
+        period,
+        amplitude_ratio: swing(end - p, end) / swing(0.0, p),
+        energy_change: out.samples.iter().map(|s| (s.total() - e0).abs()).fold(0.0, Real::max) / ke0,
+        outcome: out,
+    }
 }

@@ -342,6 +342,9 @@ pub fn write_restart(dir: &Path, solver: &dyn Solver) -> Result<(), SnapshotErro
         fields.push(real("deviatoric", vec![n, 3, 3], &s.deviatoric));
         fields.push(real("plastic_strain", vec![n], &s.plastic_strain));
     }
+    if !s.reference_position.is_empty() {
+        fields.push(real("reference_position", vec![n, s.dimension], &s.reference_position));
+    }
     write_snapshot(path, &header, &fields, false)?;
     // The integrator's clock, in a small text file beside it (`{:?}` prints each f64 exactly).
     let clock = format!(
@@ -421,6 +424,7 @@ pub fn read_restart(dir: &Path) -> Result<RestartState, RunError> {
         material: int.remove("material").ok_or_else(|| bad("material"))?,
         deviatoric: real.remove("deviatoric").unwrap_or_default(),
         plastic_strain: real.remove("plastic_strain").unwrap_or_default(),
+        reference_position: real.remove("reference_position").unwrap_or_default(),
     };
     Ok(state)
 }

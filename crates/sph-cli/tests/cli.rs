@@ -140,7 +140,7 @@ fn an_energy_blow_up_exits_3_naming_the_courant_number() {
 }
 
 /// Each malformed input: the override, and what the message must name.
-const BAD: [(&str, &str); 14] = [
+const BAD: [(&str, &str); 17] = [
     ("simulation.formulation=moving-frame", "moving-frame-form2"),
     ("simulation.kernel=gaussian", "wendland-c2"),
     ("simulation.courant=2.5", "simulation.courant"),
@@ -155,6 +155,9 @@ const BAD: [(&str, &str); 14] = [
     ("simulation.energy_growth_limit=-1", "simulation.energy_growth_limit"),
     ("simulation.gradient_correction=bonet-lok", "simulation.gradient_correction"),
     ("simulation.gradient_correction=shepard", "bonet-lok"),
+    ("simulation.hourglass=0.5", "simulation.hourglass"),
+    ("simulation.hourglass=-0.5", "simulation.hourglass"),
+    ("simulation.hourglass_stiffness=1", "simulation.hourglass_stiffness"),
 ];
 
 #[test]
@@ -332,13 +335,20 @@ fn check_writes_nothing_and_info_prints_the_fields() {
     assert_eq!(o.status.code(), Some(2));
 }
 
-/// The same for a solid scene (stress and plastic strain in the restart folder).
+/// The same for a solid scene (stress and plastic strain in the restart folder), also with the
+/// hourglass stiffness (its reference positions in the restart folder).
 #[test]
 fn restart_reproduces_the_uninterrupted_block_impact() {
+    for option in ["simulation.hourglass=0", "simulation.hourglass_stiffness=1.0"] {
+        restart_reproduces_the_block_impact_with(option);
+    }
+}
+
+fn restart_reproduces_the_block_impact_with(option: &str) {
     let dir = tempfile::tempdir().expect("tempdir");
     let (whole, split) = (dir.path().join("whole"), dir.path().join("split"));
     let end = "simulation.end_time=0.5";
-    let o = sph(&["cases/block.toml", "-o", whole.to_str().unwrap(), "-q", "--set", end]);
+    let o = sph(&["cases/block.toml", "-o", whole.to_str().unwrap(), "-q", "--set", end, "--set", option]);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = sph(&[
         "cases/block.toml",
@@ -347,6 +357,8 @@ fn restart_reproduces_the_uninterrupted_block_impact() {
         "-q",
         "--set",
         end,
+        "--set",
+        option,
         "--set",
         "simulation.max_steps=9",
     ]);

@@ -99,6 +99,12 @@ pub struct SimulationSection {
     /// The kernel-gradient correction (solid scenes).
     #[serde(default)]
     pub gradient_correction: GradientCorrectionName,
+    /// The hourglass viscosity's coefficient `alpha` (solid scenes; `0` turns it off).
+    #[serde(default)]
+    pub hourglass: Real,
+    /// The hourglass stiffness's coefficient `beta` (solid scenes; `0` turns it off).
+    #[serde(default)]
+    pub hourglass_stiffness: Real,
 }
 
 fn default_energy_growth_limit() -> Real {
@@ -657,6 +663,23 @@ impl Case {
                     }
                 }
                 None => {}
+            }
+        }
+        for (key, value) in [
+            ("simulation.hourglass", self.simulation.hourglass),
+            ("simulation.hourglass_stiffness", self.simulation.hourglass_stiffness),
+        ] {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(CaseError::at(
+                    key,
+                    format!("must be a finite number at least 0 (0 turns it off), not {value}"),
+                ));
+            }
+            if !solid && value > 0.0 {
+                return Err(CaseError::at(
+                    key,
+                    "applies to solids only: give a material a `strength`, or set it to 0",
+                ));
             }
         }
         if !solid && self.simulation.gradient_correction != GradientCorrectionName::None {

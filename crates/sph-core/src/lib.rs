@@ -13,6 +13,7 @@ pub mod eos;
 pub mod error;
 pub mod exact;
 pub mod formulation;
+pub mod hourglass;
 pub mod kernel;
 pub mod neighbours;
 pub mod parallel;

@@ -16,6 +16,7 @@
 use crate::artificial_stress::ArtificialStress;
 use crate::contact::ContactPairs;
 use crate::formulation::Discretisation;
+use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::parallel;
@@ -309,7 +310,7 @@ fn solid_kinematics_with<
                 *c_out = inverse.transpose();
             }
         }
-        let gain = if CORRECTED { norm_bound(c_out) } else { 1.0 };
+        let gain = if CORRECTED { spectral_norm(c_out) } else { 1.0 };
         *l_out = l;
         *o = Kinematics {
             density_rate: -rho_i * l.trace(),
@@ -322,7 +323,7 @@ fn solid_kinematics_with<
 
 /// The spectral norm of `c` (its largest singular value; 1 for the identity), through the
 /// eigenvalues of the 3 x 3 matrix `diag(c^T c, 1)`.
-fn norm_bound<const D: usize>(c: &Matrix<D>) -> Real {
+fn spectral_norm<const D: usize>(c: &Matrix<D>) -> Real {
     let mut padded = nalgebra::Matrix3::<Real>::identity();
     padded.fixed_view_mut::<D, D>(0, 0).copy_from(&(c.transpose() * c));
     padded.symmetric_eigenvalues().iter().cloned().fold(0.0, Real::max).sqrt()
@@ -335,6 +336,12 @@ fn norm_bound<const D: usize>(c: &Matrix<D>) -> Real {
 /// bodies in contact. With the correction this is the momentum equation whose work is exactly
 /// `sum_i m_i/rho_i sigma_i : L_i` of the corrected `L` for symmetric stress weights (Bonet and
 /// Lok 1999), and it still conserves linear momentum pairwise.
+///
+/// With `hourglass = Some((model, L, half_dt))` it adds the hourglass viscosity of
+/// [`crate::hourglass`] on the velocity gradients `L` of the step, its rate taken at the
+/// separation `x_ij - v_ij half_dt` at which `L` was computed (its heating is
+/// [`hourglass_heating`]).
+#[allow(clippy::too_many_arguments)]
 pub fn solid_accelerations<const D: usize, K: Kernel, F: Discretisation>(
     particles: &Particles<D>,
     stress: &[Matrix<D>],
@@ -342,27 +349,42 @@ pub fn solid_accelerations<const D: usize, K: Kernel, F: Discretisation>(
     contact: &ContactPairs,
     artificial: Option<(&ArtificialStress, &[Matrix<D>])>,
     monaghan: Option<&Monaghan>,
+    hourglass: Option<(&Hourglass, &[Matrix<D>], Real)>,
     out: &mut [Vector<D>],
 ) {
-    let none = (&ArtificialStress::default(), &[][..]);
+    let no_stress = (&ArtificialStress::default(), &[][..]);
+    let no_hourglass = (&Hourglass::default(), &[][..], 0.0);
     let (p, s, l, c) = (particles, stress, list, contact);
+    let (a, hg) = (artificial.unwrap_or(no_stress), hourglass.unwrap_or(no_hourglass));
     let mg = monaghan.copied().unwrap_or_default();
-    match (artificial, monaghan.is_some()) {
-        (None, false) => solid_accelerations_with::<D, K, F, false, false>(p, s, l, c, none, &mg, out),
-        (None, true) => solid_accelerations_with::<D, K, F, false, true>(p, s, l, c, none, &mg, out),
-        (Some(a), false) => solid_accelerations_with::<D, K, F, true, false>(p, s, l, c, a, &mg, out),
-        (Some(a), true) => solid_accelerations_with::<D, K, F, true, true>(p, s, l, c, a, &mg, out),
+    macro_rules! with {
+        ($t:literal, $m:literal, $h:literal) => {
+            solid_accelerations_with::<D, K, F, $t, $m, $h>(p, s, l, c, a, &mg, hg, out)
+        };
+    }
+    match (artificial.is_some(), monaghan.is_some(), hourglass.is_some()) {
+        (false, false, false) => with!(false, false, false),
+        (false, true, false) => with!(false, true, false),
+        (true, false, false) => with!(true, false, false),
+        (true, true, false) => with!(true, true, false),
+        (false, false, true) => with!(false, false, true),
+        (false, true, true) => with!(false, true, true),
+        (true, false, true) => with!(true, false, true),
+        (true, true, true) => with!(true, true, true),
     }
 }
 
 /// [`solid_accelerations`] with the artificial stress `sum_j m_j (R_i + R_j) f_ij^n gW`
-/// (`TENSILE`) and Monaghan's viscosity `-sum_j m_j Pi_ij gW` (`MONAGHAN`) compiled in or out.
+/// (`TENSILE`), Monaghan's viscosity `-sum_j m_j Pi_ij gW` (`MONAGHAN`) and the hourglass
+/// viscosity (`HOURGLASS`) compiled in or out.
+#[allow(clippy::too_many_arguments)]
 fn solid_accelerations_with<
     const D: usize,
     K: Kernel,
     F: Discretisation,
     const TENSILE: bool,
     const MONAGHAN: bool,
+    const HOURGLASS: bool,
 >(
     particles: &Particles<D>,
     stress: &[Matrix<D>],
@@ -370,6 +392,7 @@ fn solid_accelerations_with<
     contact: &ContactPairs,
     (model, r_art): (&ArtificialStress, &[Matrix<D>]),
     monaghan: &Monaghan,
+    (hourglass, gradient, half_dt): (&Hourglass, &[Matrix<D>], Real),
     out: &mut [Vector<D>],
 ) {
     let x = &particles.position;
@@ -410,11 +433,149 @@ fn solid_accelerations_with<
                 let pi = pair_pi(monaghan, (vi - v[j]).dot(&x_ij), r2, h_ij, &ti, &tj);
                 a -= g * (m[j] * pi);
             }
+            if HOURGLASS {
+                let v_ij = vi - v[j];
+                let x_mid = x_ij - v_ij * half_dt;
+                let c = 0.5 * (ti.sound_speed + tj.sound_speed);
+                let rho = 0.5 * (rho_i + tj.density);
+                let pi = hourglass.pi(&v_ij, &x_mid, &gradient[i], &gradient[j], h_ij, c, rho);
+                a -= g * (m[j] * pi);
+            }
             if F::MOVING_FRAME_TERM {
                 let v_ij = vi - v[j];
                 a -= v_ij * (m[j] / tj.density * v_ij.dot(&g));
             }
         }
         *o = a;
+    });
+}
+
+/// The heating of the hourglass viscosity, `de_i/dt = 1/2 sum_j m_j Pi_ij v_ij . gW`, at the
+/// half step where `gradient` (the `L` of [`solid_kinematics`]) was computed, for every
+/// particle of `out` (boundary particles included: what their neighbours lose to them is
+/// theirs). It is the work the viscosity of [`solid_accelerations`] takes from the motion, so
+/// the total energy is conserved, as with Monaghan's viscosity.
+pub fn hourglass_heating<const D: usize, K: Kernel>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    half_dt: Real,
+    contact: &ContactPairs,
+    hourglass: &Hourglass,
+    gradient: &[Matrix<D>],
+    out: &mut [Real],
+) {
+    let x = &particles.position;
+    let v = &particles.velocity;
+    let m = &particles.mass;
+    let h = &particles.smoothing_length;
+    let th = &particles.thermo;
+    let body = &particles.body;
+    parallel::for_each_mut(out, |i, o| {
+        let (xi, vi, hi, ti) = (x[i], v[i], h[i], th[i]);
+        let mut power = 0.0;
+        for &j in list.of(i) {
+            let j = j as usize;
+            let v_ij = vi - v[j];
+            let x_ij = (xi - x[j]) - v_ij * half_dt;
+            let h_ij = 0.5 * (hi + h[j]);
+            let r2 = x_ij.norm_squared();
+            if r2 >= (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij) || contact.separates(body[i], body[j]) {
+                continue;
+            }
+            let g = K::gradient::<D>(&x_ij, r2.sqrt(), h_ij);
+            let c = 0.5 * (ti.sound_speed + th[j].sound_speed);
+            let rho = 0.5 * (ti.density + th[j].density);
+            let pi = hourglass.pi(&v_ij, &x_ij, &gradient[i], &gradient[j], h_ij, c, rho);
+            power += 0.5 * m[j] * pi * v_ij.dot(&g);
+        }
+        *o = power;
+    });
+}
+
+/// The corrected deformation gradient `F_i = (sum_j V_j x_ji (x) g_ij) (sum_j V_j X_ji (x) g_ij)^-1`
+/// from the reference positions `reference` (`X`) to the current ones, with `g_ij` the kernel
+/// gradient at the reference separation and `V_j = m_j / rho_j`, over the pairs of the list whose
+/// reference and current separations are both inside the kernel's support and that are not in
+/// contact; exact for every affine map. Where the reference sum is nearly singular the uncorrected sum is kept.
+pub fn deformation_gradient<const D: usize, K: Kernel>(
+    particles: &Particles<D>,
+    reference: &[Vector<D>],
+    list: &NeighbourList,
+    contact: &ContactPairs,
+    out: &mut [Matrix<D>],
+) {
+    let x = &particles.position;
+    let m = &particles.mass;
+    let h = &particles.smoothing_length;
+    let th = &particles.thermo;
+    let body = &particles.body;
+    parallel::for_each_mut(out, |i, o| {
+        let mut a = Matrix::<D>::zeros();
+        let mut b = Matrix::<D>::zeros();
+        for &j in list.of(i) {
+            let j = j as usize;
+            let big_x = reference[i] - reference[j];
+            let h_ij = 0.5 * (h[i] + h[j]);
+            let (r2, reach2) = (big_x.norm_squared(), (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij));
+            // Pairs within the support now and in the reference: the same pairs whatever the
+            // list's skin holds, so that a restarted run repeats the uninterrupted one.
+            if r2 == 0.0
+                || r2 >= reach2
+                || (x[i] - x[j]).norm_squared() >= reach2
+                || contact.separates(body[i], body[j])
+            {
+                continue;
+            }
+            let g = K::gradient::<D>(&big_x, r2.sqrt(), h_ij);
+            let v_j = m[j] / th[j].density;
+            a += (x[j] - x[i]) * g.transpose() * v_j;
+            b -= big_x * g.transpose() * v_j;
+        }
+        *o = regular_inverse(&b).map_or(a, |inverse| a * inverse);
+    });
+}
+
+/// The accelerations of the hourglass stiffness of [`crate::hourglass`] for the particles of
+/// `out`, from the deformation gradients `gradient` of [`deformation_gradient`]: `a_i = (1/m_i)
+/// sum_j f_ij V_i V_j W(X_ij) / |X_ij|^2` over the same pairs.
+#[allow(clippy::too_many_arguments)]
+pub fn hourglass_stiffness<const D: usize, K: Kernel>(
+    particles: &Particles<D>,
+    reference: &[Vector<D>],
+    gradient: &[Matrix<D>],
+    list: &NeighbourList,
+    contact: &ContactPairs,
+    model: &HourglassStiffness,
+    out: &mut [Vector<D>],
+) {
+    let x = &particles.position;
+    let m = &particles.mass;
+    let h = &particles.smoothing_length;
+    let th = &particles.thermo;
+    let body = &particles.body;
+    parallel::for_each_mut(out, |i, o| {
+        let ti = th[i];
+        let v_i = m[i] / ti.density;
+        let mut force = Vector::<D>::zeros();
+        for &j in list.of(i) {
+            let j = j as usize;
+            let big_x = reference[i] - reference[j];
+            let h_ij = 0.5 * (h[i] + h[j]);
+            let (r2, reach2) = (big_x.norm_squared(), (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij));
+            // Pairs within the support now and in the reference: the same pairs whatever the
+            // list's skin holds, so that a restarted run repeats the uninterrupted one.
+            if r2 == 0.0
+                || r2 >= reach2
+                || (x[i] - x[j]).norm_squared() >= reach2
+                || contact.separates(body[i], body[j])
+            {
+                continue;
+            }
+            let tj = th[j];
+            let modulus = 0.5 * (ti.density * ti.sound_speed.powi(2) + tj.density * tj.sound_speed.powi(2));
+            let weight = v_i * m[j] / tj.density * K::value::<D>(r2.sqrt(), h_ij) / r2;
+            force += model.force(&(x[i] - x[j]), &big_x, &gradient[i], &gradient[j], modulus) * weight;
+        }
+        *o = force / m[i];
     });
 }

@@ -12,6 +12,7 @@ use crate::diagnostics::Diagnostics;
 use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, MieGruneisen, Tait};
 use crate::error::Instability;
 use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
+use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use crate::particles::{Particles, Thermo};
 use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation, SolidState};
@@ -281,6 +282,10 @@ pub fn settings(case: &Case) -> Settings {
         energy_growth_limit: (case.simulation.energy_growth_limit > 0.0)
             .then_some(case.simulation.energy_growth_limit),
         gradient_correction: case.simulation.gradient_correction != GradientCorrectionName::None,
+        hourglass: (case.simulation.hourglass > 0.0)
+            .then(|| Hourglass { alpha: case.simulation.hourglass, ..Hourglass::default() }),
+        hourglass_stiffness: (case.simulation.hourglass_stiffness > 0.0)
+            .then_some(HourglassStiffness { beta: case.simulation.hourglass_stiffness }),
         ..Settings::default()
     }
 }
@@ -618,6 +623,8 @@ pub struct RestartState {
     pub deviatoric: Vec<Real>,
     /// Equivalent plastic strain (solid scenes; empty otherwise).
     pub plastic_strain: Vec<Real>,
+    /// Reference (initial) positions of the hourglass stiffness (solid scenes; empty otherwise).
+    pub reference_position: Vec<Real>,
 }
 
 impl<const D: usize> From<Checkpoint<D>> for RestartState {
@@ -655,6 +662,7 @@ impl<const D: usize> From<Checkpoint<D>> for RestartState {
                 })
                 .unwrap_or_default(),
             plastic_strain: c.solid.as_ref().map(|s| s.plastic_strain.clone()).unwrap_or_default(),
+            reference_position: flat(&c.reference),
         }
     }
 }
@@ -682,7 +690,8 @@ impl RestartState {
             && self.material.len() == n
             && self.material.iter().all(|&m| m >= 0 && (m as usize) < materials)
             && (self.deviatoric.is_empty()
-                || (self.deviatoric.len() == 9 * n && self.plastic_strain.len() == n));
+                || (self.deviatoric.len() == 9 * n && self.plastic_strain.len() == n))
+            && (self.reference_position.is_empty() || self.reference_position.len() == n * D);
         if !ok {
             return Err(format!("the restart state does not fit a {D}-dimensional run of this case"));
         }
@@ -718,6 +727,7 @@ impl RestartState {
                 deviatoric: self.deviatoric.chunks_exact(9).map(Tensor::from_row_slice).collect(),
                 plastic_strain: self.plastic_strain.clone(),
             }),
+            reference: vectors(&self.reference_position),
         })
     }
 }

@@ -31,6 +31,7 @@ use crate::diagnostics::Diagnostics;
 use crate::eos::{Eos, EquationOfState};
 use crate::error::Instability;
 use crate::formulation::Discretisation;
+use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourSearch;
 use crate::parallel;
@@ -81,6 +82,10 @@ pub struct Settings {
     /// Correct the kernel gradient after Bonet and Lok (1999), in the velocity gradient and the
     /// momentum equation alike (solid scenes; see [`rates::solid_kinematics`]).
     pub gradient_correction: bool,
+    /// The hourglass viscosity of [`crate::hourglass`] (solid scenes); `None`: off.
+    pub hourglass: Option<Hourglass>,
+    /// The hourglass stiffness of [`crate::hourglass`] (solid scenes); `None`: off.
+    pub hourglass_stiffness: Option<HourglassStiffness>,
 }
 
 /// The default of [`Settings::energy_growth_limit`]. Conservative runs stay within a few percent
@@ -116,6 +121,8 @@ impl Default for Settings {
             artificial_stress: None,
             energy_growth_limit: Some(DEFAULT_ENERGY_GROWTH_LIMIT),
             gradient_correction: false,
+            hourglass: None,
+            hourglass_stiffness: None,
         }
     }
 }
@@ -153,6 +160,9 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     evolving: usize,
     /// Per-particle scratch of the solid pair loops (empty in a fluid scene).
     scratch: SolidScratch<D>,
+    /// The reference (initial) positions of a solid scene's particles, for the hourglass
+    /// stiffness (empty in a fluid scene).
+    reference: Vec<Vector<D>>,
     /// Which bodies meet through contact.
     contact: ContactPairs,
     /// Rigid walls.
@@ -208,6 +218,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         search.build(&particles.position, evolving);
         let particles_h_cap: Vec<Real> =
             particles.smoothing_length[..active].iter().map(|h| MAX_SMOOTHING_GROWTH * h).collect();
+        let reference = if solid { particles.position.clone() } else { vec![] };
         let mut sim = Self {
             particles,
             materials,
@@ -222,6 +233,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 .then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] }),
             evolving,
             scratch: SolidScratch::new(solid, n),
+            reference,
             artificial: artificial_scratch(solid, &settings, n),
             walls,
             contact,
@@ -235,8 +247,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         };
         // The kinematics first: they find the gradient correction the forces use.
         sim.kinematics_pass(0.0);
-        sim.forces();
-        let (courant, viscosity) = (sim.settings.courant, sim.settings.viscosity);
+        sim.forces(0.0);
+        let (courant, viscosity, hourglass) =
+            (sim.settings.courant, sim.settings.viscosity, sim.settings.hourglass);
+        let stiffness = sim.settings.hourglass_stiffness.map_or(1.0, |s| (1.0 + s.beta).sqrt());
         let p = &sim.particles;
         let kin = &sim.kinematics;
         sim.next_dt = parallel::min_of(evolving, |i| {
@@ -246,10 +260,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 courant,
                 p.smoothing_length[i],
                 th.sound_speed,
-                kin[i].max_relative_speed,
+                kin[i].max_relative_speed + hourglass.map_or(0.0, |hg| hg.signal_speed(th.sound_speed)),
                 div_v,
                 &viscosity,
-            ) / kin[i].gradient_gain.max(1.0).sqrt()
+            ) / (kin[i].gradient_gain.max(1.0).sqrt() * stiffness)
         });
         sim.initial_dt = sim.next_dt;
         sim.check(0)?;
@@ -268,6 +282,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             next_dt: self.next_dt,
             initial_dt: self.initial_dt,
             solid: self.solid.clone(),
+            reference: self.reference.clone(),
         }
     }
 
@@ -290,6 +305,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let mut search =
             NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
         search.build(&particles.position, evolving);
+        let positions = particles.position.clone();
         let mut sim = Self {
             particles,
             materials,
@@ -307,6 +323,13 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             strength,
             evolving,
             scratch: SolidScratch::new(solid, n),
+            reference: if solid && checkpoint.reference.len() == n {
+                checkpoint.reference
+            } else if solid {
+                positions
+            } else {
+                vec![]
+            },
             artificial: artificial_scratch(solid, &settings, n),
             walls,
             solid: checkpoint.solid,
@@ -314,6 +337,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             energy_guard: None,
             _scheme: PhantomData,
         };
+        // The hourglass stiffness's part of `a^n` depends on positions only: recompute it.
+        sim.hourglass_stiffness_pass();
         sim.energy_guard = sim.new_energy_guard();
         sim
     }
@@ -450,6 +475,17 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let active = self.particles.active;
         // 1. kick and 2. drift.
         let kick = 0.5 * (self.last_dt + dt);
+        if self.settings.hourglass_stiffness.is_some() {
+            // The hourglass stiffness's work over this kick goes into the internal energy.
+            let (v, a, a_hg) = (
+                &self.particles.velocity,
+                &self.particles.acceleration,
+                &self.scratch.hourglass_acceleration,
+            );
+            parallel::for_each_mut(&mut self.scratch.kick_heating[..active], |i, heat| {
+                *heat = -a_hg[i].dot(&(v[i] + a[i] * (0.5 * kick))) * kick;
+            });
+        }
         {
             let p = &mut self.particles;
             let acceleration = &p.acceleration;
@@ -478,7 +514,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             self.search.update(&self.particles.position, self.evolving, self.support);
         }
         // 5. forces.
-        self.forces();
+        self.forces(0.5 * dt);
         self.last_dt = dt;
         self.time += dt;
         self.steps += 1;
@@ -513,6 +549,17 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 &mut self.scratch.gradient,
                 &mut self.scratch.correction,
             );
+            if let Some(hourglass) = &self.settings.hourglass {
+                rates::hourglass_heating::<D, K>(
+                    &self.particles,
+                    self.search.list(),
+                    half_dt,
+                    &self.contact,
+                    hourglass,
+                    &self.scratch.gradient,
+                    &mut self.scratch.hourglass_heating,
+                );
+            }
             return;
         }
         let symmetric = self.settings.energy == EnergyForm::Symmetric;
@@ -527,7 +574,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         );
     }
 
-    fn forces(&mut self) {
+    /// The accelerations at `x^{n+1}`; `half_dt` places the half step at which the kinematics
+    /// were computed (the hourglass viscosity's rate is taken there).
+    fn forces(&mut self, half_dt: Real) {
         let active = self.particles.active;
         let monaghan = self.monaghan();
         let mut acceleration = std::mem::take(&mut self.particles.acceleration);
@@ -558,6 +607,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                     &self.contact,
                     artificial.as_ref().map(|m| (m, self.artificial.as_slice())),
                     monaghan.as_ref(),
+                    self.settings
+                        .hourglass
+                        .as_ref()
+                        .map(|hg| (hg, self.scratch.gradient.as_slice(), half_dt)),
                     &mut acceleration[..active],
                 )
             }
@@ -568,6 +621,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 &mut acceleration[..active],
             ),
         }
+        if self.settings.hourglass_stiffness.is_some() {
+            self.hourglass_stiffness_pass();
+            let a_hg = &self.scratch.hourglass_acceleration;
+            parallel::for_each_mut(&mut acceleration[..active], |i, a| *a += a_hg[i]);
+        }
         if !self.walls.is_empty() {
             let (x, th, walls) = (&self.particles.position, &self.particles.thermo, &self.walls);
             parallel::for_each_mut(&mut acceleration[..active], |i, a| {
@@ -577,6 +635,18 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             });
         }
         self.particles.acceleration = acceleration;
+    }
+
+    /// The hourglass stiffness's accelerations (into the scratch), where it is on: the
+    /// deformation gradients of all evolving particles, then the springs of the active ones.
+    fn hourglass_stiffness_pass(&mut self) {
+        let Some(model) = self.settings.hourglass_stiffness else { return };
+        let (p, list, contact) = (&self.particles, self.search.list(), &self.contact);
+        let (f, reference) = (&mut self.scratch.deformation[..self.evolving], &self.reference);
+        rates::deformation_gradient::<D, K>(p, reference, list, contact, f);
+        let f = &self.scratch.deformation;
+        let out = &mut self.scratch.hourglass_acceleration[..p.active];
+        rates::hourglass_stiffness::<D, K>(p, reference, f, list, contact, &model, out);
     }
 
     /// The rigid walls.
@@ -650,6 +720,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let courant = self.settings.courant;
         let (materials, strength) = (&self.materials, &self.strength);
         let (kin, gradient) = (&self.kinematics, &self.scratch.gradient);
+        let (hourglass, heating) = (self.settings.hourglass, &self.scratch.hourglass_heating);
+        let kick_heating = &self.scratch.kick_heating;
+        let stiffness = self.settings.hourglass_stiffness.map_or(1.0, |s| (1.0 + s.beta).sqrt());
         let Some(solid) = self.solid.as_mut() else { return };
         let p = &mut self.particles;
         let (h, material) = (&p.smoothing_length, &p.material);
@@ -682,7 +755,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             let (a, b) = eos.affine(rho);
             let kappa = 0.5 * dt * div_v / rho_mid;
             let e = (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
-                + dt * (work[i] / rho_mid + k.pair_energy_rate))
+                + dt * (work[i] / rho_mid + k.pair_energy_rate + heating[i])
+                + kick_heating[i])
                 / (1.0 + kappa * b);
             let pressure = eos.pressure(rho, e);
             let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
@@ -693,8 +767,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 sound_speed: c,
                 viscous_pressure: q,
             };
-            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, &viscosity)
-                / k.gradient_gain.max(1.0).sqrt();
+            let hourglass_speed = hourglass.map_or(0.0, |hg| hg.signal_speed(c));
+            *stable =
+                stable_step(courant, h[i], c, k.max_relative_speed + hourglass_speed, div_v, &viscosity)
+                    / (k.gradient_gain.max(1.0).sqrt() * stiffness);
         });
         self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
     }
@@ -790,6 +866,15 @@ struct SolidScratch<const D: usize> {
     pair_stress: Vec<Matrix<D>>,
     /// Deviatoric power `(S^n + S^{n+1})/2 : D`.
     deviatoric_work: Vec<Real>,
+    /// The hourglass viscosity's heating `de_i/dt` (zero where it is off).
+    hourglass_heating: Vec<Real>,
+    /// The deformation gradients `F_i` from the reference positions (hourglass stiffness).
+    deformation: Vec<Matrix<D>>,
+    /// The hourglass stiffness's part of `a^n`.
+    hourglass_acceleration: Vec<Vector<D>>,
+    /// Its work over the last kick, `-a_hg . (v^{n-1/2} + v^{n+1/2}) / 2 dt`, per unit mass: the
+    /// internal energy it adds in this step.
+    kick_heating: Vec<Real>,
 }
 
 impl<const D: usize> SolidScratch<D> {
@@ -800,6 +885,10 @@ impl<const D: usize> SolidScratch<D> {
             correction: vec![Matrix::<D>::identity(); n],
             pair_stress: vec![Matrix::<D>::zeros(); n],
             deviatoric_work: vec![0.0; n],
+            hourglass_heating: vec![0.0; n],
+            deformation: vec![Matrix::<D>::identity(); n],
+            hourglass_acceleration: vec![Vector::<D>::zeros(); n],
+            kick_heating: vec![0.0; n],
         }
     }
 }
@@ -827,6 +916,9 @@ pub struct Checkpoint<const D: usize> {
     pub initial_dt: Real,
     /// Deviatoric stress and plastic strain (solid scenes).
     pub solid: Option<SolidState>,
+    /// The reference (initial) positions of a solid scene (empty otherwise, or where a restart
+    /// file has none: the positions at the restart are then the reference).
+    pub reference: Vec<Vector<D>>,
 }
 
 /// The state only a solid scene carries: per particle, the 3 x 3 deviatoric stress (plane or

@@ -1307,13 +1307,21 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
     );
     r.csv("long.csv", "case,formulation,periods,energy", &csv);
     r.progress("plate diagnosis");
-    let quarter = [clamped_quarter_period(0.02, false), clamped_quarter_period(0.01, false)];
-    let free = [free_plate_period(0.02, false), free_plate_period(0.01, false)];
-    let quarter_corrected = [clamped_quarter_period(0.02, true), clamped_quarter_period(0.01, true)];
-    let free_corrected = [free_plate_period(0.02, true), free_plate_period(0.01, true)];
+    let (plain, corrected) = ([correction(false)], [correction(true)]);
+    let quarter = [clamped_quarter_period(0.02, &plain), clamped_quarter_period(0.01, &plain)];
+    let free = [free_plate(0.02, &plain, 120.0).period, free_plate(0.01, &plain, 120.0).period];
+    let quarter_corrected =
+        [clamped_quarter_period(0.02, &corrected), clamped_quarter_period(0.01, &corrected)];
+    let free_corrected =
+        [free_plate(0.02, &corrected, 120.0).period, free_plate(0.01, &corrected, 120.0).period];
+    let hourglass = [correction(true), "simulation.hourglass=0.5".to_string()];
+    let free_hourglass = [free_plate(0.02, &hourglass, 80.0), free_plate(0.01, &hourglass, 80.0)];
+    let stiff = [correction(true), "simulation.hourglass_stiffness=1.0".to_string()];
+    let clamped_stiff = clamped_plate(0.02, &stiff, 520.0);
+    let quarter_stiff = clamped_quarter_period(0.01, &stiff);
+    let clamped_theory = clamped_plate_theory() * timoshenko_factor(1.875);
     let p1 = |p: Option<Real>| p.map_or("-".into(), |p| format!("{p:.1}"));
-    let free_theory = 2.0 * std::f64::consts::PI
-        / (4.730f64.powi(2) / 4.0 * (2.1 / 0.91 * 0.04 / (12.0 * 7.8) as Real).sqrt());
+    let free_theory = free_plate_theory();
     r.para(&format!(
         "Energy is conserved over long runs in every formulation, to a drift of at most {} of the \
          kinetic energy per period. But the plate swings at the wrong frequency: its measured \
@@ -1333,11 +1341,26 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
          left is not the surfaces. (3) *Zero-energy modes*: the error still grows on the finer \
          lattice. A displacement fit over each particle's nearest neighbours shows strains 2 to \
          8 times what the stress holds, while the stress matches the kernel-weighted strain \
-         exactly: the lattice deforms in patterns the kernel sums do not see. A trial hourglass \
-         damping of the part of v_ij that L does not explain (not kept: it also damped the swing \
-         and its work was not accounted) brought the free plate to 38.6 and 39.3 us at the two \
-         spacings, nearly independent of dx. Hourglass control (Ganzenmueller 2015) or stress \
-         points are the cures to build.",
+         exactly: the lattice deforms in patterns the kernel sums do not see. The cure, now an \
+         option: the hourglass viscosity (`simulation.hourglass`, after Ganzenmueller 2015 in rate \
+         form: a pair viscosity on e_ij = v_ij - (L_i + L_j) x_ij / 2, the part of v_ij that the \
+         gradients do not explain; its work is heat). With the correction and alpha = 0.5 the \
+         free plate swings with {} and {} us at the two spacings, now converging, towards \
+         Timoshenko's {:.1} us (thin-plate theory plus shear and rotary inertia at L/H = 10), \
+         with the swing kept ({:.3} and {:.3} of the first period's amplitude in the last) and \
+         the energy to {} and {} of KE0 (tests/stability_hourglass.rs). A viscosity cannot hold \
+         a pattern that builds up quasi-statically, though (its force is alpha omega h / c, about \
+         1e-3, of a spring's at the bending frequency), and at the clamped root one does: with \
+         the viscosity alone the clamped plate's full period at dx = 0.02 is 268, 258, 245 and \
+         244 us at alpha = 0.3, 0.5, 1 and 3, and at dx = 0.01 it is 342 us (alpha 0.5), the \
+         root's deflection zig-zagging with a 2 dx wavelength (`cargo run --release -p sph-cli \
+         --example hourglass_scan`). The stiffness form holds it (`simulation.hourglass_stiffness`, \
+         Ganzenmueller's own: springs on each pair's stretch error against the corrected \
+         deformation gradient from the initial positions, their work kept in the internal \
+         energy): with the correction and beta = 1 the clamped plate swings with {} us at \
+         dx = 0.02 (full period; energy to {} of KE0) and {:.0} us at dx = 0.01 (quarter-period \
+         estimate; a full period measured 233.3 us), against {:.1} us with shear and rotary \
+         inertia (228 thin-plate).",
         e2(drift),
         head.plate_period_ratio,
         quarter[0],
@@ -1349,79 +1372,23 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
         quarter_corrected[1],
         p1(free_corrected[0]),
         p1(free_corrected[1]),
+        p1(free_hourglass[0].period),
+        p1(free_hourglass[1].period),
+        free_theory * timoshenko_factor(4.730),
+        free_hourglass[0].amplitude_ratio,
+        free_hourglass[1].amplitude_ratio,
+        e2(free_hourglass[0].energy_change),
+        e2(free_hourglass[1].energy_change),
+        p1(clamped_stiff.period),
+        e2(clamped_stiff.energy_change),
+        quarter_stiff,
+        clamped_theory,
     ));
     r.image("energy_drift.png", "Total energy change over the initial kinetic energy against time in periods: the 1D bar (60 periods) and the clamped plate");
     r.image(
         "plate_tip.png",
         "The clamped plate's tip displacement against time; the thin-plate period is 228 us",
     );
-}
-
-/// Four times the time at which the clamped plate's tip (swinging at tip speed 0.002 cm/us,
-/// conventional) first reaches its largest displacement, at spacing `dx`: a quarter-period
-/// estimate of the period that needs no full swing.
-fn clamped_quarter_period(dx: Real, corrected: bool) -> Real {
-    let o = vec![
-        format!("simulation.spacing={dx}"),
-        "simulation.end_time=250.0".to_string(),
-        correction(corrected),
-    ];
-    let case = case("stability_plate", &o);
-    let out = run(&case, plain(&case).expect("builds"), &Plan::every(250.0, 100).keep());
-    let (tip, y0) = tip_of(&out.initial, 0.1);
-    let ys: Vec<Real> = out.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
-    let k = (0..ys.len()).max_by(|&a, &b| ys[a].total_cmp(&ys[b])).unwrap_or(0);
-    4.0 * out.samples[k].time
-}
-
-/// The period of the free plate (the clamp removed) started with `v_y = w ((x - 1)^2 - 1/3)`,
-/// near its first symmetric bending mode, from the tip's displacement relative to the middle.
-fn free_plate_period(dx: Real, corrected: bool) -> Option<Real> {
-    let o = vec![
-        correction(corrected),
-        format!("simulation.spacing={dx}"),
-        "simulation.end_time=120.0".to_string(),
-        "bodies.0.velocity=[0.0,0.0]".into(),
-        "bodies.0.velocity_gradient=[[0.0,0.0],[0.0,0.0]]".into(),
-    ];
-    let mut case = case("stability_plate", &o);
-    case.bodies.truncate(1);
-    let w = 0.002;
-    let field = move |x: &[Real], _body: i32| Some(vec![0.0, w * ((x[0] - 1.0).powi(2) - 1.0 / 3.0)]);
-    let built = typed(&case, &Typed { velocity: Some(&field), without_term: false }).expect("builds");
-    let out = run(&case, built, &Plan::every(120.0, 240).keep());
-    let s0 = &out.initial;
-    let (tip, tip0) = tip_of(s0, 0.1);
-    let mid = (0..s0.active)
-        .min_by(|&a, &b| {
-            let score = |i: usize| (s0.position[2 * i] - 1.0).abs() + (s0.position[2 * i + 1] - 0.1).abs();
-            score(a).total_cmp(&score(b))
-        })
-        .unwrap_or(0);
-    let mid0 = s0.position[2 * mid + 1];
-    let signal: Vec<Real> = out
-        .states
-        .iter()
-        .map(|st| (st.position[2 * tip + 1] - tip0) - (st.position[2 * mid + 1] - mid0))
-        .collect();
-    let times: Vec<Real> = out.samples.iter().map(|s| s.time).collect();
-    measured_period(&times, &signal)
-}
-
-/// The override choosing the kernel-gradient correction or not.
-fn correction(corrected: bool) -> String {
-    format!("simulation.gradient_correction={}", if corrected { "bonet-lok" } else { "none" })
-}
-
-/// The particle at the plate's far end at mid-thickness `y_mid`, and its initial y.
-fn tip_of(s0: &sph_core::scene::State, y_mid: Real) -> (usize, Real) {
-    let tip = (0..s0.active)
-        .max_by(|&a, &b| {
-            let score = |i: usize| s0.position[2 * i] - (s0.position[2 * i + 1] - y_mid).abs();
-            score(a).total_cmp(&score(b))
-        })
-        .unwrap_or(0);
-    (tip, s0.position[2 * tip + 1])
 }
 
 // -------------------------------------------------------------------------------------------------
@@ -1665,8 +1632,9 @@ fn defects(r: &mut Report, head: &Headline) {
             "**The plate's bending frequency is off**: the clamped plate swings with {:.2} times \
              the thin-plate period, worse on finer lattices. Fixed: the clamp now carries stress \
              (it was 2.14 times). The kernel-gradient correction removes the free-surface part. \
-             Left: zero-energy modes of the kernel sums, which need hourglass control (section \
-             5).",
+             Left: zero-energy modes of the kernel sums. Cure, now an option: hourglass control \
+             (`simulation.hourglass` viscous, `simulation.hourglass_stiffness` elastic), with which \
+             the free and the clamped plate converge to their periods (section 5).",
             head.plate_period_ratio
         ),
         "**Form 2** stops on every problem that puts much denser neighbours next to a particle \
