@@ -1,5 +1,15 @@
-//! Scan of the hourglass viscosity's coefficient on the free plate: period, swing decay, energy.
-//! `cargo run --release -p sph-cli --example hourglass_scan -- [dx] [alpha...]`
+//! Scans of hourglass control on the plate of `cases/stability_plate.toml` (the numbers of
+//! docs/stability.md, section 5, that the report does not run itself):
+//!
+//! ```sh
+//! cargo run --release -p sph-cli --example hourglass_scan -- DX COEFFICIENT...
+//! ```
+//!
+//! runs the free plate for each coefficient of `simulation.hourglass` and prints its period,
+//! swing decay and energy change. Environment: `KEY=hourglass_stiffness` scans that key instead;
+//! `CORRECTED=0` turns the kernel-gradient correction off; `T_END` (us, default 120); `EXTRA`,
+//! more overrides; `LONG=1`, the clamped plate's full period instead; `CLAMPED=1`, its
+//! quarter-period estimate; `SHAPE=1`, its mid-line deflection at the tip's first maximum.
 
 #[path = "../../../tests/common/stability.rs"]
 #[allow(dead_code)]
