@@ -52,40 +52,40 @@ fn the_hourglass_viscosity_gives_the_free_plate_its_bending_period() {
 
 #[test]
 fn the_hourglass_viscosity_leaves_a_rigid_rotation_alone() {
-    let omega = 0.035;
-    let corrected = [correction(true)];
-    let with = [correction(true), "simulation.hourglass=1.0".into()];
     for f in FORMULATIONS {
-        let a = rigid_square_with(f, Motion::Rotation(omega), 20.0, 10, &corrected);
-        let b = rigid_square_with(f, Motion::Rotation(omega), 20.0, 10, &with);
-        println!(
-            "{f}: surface von Mises {:.3e} / {:.3e} Mbar without / with, angular momentum {:+.2e} / \
-             {:+.2e}, energy {:+.2e} / {:+.2e}, velocity error {:.2e} / {:.2e}",
-            a.stress.1,
-            b.stress.1,
-            a.angular_momentum_change,
-            b.angular_momentum_change,
-            a.energy_change,
-            b.energy_change,
-            a.velocity_error,
-            b.velocity_error
-        );
-        assert!(b.outcome.ok(), "{f}: {}", b.outcome.status());
-        assert!(b.stress.1 < 3.0 * b.centrifugal, "{f}: the surface stress is {} Mbar", b.stress.1);
-        assert!(
-            b.angular_momentum_change.abs() < 0.01,
-            "{f}: angular momentum {}",
-            b.angular_momentum_change
-        );
-        assert!(b.energy_change.abs() < 0.01, "{f}: energy {}", b.energy_change);
-        assert!(b.velocity_error < 2.0 * a.velocity_error.max(1e-6), "{f}: velocity {}", b.velocity_error);
+        rotation_is_left_alone(f, "simulation.hourglass=1.0");
     }
+}
+
+/// The rigidly rotating square with the correction, with and without `option`: the option must
+/// not stress the surface or change the angular momentum, energy or velocity.
+fn rotation_is_left_alone(f: &str, option: &str) {
+    let omega = 0.035;
+    let a = rigid_square_with(f, Motion::Rotation(omega), 20.0, 10, &[correction(true)]);
+    let b = rigid_square_with(f, Motion::Rotation(omega), 20.0, 10, &[correction(true), option.into()]);
+    println!(
+        "{f}, {option}: surface von Mises {:.3e} / {:.3e} Mbar without / with, angular momentum \
+         {:+.2e} / {:+.2e}, energy {:+.2e} / {:+.2e}, velocity error {:.2e} / {:.2e}",
+        a.stress.1,
+        b.stress.1,
+        a.angular_momentum_change,
+        b.angular_momentum_change,
+        a.energy_change,
+        b.energy_change,
+        a.velocity_error,
+        b.velocity_error
+    );
+    assert!(b.outcome.ok(), "{f}: {}", b.outcome.status());
+    assert!(b.stress.1 < 3.0 * b.centrifugal, "{f}: the surface stress is {} Mbar", b.stress.1);
+    assert!(b.angular_momentum_change.abs() < 0.01, "{f}: angular momentum {}", b.angular_momentum_change);
+    assert!(b.energy_change.abs() < 0.01, "{f}: energy {}", b.energy_change);
+    assert!(b.velocity_error < 2.0 * a.velocity_error.max(1e-6), "{f}: velocity {}", b.velocity_error);
 }
 
 /// A viscosity cannot hold a hourglass pattern that grows quasi-statically, as at the clamped
 /// plate's root (at dx = 0.01 cm the root's deflection zig-zags with a 2 dx wavelength, and the
 /// period is 342 us with `hourglass = 0.5`); the stiffness does. The clamped plate
-/// (`cases/stability_plate.toml`, thin-plate period 228 us, about 229.5 us with shear and rotary
+/// (`cases/stability_plate.toml`, thin-plate period 228 us, about 229.1 us with shear and rotary
 /// inertia) with the correction and `hourglass_stiffness = 1` swings with 241.7 us at dx =
 /// 0.02 cm (233.3 us at 0.01; 285.5 us without hourglass control), conserving energy to 1e-5
 /// of its kinetic energy.
@@ -109,27 +109,5 @@ fn the_hourglass_stiffness_gives_the_clamped_plate_its_bending_period() {
 /// feels none of it.
 #[test]
 fn the_hourglass_stiffness_leaves_a_rigid_rotation_alone() {
-    let omega = 0.035;
-    let corrected = [correction(true)];
-    let with = [correction(true), "simulation.hourglass_stiffness=1.0".into()];
-    let f = "conventional";
-    let a = rigid_square_with(f, Motion::Rotation(omega), 20.0, 10, &corrected);
-    let b = rigid_square_with(f, Motion::Rotation(omega), 20.0, 10, &with);
-    println!(
-        "surface von Mises {:.3e} / {:.3e} Mbar without / with, angular momentum {:+.2e} / {:+.2e}, \
-         energy {:+.2e} / {:+.2e}, velocity error {:.2e} / {:.2e}",
-        a.stress.1,
-        b.stress.1,
-        a.angular_momentum_change,
-        b.angular_momentum_change,
-        a.energy_change,
-        b.energy_change,
-        a.velocity_error,
-        b.velocity_error
-    );
-    assert!(b.outcome.ok(), "{}", b.outcome.status());
-    assert!(b.stress.1 < 3.0 * b.centrifugal, "the surface stress is {} Mbar", b.stress.1);
-    assert!(b.angular_momentum_change.abs() < 0.01, "angular momentum {}", b.angular_momentum_change);
-    assert!(b.energy_change.abs() < 0.01, "energy {}", b.energy_change);
-    assert!(b.velocity_error < 2.0 * a.velocity_error.max(1e-6), "velocity {}", b.velocity_error);
+    rotation_is_left_alone("conventional", "simulation.hourglass_stiffness=1.0");
 }

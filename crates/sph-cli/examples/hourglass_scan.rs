@@ -52,22 +52,11 @@ fn main() {
             continue;
         }
         if std::env::var("LONG").is_ok() {
-            let mut o = o.clone();
-            o.extend([format!("simulation.spacing={dx}"), format!("simulation.end_time={t_end}")]);
-            let case = case("stability_plate", &o);
-            let out =
-                run(&case, plain(&case).expect("builds"), &Plan::every(t_end, (t_end / 2.0) as usize).keep());
-            let (tip, y0) = tip_of(&out.initial, 0.1);
-            let ys: Vec<f64> = out.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
-            let ts: Vec<f64> = out.samples.iter().map(|s| s.time).collect();
-            let e0 = out.first().total();
-            let de =
-                out.samples.iter().map(|s| (s.total() - e0).abs()).fold(0.0, f64::max) / out.first().kinetic;
+            let c = clamped_plate(dx, &o, t_end);
+            let (steps, seconds) = (c.outcome.steps, c.outcome.seconds);
             println!(
-                "alpha {a:>5}: clamped period {:?} energy {de:.2e} {} steps {:.0} s",
-                measured_period(&ts, &ys),
-                out.steps,
-                out.seconds
+                "{key} {a:>5}: clamped period {:?} energy {:.2e} {steps} steps {seconds:.0} s",
+                c.period, c.energy_change
             );
             continue;
         }

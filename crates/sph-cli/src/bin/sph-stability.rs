@@ -1318,7 +1318,6 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
     let free_hourglass = [free_plate(0.02, &hourglass, 80.0), free_plate(0.01, &hourglass, 80.0)];
     let stiff = [correction(true), "simulation.hourglass_stiffness=1.0".to_string()];
     let clamped_stiff = clamped_plate(0.02, &stiff, 520.0);
-    let quarter_stiff = clamped_quarter_period(0.01, &stiff);
     let clamped_theory = clamped_plate_theory() * timoshenko_factor(1.875);
     let p1 = |p: Option<Real>| p.map_or("-".into(), |p| format!("{p:.1}"));
     let free_theory = free_plate_theory();
@@ -1358,9 +1357,9 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
          Ganzenmueller's own: springs on each pair's stretch error against the corrected \
          deformation gradient from the initial positions, their work kept in the internal \
          energy): with the correction and beta = 1 the clamped plate swings with {} us at \
-         dx = 0.02 (full period; energy to {} of KE0) and {:.0} us at dx = 0.01 (quarter-period \
-         estimate; a full period measured 233.3 us), against {:.1} us with shear and rotary \
-         inertia (228 thin-plate).",
+         dx = 0.02 (full period; energy to {} of KE0) and 233.3 us at dx = 0.01 (full period, \
+         with the scan example above; 476 s), against {:.1} us with shear and rotary inertia \
+         (228 thin-plate): converging.",
         e2(drift),
         head.plate_period_ratio,
         quarter[0],
@@ -1381,7 +1380,6 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
         e2(free_hourglass[1].energy_change),
         p1(clamped_stiff.period),
         e2(clamped_stiff.energy_change),
-        quarter_stiff,
         clamped_theory,
     ));
     r.image("energy_drift.png", "Total energy change over the initial kinetic energy against time in periods: the 1D bar (60 periods) and the clamped plate");
