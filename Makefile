@@ -1,12 +1,17 @@
-# The project's commands. `make test` is the one test command (README, CI): it creates the
-# Python virtual environment if needed, installs the Python module `sph` into it, then runs every
-# Rust test and every Python test.
+# The project's commands. `make test` is the one test command (README, CI): it runs every Rust
+# test, builds the Python wheel, installs it into the virtual environment .venv (with no Rust
+# toolchain on the PATH, as a user's machine has none) and runs every Python test against it.
 
 VENV := .venv
 PYTHON := $(VENV)/bin/python
 CARGO ?= cargo
+# maturin builds the wheel from a venv of its own, so that .venv holds what a user installs.
+BUILD_VENV := target/build-venv
+WHEELS := target/wheels
+# The PATH without the directories that hold cargo or rustc: installing the wheel must not need them.
+NO_RUST_PATH := $(shell echo "$$PATH" | tr ':' '\n' | while read -r d; do [ -x "$$d/cargo" ] || [ -x "$$d/rustc" ] || printf '%s:' "$$d"; done | sed 's/:$$//')
 
-.PHONY: test rust-test python-test python-module venv sod stability clean
+.PHONY: test rust-test python-test python-module wheel venv sod stability clean
 
 test: rust-test python-test
 
@@ -20,11 +25,23 @@ python-test: python-module
 	$(CARGO) build --release --bin sph
 	$(PYTHON) -m pytest -q tests/python
 
-# The README's install line, into .venv. The build shares the workspace's target/ (and so the
-# HDF5 built from source for the CLI) instead of one of its own; after the first build it takes
-# seconds.
-python-module: venv
-	CARGO_TARGET_DIR=$(CURDIR)/target $(PYTHON) -m pip install --disable-pip-version-check ./crates/sph-py
+# The wheel users install (`pip install target/wheels/sph_solver-*.whl`): the solver with HDF5
+# linked in statically, tagged manylinux by maturin's compliance check. It shares the workspace's
+# target/ (and so the HDF5 built for the CLI).
+wheel: $(BUILD_VENV)/.installed
+	rm -rf $(WHEELS)
+	CARGO_TARGET_DIR=$(CURDIR)/target $(BUILD_VENV)/bin/maturin build --release \
+		--manifest-path crates/sph-py/Cargo.toml --out $(WHEELS)
+
+$(BUILD_VENV)/.installed: requirements-build.txt
+	python3 -m venv $(BUILD_VENV)
+	$(BUILD_VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-build.txt
+	touch $@
+
+# The module in .venv, from the wheel alone: no Rust on the PATH, no source build allowed.
+python-module: wheel venv
+	env PATH="$(NO_RUST_PATH)" $(PYTHON) -m pip install --quiet --disable-pip-version-check \
+		--force-reinstall --no-deps --only-binary :all: $(WHEELS)/sph_solver-*.whl
 
 venv: $(VENV)/.installed
 
@@ -44,4 +61,4 @@ stability: venv
 	$(PYTHON) scripts/plot_stability.py
 
 clean:
-	rm -rf out $(VENV)
+	rm -rf out $(VENV) $(BUILD_VENV) $(WHEELS)

@@ -22,7 +22,7 @@ matplotlib.use("Agg")  # files only: no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-import sph  # noqa: E402
+import sph_solver as sph  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -1,6 +1,6 @@
 //! Sod's shock tube against the exact Riemann solution (Toro 2009, ch. 4), per formulation.
 //!
-//! The bounds are the errors this code measured (DESIGN.md section 7: mean absolute error over
+//! The bounds are the errors this code measured (the L1 error: mean absolute error over
 //! 0.1 < x < 0.9 at t = 0.2) with about 25% headroom, so a change that makes a formulation
 //! measurably worse fails here. The measured values are in the comments and the issue notes.
 //!

@@ -1,4 +1,4 @@
-"""The Python module `sph` (crates/sph-py): the same solver as the `sph` command, from Python.
+"""The Python module `sph_solver` (crates/sph-py; imported as `sph`): the same solver as the `sph` command, from Python.
 
 Pins: a Sod run from Python equals the CLI's run bit for bit (the CLI's snapshots read with
 h5py); the exact Riemann solution gives Toro's star values; state arrays have the documented
@@ -23,7 +23,7 @@ import h5py
 import numpy as np
 import pytest
 
-import sph
+import sph_solver as sph
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SPH = ROOT / "target" / "release" / "sph"
@@ -450,7 +450,7 @@ CTRL_C_CHILD = textwrap.dedent(
     signal.signal(signal.SIGINT, signal.default_int_handler)
     sys.path.insert(0, {tests!r})
     from test_python_api import uniform_gas
-    import sph
+    import sph_solver as sph
     sim = sph.Simulation(uniform_gas())
     print("running", flush=True)
     try:
@@ -540,7 +540,7 @@ def test_the_stubs_match_the_module(tmp_path):
     # mypy's stubtest imports the compiled module and compares every signature, default and
     # class with the stubs (run outside the repository so that it finds the installed package).
     result = subprocess.run(
-        [sys.executable, "-m", "mypy.stubtest", "sph._sph", "sph.exact"],
+        [sys.executable, "-m", "mypy.stubtest", "sph_solver._sph", "sph_solver.exact"],
         cwd=tmp_path,
         capture_output=True,
         text=True,
@@ -557,7 +557,7 @@ def test_everything_has_a_docstring():
         objects += [getattr(cls, name) for name in dir(cls) if not name.startswith("_")]
     for obj in objects:
         assert obj.__doc__ and obj.__doc__.strip(), obj
-    assert sph.Case.__module__ == "sph" and sph.SphError.__module__ == "sph"
+    assert sph.Case.__module__ == "sph_solver" and sph.SphError.__module__ == "sph_solver"
 
 
 def test_the_formulation_example_writes_its_png(tmp_path):

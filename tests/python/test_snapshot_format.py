@@ -1,4 +1,4 @@
-"""The snapshot contract (DESIGN.md section 6) as an h5py user sees it: run the CLI on the Sod
+"""The snapshot contract (docs/theory.md, section 8) as an h5py user sees it: run the CLI on the Sod
 case, open its snapshots with h5py, and check attributes, shapes, dtypes and the physics."""
 
 import csv

@@ -15,7 +15,7 @@ use crate::errors::{case_error, case_error_with_message};
 /// Build one with `Case.from_toml(path)`, `Case.from_str(text)` or `Case.from_dict(d)`; change it
 /// with `case.set(key, value)`. Every case is validated when it is made and after each change,
 /// with the same checks and messages as the `sph` command (a `CaseError` otherwise).
-#[pyclass(module = "sph", name = "Case")]
+#[pyclass(module = "sph_solver", name = "Case")]
 #[derive(Clone)]
 pub struct PyCase(pub Case);
 
@@ -81,7 +81,7 @@ impl PyCase {
                     return Err(case_error(py, &error));
                 }
                 let text = match value.cast::<PyString>() {
-                    Ok(s) => s.to_str()?.to_string(),
+                    Ok(s) => s.to_cow()?.into_owned(),
                     Err(_) => to_toml(value, key).map_err(|e| case_error(py, &e))?.to_string(),
                 };
                 format!("{key}={text}")
@@ -177,7 +177,7 @@ fn to_toml(value: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, CaseErro
         return value.extract::<f64>().map(toml::Value::Float).map_err(|e| fail(e.to_string()));
     }
     if let Ok(s) = value.cast::<PyString>() {
-        return s.to_str().map(|s| toml::Value::String(s.to_string())).map_err(|e| fail(e.to_string()));
+        return s.to_cow().map(|s| toml::Value::String(s.into_owned())).map_err(|e| fail(e.to_string()));
     }
     if let Ok(d) = value.cast::<PyDict>() {
         let mut table = toml::Table::new();

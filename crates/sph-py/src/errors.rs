@@ -1,13 +1,18 @@
-//! The exception classes: `sph.SphError` and its subclasses, created once here. Their messages
+//! The exception classes: `sph_solver.SphError` and its subclasses, created once here. Their messages
 //! are the `Display` of the core errors, which is what the `sph` command prints after `error: `.
 
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 
-create_exception!(sph, SphError, PyException, "Base class of every error raised by the sph module.");
 create_exception!(
-    sph,
+    sph_solver,
+    SphError,
+    PyException,
+    "Base class of every error raised by the sph_solver module."
+);
+create_exception!(
+    sph_solver,
     CaseError,
     SphError,
     "A case that cannot be run: an unknown key, a wrong type or an unphysical value.\n\n\
@@ -15,7 +20,7 @@ create_exception!(
      one, the line). Attributes: `key` (the dotted key at fault, or None) and `line` (or None)."
 );
 create_exception!(
-    sph,
+    sph_solver,
     InstabilityError,
     SphError,
     "The run became unphysical (NaN, a negative density, ...).\n\n\

@@ -1,4 +1,4 @@
-//! `sph._sph`, the native part of the Python package `sph`: the solver of `sph-core` driven from
+//! `sph_solver._sph`, the native part of the Python package `sph_solver`: the solver of `sph-core` driven from
 //! Python, with numpy arrays in and out.
 //!
 //! This crate only converts and wraps. [`case::PyCase`] and [`simulation::PySimulation`] are
@@ -6,8 +6,8 @@
 //! written and read by `sph-cli`'s own functions, so Python and the CLI share one layout. Every
 //! call into the solver, the case parser or HDF5 goes through [`detached`], the one helper that releases the GIL and turns
 //! a panic into an exception; the errors are the classes of [`errors`], all under
-//! `sph.SphError`. The Python-facing documentation (docstrings) is the doc comments here; the
-//! type stubs are `python/sph/_sph.pyi`.
+//! `sph_solver.SphError`. The Python-facing documentation (docstrings) is the doc comments here; the
+//! type stubs are `python/sph_solver/_sph.pyi`.
 #![deny(missing_docs)]
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -93,7 +93,8 @@ fn read_snapshot<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyD
     Ok(out)
 }
 
-/// The native module `sph._sph`; the package `sph` re-exports it (see `python/sph/`).
+/// The native module `sph_solver._sph`; the package `sph_solver` re-exports it (see
+/// `python/sph_solver/`).
 #[pymodule]
 fn _sph(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();

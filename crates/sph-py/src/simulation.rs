@@ -28,7 +28,7 @@ const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(50);
 /// times; both release the GIL, so other Python threads run meanwhile, and stop with
 /// `KeyboardInterrupt` on Ctrl-C (between steps, leaving a consistent state that can be run
 /// further). The state properties return copies as numpy arrays; `velocity` can be assigned.
-#[pyclass(module = "sph", name = "Simulation", frozen)]
+#[pyclass(module = "sph_solver", name = "Simulation", frozen)]
 pub struct PySimulation {
     /// The solver; locked only while the GIL is released (see [`PySimulation::with_solver`]).
     solver: Mutex<Box<dyn Solver>>,

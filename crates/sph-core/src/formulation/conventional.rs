@@ -5,7 +5,7 @@
 //! - velocity gradient: `L_i = -sum_j (m_j / rho_j) v_ij (x) gW`.
 //!
 //! The momentum equation is pairwise antisymmetric, so linear momentum is conserved to round-off.
-//! (Signs follow DESIGN.md section 2: `gW = grad_i W_ij`, `v_ij = v_i - v_j`.)
+//! (Signs follow docs/theory.md, section 1: `gW = grad_i W_ij`, `v_ij = v_i - v_j`.)
 //!
 //! # References
 //! - Vignjevic R, Campbell J, Jaric J, Powell S, Derivation of SPH equations in a moving

@@ -1,6 +1,6 @@
 //! The semi-discrete SPH equations: one [`Discretisation`] per formulation.
 //!
-//! All three formulations of DESIGN.md section 3 share one structure, which is what this trait
+//! All three formulations (docs/theory.md, section 2) share one structure, which is what this trait
 //! captures. With `v_ij = v_i - v_j` and `gW = grad_i W_ij`:
 //!
 //! - a pair weight `w_ij` gives the velocity gradient and, from its trace, the continuity

@@ -6,13 +6,14 @@
 //! - velocity gradient: `L_i = -(1 / rho_i) sum_j m_j v_ij (x) gW`.
 //!
 //! The stress part conserves linear momentum; the moving-frame term does not where
-//! `rho_i != rho_j` (its pair sum is `m_i m_j v_ij (v_ij . gW) (1/rho_j - 1/rho_i)`).
+//! `rho_i != rho_j` (its pair sum is `m_i m_j v_ij (v_ij . gW) (1/rho_i - 1/rho_j)`).
 //!
 //! # References
 //! - Vignjevic R, Campbell J, Jaric J, Powell S, Derivation of SPH equations in a moving
 //!   referential coordinate system, *Comput. Methods Appl. Mech. Engrg.* 198 (2009), section 4,
 //!   eqs. (4.14)-(4.20) and (4.28)-(4.32). The paper's eq. (4.19) has a sign slip and its
-//!   `nabla W` changes meaning; the signs here are DESIGN.md's.
+//!   `nabla W` changes meaning; the signs here are those of docs/theory.md,
+//!   section 1.
 
 use super::Discretisation;
 use crate::types::Real;

@@ -2,7 +2,7 @@
 //!
 //! A kernel is written once as a dimensionless shape `f(q)`, `q = r / h`, and its derivative;
 //! the provided methods add the `D`-dimensional normalisation `sigma_D / h^D` and the gradient
-//! `grad_i W_ij = dW/dr (x_i - x_j) / r` of DESIGN.md section 2.
+//! `grad_i W_ij = dW/dr (x_i - x_j) / r` of docs/theory.md, section 1.
 
 use crate::types::{Real, Vector};
 

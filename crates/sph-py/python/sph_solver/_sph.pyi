@@ -1,4 +1,5 @@
-"""Type stubs of the native module ``sph._sph`` (re-exported by ``sph`` and ``sph.exact``)."""
+"""Type stubs of the native module ``sph_solver._sph`` (re-exported by ``sph_solver`` and
+``sph_solver.exact``)."""
 
 from collections.abc import Callable, Mapping, Sequence
 from os import PathLike
@@ -28,7 +29,7 @@ _Ints = npt.NDArray[np.int32]
 _State3 = tuple[float, float, float]
 
 class SphError(Exception):
-    """Base class of every error raised by the sph module."""
+    """Base class of every error raised by the sph_solver module."""
 
 class CaseError(SphError):
     """A case that cannot be run; the message is the one the ``sph`` command prints."""

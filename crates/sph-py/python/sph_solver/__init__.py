@@ -1,9 +1,9 @@
-"""sph: smoothed particle hydrodynamics for shock and impact physics, from Python.
+"""sph_solver: smoothed particle hydrodynamics for shock and impact physics, from Python.
 
-The solver is the Rust library of the `sph` command, compiled into ``sph._sph``; this package
+The solver is the Rust library of the `sph` command, compiled into ``sph_solver._sph``; this package
 re-exports it. Typical use::
 
-    import sph
+    import sph_solver as sph
     case = sph.Case.from_toml("cases/sod.toml")
     case.set("simulation.formulation", "moving-frame-form1")
     sim = sph.Simulation(case)
