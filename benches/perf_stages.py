@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Where the time of a run goes, by stage of the step, from a perf profile (docs/performance.md).
 
+    cargo build --profile profiling --bin sph      # the release code with symbols and line tables
     perf record -F 400 --call-graph dwarf,4096 -o run.data \
-        target/release/sph cases/block.toml --set simulation.spacing=0.0025 \
+        target/profiling/sph cases/block.toml --set simulation.spacing=0.0025 \
         --set simulation.max_steps=200 --output /tmp/block --force
     perf script -i run.data --inline -F comm,tid,ip,sym > run.txt
     python3 benches/perf_stages.py run.txt
