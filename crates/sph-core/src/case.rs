@@ -694,6 +694,14 @@ impl Case {
                 "the symmetric energy equation is for fluids only: use \"formulation\"",
             ));
         }
+        if !solid && !self.contact.is_empty() {
+            // The gas pair loops couple every pair as one continuum; contact would be ignored.
+            return Err(CaseError::at(
+                "contact",
+                "contact between bodies applies to solids only: give a material a `strength`, or \
+                 remove the [[contact]] tables",
+            ));
+        }
         for (k, c) in self.contact.iter().enumerate() {
             for name in &c.bodies {
                 if !self.bodies.iter().any(|b| &b.name == name) {

@@ -72,6 +72,13 @@ fn bad_shapes_walls_and_artificial_stress_name_their_key() {
     let fluid = bar("[artificial_stress]\n", 3)
         .replace("strength = { type = \"elastic\", shear_modulus = 0.43 }", "");
     assert_eq!(error_key(&fluid).as_deref(), Some("artificial_stress"));
+    // Contact separates bodies only in the solid pair loops: a fluid case asking for it is refused.
+    let two = "[[bodies]]\nname = \"cap\"\nmaterial = \"copper\"\n\
+               shape = { type = \"box\", min = [-0.1, -0.1, 0.5], max = [0.1, 0.1, 0.6] }\ndensity = 8.93\n\
+               [[contact]]\nbodies = [\"bar\", \"cap\"]\n";
+    assert_eq!(error_key(&bar(two, 3)), None);
+    let fluid = bar(two, 3).replace("strength = { type = \"elastic\", shear_modulus = 0.43 }", "");
+    assert_eq!(error_key(&fluid).as_deref(), Some("contact"));
     let below = "[[walls]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n[artificial_stress]\n";
     assert_eq!(error_key(&bar(below, 3)), None);
 }
