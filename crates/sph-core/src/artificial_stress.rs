@@ -21,8 +21,10 @@
 //! - Swegle J W, Hicks D L, Attaway S W, Smoothed particle hydrodynamics stability analysis,
 //!   *J. Comput. Phys.* 116 (1995) 123-134.
 
+use crate::kernel::Kernel;
+use crate::pair::{Input, Own, Pair, PairTerm};
 use crate::strength::Tensor;
-use crate::types::{Matrix, Real};
+use crate::types::{Matrix, Real, Vector};
 
 /// The parameters of the artificial stress.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +64,18 @@ impl ArtificialStress {
     #[inline(always)]
     pub fn factor(&self, w: Real, w_spacing: Real) -> Real {
         (w / w_spacing).powi(self.exponent)
+    }
+}
+
+/// The artificial stress force `sum_j m_j (R_i + R_j) f_ij^n gW` over the pairs coupled as one
+/// continuum, from the scheme's tensors `R_i` ([`Input::artificial`]).
+impl<const D: usize> PairTerm<D> for ArtificialStress {
+    #[inline(always)]
+    fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
+        if pair.coupled {
+            let f = self.factor(pair.w, K::value::<D>(self.spacing, pair.h_ij));
+            *sum += (input.artificial[own.i] + input.artificial[pair.j]) * pair.g * (input.m[pair.j] * f);
+        }
     }
 }
 

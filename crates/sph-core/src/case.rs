@@ -105,6 +105,9 @@ pub struct SimulationSection {
     /// The hourglass stiffness's coefficient `beta` (solid scenes; `0` turns it off).
     #[serde(default)]
     pub hourglass_stiffness: Real,
+    /// The artificial conductivity's coefficient `alpha_u` (fluid scenes; `0` turns it off).
+    #[serde(default)]
+    pub conductivity: Real,
 }
 
 fn default_energy_growth_limit() -> Real {
@@ -681,6 +684,19 @@ impl Case {
                     "applies to solids only: give a material a `strength`, or set it to 0",
                 ));
             }
+        }
+        let alpha_u = self.simulation.conductivity;
+        if !(alpha_u >= 0.0 && alpha_u.is_finite()) {
+            return Err(CaseError::at(
+                "simulation.conductivity",
+                format!("must be a finite number at least 0 (0 turns it off), not {alpha_u}"),
+            ));
+        }
+        if solid && alpha_u > 0.0 {
+            return Err(CaseError::at(
+                "simulation.conductivity",
+                "applies to fluids only: remove it, or set it to 0",
+            ));
         }
         if !solid && self.simulation.gradient_correction != GradientCorrectionName::None {
             return Err(CaseError::at(

@@ -15,7 +15,9 @@
 //!   kernel-weighted forces between particles of different bodies, with no cross-body continuum
 //!   interaction. (Here a penalty pressure stands for their contact potential.)
 
-use crate::types::Real;
+use crate::kernel::Kernel;
+use crate::pair::{Input, Own, Pair, PairTerm};
+use crate::types::{Real, Vector};
 
 /// Which body pairs are in contact rather than continuum, and the contact distance.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -60,6 +62,39 @@ impl ContactPairs {
             rho * c * c * (1.0 - r / self.distance)
         } else {
             0.0
+        }
+    }
+}
+
+/// The contact force between particles of bodies in contact (the pairs that are not
+/// [`Pair::coupled`]): `-sum_j m_j P_c (1/rho_i^2 + 1/rho_j^2) gW`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactForce {
+    /// Contact distance `r0`.
+    pub distance: Real,
+}
+
+impl ContactForce {
+    /// The contact pressure `P_c` at separation `r`, mean density `rho` and mean sound speed `c`.
+    #[inline(always)]
+    pub fn pressure(&self, r: Real, rho: Real, c: Real) -> Real {
+        if r < self.distance {
+            rho * c * c * (1.0 - r / self.distance)
+        } else {
+            0.0
+        }
+    }
+}
+
+impl<const D: usize> PairTerm<D> for ContactForce {
+    #[inline(always)]
+    fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
+        if !pair.coupled {
+            let (ti, tj) = (own.thermo, input.thermo[pair.j]);
+            let rho = 0.5 * (ti.density + tj.density);
+            let p = self.pressure(pair.r, rho, 0.5 * (ti.sound_speed + tj.sound_speed));
+            *sum -= pair.g
+                * (input.m[pair.j] * p * (1.0 / (ti.density * ti.density) + 1.0 / (tj.density * tj.density)));
         }
     }
 }

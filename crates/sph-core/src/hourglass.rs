@@ -49,6 +49,8 @@
 //! - Monaghan J J, Smoothed particle hydrodynamics, *Annu. Rev. Astron. Astrophys.* 30 (1992)
 //!   543-574 (the pair viscosity this borrows its form from).
 
+use crate::kernel::Kernel;
+use crate::pair::{Input, Own, Pair, PairTerm};
 use crate::types::{Matrix, Real, Vector};
 
 /// The hourglass viscosity.
@@ -87,10 +89,47 @@ impl Hourglass {
         self.alpha * c * mu / rho
     }
 
-    /// The hourglass viscosity's own signal speed for the stable step, `1.2 alpha c` (as
-    /// Monaghan's linear term).
-    pub fn signal_speed(&self, c: Real) -> Real {
-        1.2 * self.alpha * c
+}
+
+impl Hourglass {
+    /// `Pi_ij` of a pair whose rate is taken at the separation `x_ij`, from the scheme's
+    /// velocity gradients ([`Input::gradient`]).
+    #[inline(always)]
+    fn pair_pi<const D: usize>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, x_ij: &Vector<D>) -> Real {
+        let (ti, tj) = (own.thermo, input.thermo[pair.j]);
+        let c = 0.5 * (ti.sound_speed + tj.sound_speed);
+        let rho = 0.5 * (ti.density + tj.density);
+        let l = input.gradient;
+        self.pi(&pair.v_ij, x_ij, &l[own.i], &l[pair.j], pair.h_ij, c, rho)
+    }
+}
+
+/// The hourglass viscosity: its own signal speed for the stable step is `1.2 alpha c` (as
+/// Monaghan's linear term); its heat `1/2 sum_j m_j Pi_ij v_ij . gW` in the heating loop, at the
+/// half step where the velocity gradients were computed, and its force `-sum_j m_j Pi_ij gW`,
+/// with the rate taken at that same half-step separation; over the pairs coupled as one
+/// continuum.
+impl<const D: usize> PairTerm<D> for Hourglass {
+    #[inline(always)]
+    fn heating<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Real) {
+        if pair.coupled {
+            let pi = self.pair_pi(input, own, pair, &pair.x_ij);
+            *sum += 0.5 * input.m[pair.j] * pi * pair.v_ij.dot(&pair.g);
+        }
+    }
+
+    #[inline(always)]
+    fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
+        if pair.coupled {
+            let x_mid = pair.x_ij - pair.v_ij * input.half_dt;
+            let pi = self.pair_pi(input, own, pair, &x_mid);
+            *sum -= pair.g * (input.m[pair.j] * pi);
+        }
+    }
+
+    #[inline(always)]
+    fn signal_factor(&self) -> Real {
+        1.2 * self.alpha
     }
 }
 

@@ -56,6 +56,58 @@ where
         .for_each(|(i, ((x, y), z))| f(i, x, y, z));
 }
 
+/// The output rows of a gather loop: one slice, or two or three slices of one length zipped,
+/// so that iteration `i` writes row `i` of each.
+pub trait Rows: Send {
+    /// What iteration `i` writes.
+    type Row: Send;
+    /// Calls `f(i, row_i)` for every row, in parallel.
+    fn for_each(self, f: impl Fn(usize, Self::Row) + Sync + Send);
+}
+
+impl<'a, A: Send> Rows for &'a mut [A] {
+    type Row = &'a mut A;
+    #[inline]
+    fn for_each(self, f: impl Fn(usize, Self::Row) + Sync + Send) {
+        self.par_iter_mut().with_min_len(MIN_ITEMS_PER_TASK).enumerate().for_each(|(i, a)| f(i, a));
+    }
+}
+
+impl<'a, A: Send, B: Send> Rows for (&'a mut [A], &'a mut [B]) {
+    type Row = (&'a mut A, &'a mut B);
+    #[inline]
+    fn for_each(self, f: impl Fn(usize, Self::Row) + Sync + Send) {
+        debug_assert_eq!(self.0.len(), self.1.len());
+        self.0
+            .par_iter_mut()
+            .zip(self.1.par_iter_mut())
+            .with_min_len(MIN_ITEMS_PER_TASK)
+            .enumerate()
+            .for_each(|(i, row)| f(i, row));
+    }
+}
+
+impl<'a, A: Send, B: Send, C: Send> Rows for (&'a mut [A], &'a mut [B], &'a mut [C]) {
+    type Row = (&'a mut A, &'a mut B, &'a mut C);
+    #[inline]
+    fn for_each(self, f: impl Fn(usize, Self::Row) + Sync + Send) {
+        debug_assert!(self.0.len() == self.1.len() && self.1.len() == self.2.len());
+        self.0
+            .par_iter_mut()
+            .zip(self.1.par_iter_mut())
+            .zip(self.2.par_iter_mut())
+            .with_min_len(MIN_ITEMS_PER_TASK)
+            .enumerate()
+            .for_each(|(i, ((a, b), c))| f(i, (a, b, c)));
+    }
+}
+
+/// Calls `f(i, row_i)` for every row of `rows`, in parallel (see [`Rows`]).
+#[inline]
+pub fn for_each_row<R: Rows>(rows: R, f: impl Fn(usize, R::Row) + Sync + Send) {
+    rows.for_each(f);
+}
+
 /// The minimum of `f(i)` over `0..n` (`+inf` for `n = 0`).
 #[inline]
 pub fn min_of<F>(n: usize, f: F) -> Real

@@ -7,52 +7,24 @@ use crate::case::{
     BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, GradientCorrectionName,
     InitialDensityName, KernelName, Shape, SmoothingLengthName, StrengthSection, ViscosityModel,
 };
+use crate::conductivity::Conductivity;
 use crate::contact::ContactPairs;
 use crate::diagnostics::Diagnostics;
 use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, MieGruneisen, Tait};
 use crate::error::Instability;
+use crate::fields::{Field, FieldData, Kind, Scope};
 use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use crate::particles::{Particles, Thermo};
-use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation, SolidState};
-use crate::strength::{von_mises, Hypoelastic, J2Plasticity, Strength, Tensor};
+use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation};
+use crate::strength::{Hypoelastic, J2Plasticity, Strength};
 use crate::summation::summation_density;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
 
-/// A copy of the particle state in flat, dimension-free arrays (row-major `N x D` for vectors).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct State {
-    /// Spatial dimension `D`.
-    pub dimension: usize,
-    /// Positions, `N x D`.
-    pub position: Vec<Real>,
-    /// Velocities at the current time, `N x D`.
-    pub velocity: Vec<Real>,
-    /// Density.
-    pub density: Vec<Real>,
-    /// Pressure (thermodynamic, without the viscous part).
-    pub pressure: Vec<Real>,
-    /// Specific internal energy.
-    pub internal_energy: Vec<Real>,
-    /// Mass.
-    pub mass: Vec<Real>,
-    /// Smoothing length.
-    pub smoothing_length: Vec<Real>,
-    /// Body id.
-    pub body: Vec<i32>,
-    /// Number of active particles, integrated in time (they come first; the rest are boundary
-    /// particles, moved with their prescribed velocity).
-    pub active: usize,
-    /// Cauchy stress `-p I + S`, `N x D x D` (solid scenes).
-    pub stress: Option<Vec<Real>>,
-    /// Von Mises stress (solid scenes).
-    pub von_mises: Option<Vec<Real>>,
-    /// Equivalent plastic strain (solid scenes).
-    pub plastic_strain: Option<Vec<Real>>,
-}
+pub use crate::fields::State;
 
 /// A running simulation behind a trait object, whatever its dimension, kernel and formulation.
 pub trait Solver: Send {
@@ -89,12 +61,14 @@ pub trait Solver: Send {
     }
     /// Conserved quantities of the evolving particles.
     fn diagnostics(&self) -> Diagnostics;
-    /// A copy of the state.
+    /// A copy of the state: every snapshot field the scene has.
     fn state(&self) -> State;
+    /// A copy of one field; `None` where the scene has no such field.
+    fn field(&self, field: Field) -> Option<FieldData>;
     /// Sets the velocities at the current time from a flat `N x D` array.
     fn set_velocity(&mut self, velocity: &[Real]) -> Result<(), String>;
     /// Everything needed to continue this run exactly (see [`resume`]).
-    fn restart_state(&self) -> RestartState;
+    fn restart(&self) -> Restart;
 }
 
 impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F> {
@@ -135,34 +109,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
         Simulation::diagnostics(self)
     }
     fn state(&self) -> State {
-        let p = self.particles();
-        let flat = |v: &[Vector<D>]| v.iter().flat_map(|x| x.iter().copied()).collect::<Vec<Real>>();
-        State {
-            dimension: D,
-            position: flat(&p.position),
-            velocity: flat(&self.synchronised_velocity()),
-            density: p.thermo.iter().map(|t| t.density).collect(),
-            pressure: p.thermo.iter().map(|t| t.pressure).collect(),
-            internal_energy: p.thermo.iter().map(|t| t.internal_energy).collect(),
-            mass: p.mass.clone(),
-            smoothing_length: p.smoothing_length.clone(),
-            body: p.body.clone(),
-            active: p.active,
-            stress: self.solid().map(|solid| {
-                let mut out = Vec::with_capacity(p.len() * D * D);
-                for (s, th) in solid.deviatoric.iter().zip(&p.thermo) {
-                    for r in 0..D {
-                        for c in 0..D {
-                            let isotropic = if r == c { th.pressure + th.viscous_pressure } else { 0.0 };
-                            out.push(s[(r, c)] - isotropic);
-                        }
-                    }
-                }
-                out
-            }),
-            von_mises: self.solid().map(|solid| solid.deviatoric.iter().map(von_mises).collect()),
-            plastic_strain: self.solid().map(|solid| solid.plastic_strain.clone()),
-        }
+        State::of(&self.view())
+    }
+    fn field(&self, field: Field) -> Option<FieldData> {
+        field.read(&self.view())
     }
     fn set_velocity(&mut self, velocity: &[Real]) -> Result<(), String> {
         let n = self.particles().len();
@@ -173,8 +123,17 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
         self.set_synchronised_velocity(&v);
         Ok(())
     }
-    fn restart_state(&self) -> RestartState {
-        self.checkpoint().into()
+    fn restart(&self) -> Restart {
+        let view = self.view();
+        Restart {
+            dimension: D,
+            particles: self.particles().len(),
+            active: self.particles().active,
+            time: Simulation::time(self),
+            steps: Simulation::steps(self),
+            step_sizes: [self.last_dt(), Simulation::next_dt(self), self.initial_dt()],
+            fields: Field::restart().filter_map(|f| Some((f, f.read(&view)?))).collect(),
+        }
     }
 }
 
@@ -286,6 +245,8 @@ pub fn settings(case: &Case) -> Settings {
             .then(|| Hourglass { alpha: case.simulation.hourglass, ..Hourglass::default() }),
         hourglass_stiffness: (case.simulation.hourglass_stiffness > 0.0)
             .then_some(HourglassStiffness { beta: case.simulation.hourglass_stiffness }),
+        conductivity: (case.simulation.conductivity > 0.0)
+            .then_some(Conductivity { alpha: case.simulation.conductivity }),
         ..Settings::default()
     }
 }
@@ -579,12 +540,14 @@ impl SplitMix64 {
     }
 }
 
-/// A run's complete state in flat arrays, for restart files: what [`Checkpoint`] holds, with
-/// vectors as row-major `N x D` arrays.
+/// A run's complete state for a restart folder: its clock and every restart field
+/// ([`Field::restart`]) the scene has.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct RestartState {
+pub struct Restart {
     /// Spatial dimension.
     pub dimension: usize,
+    /// Number of particles, boundary particles included.
+    pub particles: usize,
     /// Number of evolving particles (they come first).
     pub active: usize,
     /// Simulated time.
@@ -593,149 +556,79 @@ pub struct RestartState {
     pub steps: u64,
     /// `[last step, next stable step, first stable step]`.
     pub step_sizes: [Real; 3],
-    /// Positions.
-    pub position: Vec<Real>,
-    /// The leapfrog's half-step velocities `v^{n-1/2}`.
-    pub velocity_half_step: Vec<Real>,
-    /// Accelerations `a^n`.
-    pub acceleration: Vec<Real>,
-    /// Density.
-    pub density: Vec<Real>,
-    /// Specific internal energy.
-    pub internal_energy: Vec<Real>,
-    /// Pressure.
-    pub pressure: Vec<Real>,
-    /// Sound speed.
-    pub sound_speed: Vec<Real>,
-    /// Artificial viscous pressure.
-    pub viscous_pressure: Vec<Real>,
-    /// Smoothing length.
-    pub smoothing_length: Vec<Real>,
-    /// Caps of the adaptive smoothing lengths (active particles).
-    pub smoothing_length_cap: Vec<Real>,
-    /// Mass.
-    pub mass: Vec<Real>,
-    /// Body id.
-    pub body: Vec<i32>,
-    /// Material index.
-    pub material: Vec<i32>,
-    /// Deviatoric stress, `N x 3 x 3` (solid scenes; empty otherwise).
-    pub deviatoric: Vec<Real>,
-    /// Equivalent plastic strain (solid scenes; empty otherwise).
-    pub plastic_strain: Vec<Real>,
-    /// Reference (initial) positions of the hourglass stiffness (solid scenes; empty otherwise).
-    pub reference_position: Vec<Real>,
+    /// The fields, in the table's order.
+    pub fields: Vec<(Field, FieldData)>,
 }
 
-impl<const D: usize> From<Checkpoint<D>> for RestartState {
-    fn from(c: Checkpoint<D>) -> Self {
-        let p = &c.particles;
-        let flat = |v: &[Vector<D>]| v.iter().flat_map(|x| x.iter().copied()).collect::<Vec<Real>>();
-        let thermo = |f: fn(&Thermo) -> Real| p.thermo.iter().map(f).collect::<Vec<Real>>();
-        RestartState {
-            dimension: D,
-            active: p.active,
-            time: c.time,
-            steps: c.steps,
-            step_sizes: [c.last_dt, c.next_dt, c.initial_dt],
-            position: flat(&p.position),
-            velocity_half_step: flat(&p.velocity),
-            acceleration: flat(&p.acceleration),
-            density: thermo(|t| t.density),
-            internal_energy: thermo(|t| t.internal_energy),
-            pressure: thermo(|t| t.pressure),
-            sound_speed: thermo(|t| t.sound_speed),
-            viscous_pressure: thermo(|t| t.viscous_pressure),
-            smoothing_length: p.smoothing_length.clone(),
-            smoothing_length_cap: c.smoothing_length_cap.clone(),
-            mass: p.mass.clone(),
-            body: p.body.clone(),
-            material: p.material.iter().map(|&m| m as i32).collect(),
-            deviatoric: c
-                .solid
-                .as_ref()
-                .map(|s| {
-                    s.deviatoric
-                        .iter()
-                        .flat_map(|t| t.transpose().iter().copied().collect::<Vec<_>>())
-                        .collect()
-                })
-                .unwrap_or_default(),
-            plastic_strain: c.solid.as_ref().map(|s| s.plastic_strain.clone()).unwrap_or_default(),
-            reference_position: flat(&c.reference),
-        }
-    }
-}
-
-impl RestartState {
+impl Restart {
+    /// The checkpoint this restart state describes, for a `D`-dimensional run with `materials`
+    /// materials; an error names what does not fit.
     fn checkpoint<const D: usize>(&self, materials: usize) -> Result<Checkpoint<D>, String> {
-        let n = self.mass.len();
-        let ok = self.dimension == D
-            && self.active <= n
-            && [&self.position, &self.velocity_half_step, &self.acceleration]
-                .iter()
-                .all(|v| v.len() == n * D)
-            && [
-                &self.density,
-                &self.internal_energy,
-                &self.pressure,
-                &self.sound_speed,
-                &self.viscous_pressure,
-            ]
-            .iter()
-            .chain([&&self.smoothing_length])
-            .all(|v| v.len() == n)
-            && self.smoothing_length_cap.len() == self.active
-            && self.body.len() == n
-            && self.material.len() == n
-            && self.material.iter().all(|&m| m >= 0 && (m as usize) < materials)
-            && (self.deviatoric.is_empty()
-                || (self.deviatoric.len() == 9 * n && self.plastic_strain.len() == n))
-            && (self.reference_position.is_empty() || self.reference_position.len() == n * D);
-        if !ok {
-            return Err(format!("the restart state does not fit a {D}-dimensional run of this case"));
+        let n = self.particles;
+        if self.dimension != D {
+            return Err(format!("the restart state is {}-dimensional, the case {D}-dimensional", self.dimension));
         }
-        let vectors = |v: &[Real]| v.chunks_exact(D).map(Vector::<D>::from_column_slice).collect::<Vec<_>>();
-        let particles = Particles {
-            position: vectors(&self.position),
-            velocity: vectors(&self.velocity_half_step),
-            acceleration: vectors(&self.acceleration),
-            mass: self.mass.clone(),
-            thermo: (0..n)
-                .map(|i| Thermo {
-                    density: self.density[i],
-                    internal_energy: self.internal_energy[i],
-                    pressure: self.pressure[i],
-                    sound_speed: self.sound_speed[i],
-                    viscous_pressure: self.viscous_pressure[i],
-                })
-                .collect(),
-            smoothing_length: self.smoothing_length.clone(),
-            body: self.body.clone(),
-            material: self.material.iter().map(|&m| m as u16).collect(),
-            active: self.active,
-        };
-        Ok(Checkpoint {
-            particles,
-            smoothing_length_cap: self.smoothing_length_cap.clone(),
+        if self.active > n {
+            return Err(format!("the restart state has {} active particles of {n}", self.active));
+        }
+        let has = |f: Field| self.fields.iter().any(|(g, _)| *g == f);
+        let solid = Field::restart().any(|f| f.spec().scope == Scope::Solid && has(f));
+        for field in Field::restart() {
+            let spec = field.spec();
+            if !has(field) && (spec.scope == Scope::All || solid) {
+                return Err(format!("the restart state lacks the field `{}`", spec.name));
+            }
+        }
+        for (field, data) in &self.fields {
+            let spec = field.spec();
+            let width = spec.layout.width(D);
+            let kind_ok = matches!(
+                (spec.kind, data),
+                (Kind::Real, FieldData::Real(_)) | (Kind::Integer, FieldData::Integer(_))
+            );
+            if !kind_ok || data.len() != n * width {
+                return Err(format!(
+                    "the restart field `{}` holds {} values, not {n} x {width} {}",
+                    spec.name,
+                    data.len(),
+                    match spec.kind {
+                        Kind::Real => "reals",
+                        Kind::Integer => "integers",
+                    }
+                ));
+            }
+        }
+        if let Some((_, FieldData::Integer(m))) = self.fields.iter().find(|(f, _)| *f == Field::Material) {
+            if let Some(bad) = m.iter().find(|&&m| m < 0 || m as usize >= materials) {
+                return Err(format!("the restart state names material {bad}, but the case has {materials}"));
+            }
+        }
+        let mut checkpoint = Checkpoint {
+            particles: Particles {
+                thermo: vec![Thermo::default(); n],
+                active: self.active,
+                ..Particles::default()
+            },
+            smoothing_length_cap: vec![],
             time: self.time,
             steps: self.steps,
             last_dt: self.step_sizes[0],
             next_dt: self.step_sizes[1],
             initial_dt: self.step_sizes[2],
-            solid: (!self.deviatoric.is_empty()).then(|| SolidState {
-                deviatoric: self.deviatoric.chunks_exact(9).map(Tensor::from_row_slice).collect(),
-                plastic_strain: self.plastic_strain.clone(),
-            }),
-            reference: vectors(&self.reference_position),
-        })
+            solid: None,
+            reference: vec![],
+        };
+        for (field, data) in &self.fields {
+            field.restore(&mut checkpoint, data);
+        }
+        Ok(checkpoint)
     }
 }
 
-/// Continues the run of `case` from `state` (written by [`Solver::restart_state`]).
-pub fn resume(case: &Case, state: &RestartState) -> Result<Box<dyn Solver>, CaseError> {
+/// Continues the run of `case` from `state` (written by [`Solver::restart`]).
+pub fn resume(case: &Case, state: &Restart) -> Result<Box<dyn Solver>, CaseError> {
     case.validate()?;
-    fn with_kernel<const D: usize>(case: &Case, state: &RestartState) -> Result<Box<dyn Solver>, CaseError> {
+    fn with_kernel<const D: usize>(case: &Case, state: &Restart) -> Result<Box<dyn Solver>, CaseError> {
         match case.simulation.kernel {
             KernelName::CubicSpline => with_formulation::<D, CubicSpline>(case, state),
             KernelName::QuinticSpline => with_formulation::<D, QuinticSpline>(case, state),
@@ -745,7 +638,7 @@ pub fn resume(case: &Case, state: &RestartState) -> Result<Box<dyn Solver>, Case
     }
     fn with_formulation<const D: usize, K: Kernel>(
         case: &Case,
-        state: &RestartState,
+        state: &Restart,
     ) -> Result<Box<dyn Solver>, CaseError> {
         match case.simulation.formulation {
             FormulationName::Conventional => go::<D, K, Conventional>(case, state),
@@ -755,7 +648,7 @@ pub fn resume(case: &Case, state: &RestartState) -> Result<Box<dyn Solver>, Case
     }
     fn go<const D: usize, K: Kernel, F: Discretisation>(
         case: &Case,
-        state: &RestartState,
+        state: &Restart,
     ) -> Result<Box<dyn Solver>, CaseError> {
         let materials: Vec<Eos> = case.materials.iter().map(|m| eos(&m.eos)).collect();
         let checkpoint = state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;

@@ -12,9 +12,13 @@
 //!    form because every equation of state is affine in `e`; then `p^{n+1}`, `c^{n+1}`;
 //! 5. **forces** (pair loop 2, at `x^{n+1}`): `a^{n+1}`;
 //! 6. **stable step** for the next step, `dt_i = C h_i / (Q_i + sqrt(Q_i^2 + c_i^2) + max_j |v_ij|)`
-//!    (Q: the von Neumann-Richtmyer signal speed; with Monaghan's viscosity the denominator is
-//!    `c_i + max_j |v_ij| + 1.2 (alpha c_i + beta max_j |v_ij|)`). Relative rather than absolute speed keeps the step, and so
-//!    the whole run, invariant under a uniform translation.
+//!    (Q: the von Neumann-Richtmyer signal speed; see [`crate::scheme::stable_step`]). Relative
+//!    rather than absolute speed keeps the step, and so the whole run, invariant under a uniform
+//!    translation.
+//!
+//! Stages 4 and 5 and the stable step belong to the scene's [`Scheme`] (a fluid's or a solid's);
+//! this module is the integrator around them: the kick and drift, the neighbour list, adaptive
+//! smoothing lengths, the walls, the clock and the instability checks.
 //!
 //! This is the scheme of explicit finite element codes (Belytschko, Liu and Moran 2000, box 6.1),
 //! which the paper uses for both formulations.
@@ -26,22 +30,25 @@
 use std::marker::PhantomData;
 
 use crate::artificial_stress::ArtificialStress;
+use crate::conductivity::Conductivity;
 use crate::contact::ContactPairs;
 use crate::diagnostics::Diagnostics;
 use crate::eos::{Eos, EquationOfState};
 use crate::error::Instability;
+use crate::fields::View;
 use crate::formulation::Discretisation;
 use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourSearch;
 use crate::parallel;
 use crate::particles::Particles;
-use crate::rates::{self, Kinematics};
+use crate::scheme::{self, with_shear, Scheme};
 use crate::strength::{Strength, Tensor};
-use crate::types::Matrix;
 use crate::types::{Real, Vector};
-use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
+use crate::viscosity::{Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
+
+pub use crate::scheme::SolidState;
 
 /// Which discrete energy equation a run integrates.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -80,12 +87,14 @@ pub struct Settings {
     /// times its initial scale (see [`EnergyGuard`]); `None`: off.
     pub energy_growth_limit: Option<Real>,
     /// Correct the kernel gradient after Bonet and Lok (1999), in the velocity gradient and the
-    /// momentum equation alike (solid scenes; see [`rates::solid_kinematics`]).
+    /// momentum equation alike (solid scenes; see [`crate::gradient_correction`]).
     pub gradient_correction: bool,
     /// The hourglass viscosity of [`crate::hourglass`] (solid scenes); `None`: off.
     pub hourglass: Option<Hourglass>,
     /// The hourglass stiffness of [`crate::hourglass`] (solid scenes); `None`: off.
     pub hourglass_stiffness: Option<HourglassStiffness>,
+    /// Artificial conductivity ([`crate::conductivity`], fluid scenes); `None`: off.
+    pub conductivity: Option<Conductivity>,
 }
 
 /// The default of [`Settings::energy_growth_limit`]. Conservative runs stay within a few percent
@@ -123,19 +132,18 @@ impl Default for Settings {
             gradient_correction: false,
             hourglass: None,
             hourglass_stiffness: None,
+            conductivity: None,
         }
     }
 }
 
-/// A running simulation of `D`-dimensional particles with kernel `K` and formulation `F`.
+/// A running simulation of `D`-dimensional particles with kernel `K` and formulation `F`: the
+/// integrator around the scene's [`Scheme`].
 #[derive(Clone, Debug)]
 pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     particles: Particles<D>,
-    materials: Vec<Eos>,
     settings: Settings,
     search: NeighbourSearch<D>,
-    kinematics: Vec<Kinematics>,
-    stable_dt: Vec<Real>,
     /// The largest smoothing length each particle may adapt to.
     h_cap: Vec<Real>,
     /// The largest kernel radius `k h` now; changes only with adaptive smoothing.
@@ -144,31 +152,16 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     steps: u64,
     /// `dt^{n-1/2}`, the last step taken (zero before the first).
     last_dt: Real,
-    /// The stable step for the next step, from the last kinematics.
+    /// The stable step for the next step, from the last update.
     next_dt: Real,
     /// The stable step at the start; a step below [`DT_COLLAPSE`] of it is an instability.
     initial_dt: Real,
     /// The energy guard, where it applies.
     energy_guard: Option<EnergyGuard>,
-    /// Each material's strength (all `None` in a fluid scene).
-    strength: Vec<Strength>,
-    /// Deviatoric stress and plastic strain, in solid scenes only.
-    solid: Option<SolidState>,
-    /// The particles whose density and stress evolve: all of them in a solid scene (a clamp of
-    /// boundary particles is part of the body and carries stress, only its motion is
-    /// prescribed), the active ones otherwise.
-    evolving: usize,
-    /// Per-particle scratch of the solid pair loops (empty in a fluid scene).
-    scratch: SolidScratch<D>,
-    /// The reference (initial) positions of a solid scene's particles, for the hourglass
-    /// stiffness (empty in a fluid scene).
-    reference: Vec<Vector<D>>,
-    /// Which bodies meet through contact.
-    contact: ContactPairs,
+    /// The stages that depend on the scene.
+    scheme: Box<dyn Scheme<D>>,
     /// Rigid walls.
     walls: Vec<Wall<D>>,
-    /// Artificial stress tensors `R_i` of all particles (when enabled; empty otherwise).
-    artificial: Vec<Matrix<D>>,
     _scheme: PhantomData<(K, F)>,
 }
 
@@ -196,11 +189,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         walls: Vec<Wall<D>>,
         settings: Settings,
     ) -> Result<Self, Instability> {
-        let active = particles.active;
         let n = particles.len();
         let solid = strength.iter().any(|s| *s != Strength::None);
-        for t in particles.thermo.iter_mut().zip(&particles.material) {
-            let (th, &mat) = t;
+        for (th, &mat) in particles.thermo.iter_mut().zip(&particles.material) {
             let eos = &materials[mat as usize];
             th.pressure = eos.pressure(th.density, th.internal_energy);
             th.sound_speed = with_shear(
@@ -210,65 +201,53 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             );
             th.viscous_pressure = 0.0;
         }
-        let h_max = particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
-        let support = K::SUPPORT * h_max;
-        let evolving = if solid { n } else { active };
-        let mut search =
-            NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
-        search.build(&particles.position, evolving);
-        let particles_h_cap: Vec<Real> =
-            particles.smoothing_length[..active].iter().map(|h| MAX_SMOOTHING_GROWTH * h).collect();
+        // Boundary particles keep their h; their cap is that h.
+        let active = particles.active;
+        let h_cap = (particles.smoothing_length.iter().enumerate())
+            .map(|(i, &h)| if i < active { MAX_SMOOTHING_GROWTH * h } else { h })
+            .collect();
+        let state = solid.then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] });
         let reference = if solid { particles.position.clone() } else { vec![] };
-        let mut sim = Self {
+        let scheme = build_scheme::<D, K, F>(&particles, materials, strength, contact, state, reference, &settings);
+        let mut sim = Self::around(particles, scheme, walls, settings, h_cap);
+        // The rates first: they find the gradient correction the forces use.
+        sim.scheme.rates(&sim.particles, sim.search.list(), 0.0);
+        sim.forces(0.0);
+        sim.next_dt = sim.scheme.start_step(&sim.particles);
+        sim.initial_dt = sim.next_dt;
+        sim.check(0)?;
+        sim.energy_guard = sim.new_energy_guard();
+        Ok(sim)
+    }
+
+    /// The simulation of `particles` with `scheme` at `t = 0`, its neighbour list built.
+    fn around(
+        particles: Particles<D>,
+        scheme: Box<dyn Scheme<D>>,
+        walls: Vec<Wall<D>>,
+        settings: Settings,
+        h_cap: Vec<Real>,
+    ) -> Self {
+        let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
+        // The skin only decides when the list is rebuilt, never what the sums add.
+        let mut search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        search.build(&particles.position, scheme.evolving());
+        Self {
             particles,
-            materials,
             settings,
             search,
-            kinematics: vec![Kinematics::default(); evolving],
-            stable_dt: vec![Real::INFINITY; evolving],
-            h_cap: particles_h_cap,
+            h_cap,
             support,
-            strength,
-            solid: solid
-                .then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] }),
-            evolving,
-            scratch: SolidScratch::new(solid, n),
-            reference,
-            artificial: artificial_scratch(solid, &settings, n),
-            walls,
-            contact,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,
             next_dt: Real::INFINITY,
             initial_dt: Real::INFINITY,
             energy_guard: None,
+            scheme,
+            walls,
             _scheme: PhantomData,
-        };
-        // The kinematics first: they find the gradient correction the forces use.
-        sim.kinematics_pass(0.0);
-        sim.forces(0.0);
-        let (courant, viscosity, hourglass) =
-            (sim.settings.courant, sim.settings.viscosity, sim.settings.hourglass);
-        let stiffness = sim.settings.hourglass_stiffness.map_or(1.0, |s| (1.0 + s.beta).sqrt());
-        let p = &sim.particles;
-        let kin = &sim.kinematics;
-        sim.next_dt = parallel::min_of(evolving, |i| {
-            let th = &p.thermo[i];
-            let div_v = -kin[i].density_rate / th.density;
-            stable_step(
-                courant,
-                p.smoothing_length[i],
-                th.sound_speed,
-                kin[i].max_relative_speed + hourglass.map_or(0.0, |hg| hg.signal_speed(th.sound_speed)),
-                div_v,
-                &viscosity,
-            ) / (kin[i].gradient_gain.max(1.0).sqrt() * stiffness)
-        });
-        sim.initial_dt = sim.next_dt;
-        sim.check(0)?;
-        sim.energy_guard = sim.new_energy_guard();
-        Ok(sim)
+        }
     }
 
     /// Everything needed to continue this run bit for bit (see [`Simulation::resume`]).
@@ -281,8 +260,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             last_dt: self.last_dt,
             next_dt: self.next_dt,
             initial_dt: self.initial_dt,
-            solid: self.solid.clone(),
-            reference: self.reference.clone(),
+            solid: self.scheme.solid().cloned(),
+            reference: self.scheme.reference().to_vec(),
         }
     }
 
@@ -298,47 +277,17 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     ) -> Self {
         let particles = checkpoint.particles;
         let n = particles.len();
-        let solid = checkpoint.solid.is_some();
-        let evolving = if solid { n } else { particles.active };
-        let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
-        // The skin only decides when the list is rebuilt, never what the sums add.
-        let mut search =
-            NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
-        search.build(&particles.position, evolving);
-        let positions = particles.position.clone();
-        let mut sim = Self {
-            particles,
-            materials,
-            settings,
-            search,
-            kinematics: vec![Kinematics::default(); evolving],
-            stable_dt: vec![Real::INFINITY; evolving],
-            h_cap: checkpoint.smoothing_length_cap,
-            support,
-            time: checkpoint.time,
-            steps: checkpoint.steps,
-            last_dt: checkpoint.last_dt,
-            next_dt: checkpoint.next_dt,
-            initial_dt: checkpoint.initial_dt,
-            strength,
-            evolving,
-            scratch: SolidScratch::new(solid, n),
-            reference: if solid && checkpoint.reference.len() == n {
-                checkpoint.reference
-            } else if solid {
-                positions
-            } else {
-                vec![]
-            },
-            artificial: artificial_scratch(solid, &settings, n),
-            walls,
-            solid: checkpoint.solid,
-            contact,
-            energy_guard: None,
-            _scheme: PhantomData,
+        let reference = match &checkpoint.solid {
+            Some(_) if checkpoint.reference.len() == n => checkpoint.reference,
+            Some(_) => particles.position.clone(),
+            None => vec![],
         };
-        // The hourglass stiffness's part of `a^n` depends on positions only: recompute it.
-        sim.hourglass_stiffness_pass();
+        let scheme =
+            build_scheme::<D, K, F>(&particles, materials, strength, contact, checkpoint.solid, reference, &settings);
+        let mut sim = Self::around(particles, scheme, walls, settings, checkpoint.smoothing_length_cap);
+        (sim.time, sim.steps) = (checkpoint.time, checkpoint.steps);
+        (sim.last_dt, sim.next_dt, sim.initial_dt) = (checkpoint.last_dt, checkpoint.next_dt, checkpoint.initial_dt);
+        sim.scheme.resumed(&sim.particles, sim.search.list());
         sim.energy_guard = sim.new_energy_guard();
         sim
     }
@@ -367,7 +316,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// strain energy), serially in particle order.
     fn held_internal_energy(&self) -> Real {
         let p = &self.particles;
-        (p.active..self.evolving).map(|i| p.mass[i] * p.thermo[i].internal_energy).sum()
+        (p.active..self.scheme.evolving()).map(|i| p.mass[i] * p.thermo[i].internal_energy).sum()
     }
 
     /// The energy guard in force, if any.
@@ -383,6 +332,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// The particles, for changing the state before (or between) steps.
     pub fn particles_mut(&mut self) -> &mut Particles<D> {
         &mut self.particles
+    }
+
+    /// The scene's scheme.
+    pub fn scheme(&self) -> &dyn Scheme<D> {
+        self.scheme.as_ref()
     }
 
     /// The simulated time.
@@ -405,6 +359,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.last_dt
     }
 
+    /// The stable step at the start of the run.
+    pub fn initial_dt(&self) -> Real {
+        self.initial_dt
+    }
+
     /// The neighbour search (for statistics: builds, pairs).
     pub fn neighbours(&self) -> &NeighbourSearch<D> {
         &self.search
@@ -423,11 +382,18 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// Velocities at the current time, `v^n = v^{n-1/2} + dt^{n-1/2} / 2 a^n` (boundary particles
     /// keep their own).
     pub fn synchronised_velocity(&self) -> Vec<Vector<D>> {
-        let p = &self.particles;
-        let half = 0.5 * self.last_dt;
-        (0..p.len())
-            .map(|i| if i < p.active { p.velocity[i] + p.acceleration[i] * half } else { p.velocity[i] })
-            .collect()
+        self.view().synchronised_velocity()
+    }
+
+    /// What the field table ([`crate::fields`]) reads of this run.
+    pub fn view(&self) -> View<'_, D> {
+        View {
+            particles: &self.particles,
+            last_dt: self.last_dt,
+            solid: self.scheme.solid(),
+            reference: self.scheme.reference(),
+            smoothing_length_cap: &self.h_cap,
+        }
     }
 
     /// Conserved quantities of the active particles at the current time.
@@ -472,48 +438,18 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 
     /// One step of size `dt` (see the module documentation for the stages).
     pub fn step_by(&mut self, dt: Real) -> Result<(), Instability> {
-        let active = self.particles.active;
-        // 1. kick and 2. drift.
         let kick = 0.5 * (self.last_dt + dt);
-        if self.settings.hourglass_stiffness.is_some() {
-            // The hourglass stiffness's work over this kick goes into the internal energy.
-            let (v, a, a_hg) = (
-                &self.particles.velocity,
-                &self.particles.acceleration,
-                &self.scratch.hourglass_acceleration,
-            );
-            parallel::for_each_mut(&mut self.scratch.kick_heating[..active], |i, heat| {
-                *heat = -a_hg[i].dot(&(v[i] + a[i] * (0.5 * kick))) * kick;
-            });
-        }
-        {
-            let p = &mut self.particles;
-            let acceleration = &p.acceleration;
-            parallel::for_each_mut2(&mut p.velocity[..active], &mut p.position[..active], |i, v, x| {
-                *v += acceleration[i] * kick;
-                *x += *v * dt;
-            });
-            for i in active..p.len() {
-                let v = p.velocity[i];
-                p.position[i] += v * dt;
-            }
-        }
-        // 3. neighbours.
-        self.search.update(&self.particles.position, self.evolving, self.support);
-        // 4. kinematics and the thermodynamic update.
-        self.kinematics_pass(0.5 * dt);
+        self.scheme.before_kick(&self.particles, kick);
+        self.kick_and_drift(kick, dt);
+        self.search.update(&self.particles.position, self.scheme.evolving(), self.support);
+        self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
         self.adapt_smoothing_lengths(dt);
-        if self.solid.is_some() {
-            self.update_solid(dt);
-        } else {
-            self.update_thermo(dt);
-        }
+        self.next_dt = self.scheme.update(&mut self.particles, dt);
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
             self.support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
-            self.search.update(&self.particles.position, self.evolving, self.support);
+            self.search.update(&self.particles.position, self.scheme.evolving(), self.support);
         }
-        // 5. forces.
         self.forces(0.5 * dt);
         self.last_dt = dt;
         self.time += dt;
@@ -521,111 +457,27 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.check(self.steps)
     }
 
-    fn von_neumann_richtmyer(&self) -> Option<VonNeumannRichtmyer> {
-        match self.settings.viscosity {
-            Viscosity::VonNeumannRichtmyer(q) => Some(q),
-            _ => None,
+    /// 1. kick: `v^{n+1/2} = v^{n-1/2} + kick a^n`; 2. drift: `x^{n+1} = x^n + dt v^{n+1/2}`
+    /// (boundary particles drift with their own velocity).
+    fn kick_and_drift(&mut self, kick: Real, dt: Real) {
+        let p = &mut self.particles;
+        let active = p.active;
+        let acceleration = &p.acceleration;
+        parallel::for_each_mut2(&mut p.velocity[..active], &mut p.position[..active], |i, v, x| {
+            *v += acceleration[i] * kick;
+            *x += *v * dt;
+        });
+        for i in active..p.len() {
+            let v = p.velocity[i];
+            p.position[i] += v * dt;
         }
     }
 
-    fn monaghan(&self) -> Option<Monaghan> {
-        match self.settings.viscosity {
-            Viscosity::Monaghan(m) => Some(m),
-            _ => None,
-        }
-    }
-
-    fn kinematics_pass(&mut self, half_dt: Real) {
-        if self.solid.is_some() {
-            let monaghan = self.monaghan();
-            rates::solid_kinematics::<D, K, F>(
-                &self.particles,
-                self.search.list(),
-                half_dt,
-                &self.contact,
-                monaghan.as_ref(),
-                self.settings.gradient_correction,
-                &mut self.kinematics,
-                &mut self.scratch.gradient,
-                &mut self.scratch.correction,
-            );
-            if let Some(hourglass) = &self.settings.hourglass {
-                rates::hourglass_heating::<D, K>(
-                    &self.particles,
-                    self.search.list(),
-                    half_dt,
-                    &self.contact,
-                    hourglass,
-                    &self.scratch.gradient,
-                    &mut self.scratch.hourglass_heating,
-                );
-            }
-            return;
-        }
-        let symmetric = self.settings.energy == EnergyForm::Symmetric;
-        let monaghan = self.monaghan();
-        rates::kinematics_dispatch::<D, K, F>(
-            &self.particles,
-            self.search.list(),
-            half_dt,
-            symmetric,
-            monaghan.as_ref(),
-            &mut self.kinematics,
-        );
-    }
-
-    /// The accelerations at `x^{n+1}`; `half_dt` places the half step at which the kinematics
-    /// were computed (the hourglass viscosity's rate is taken there).
+    /// The accelerations at `x^{n+1}`: the scheme's, then the walls'.
     fn forces(&mut self, half_dt: Real) {
         let active = self.particles.active;
-        let monaghan = self.monaghan();
         let mut acceleration = std::mem::take(&mut self.particles.acceleration);
-        match &self.solid {
-            Some(solid) => {
-                let artificial = match self.settings.artificial_stress {
-                    Some(model) => {
-                        let (th, s) = (&self.particles.thermo, &solid.deviatoric);
-                        parallel::for_each_mut(&mut self.artificial, |i, r| {
-                            let sigma = s[i] - Tensor::identity() * th[i].total_pressure();
-                            *r = model.tensor::<D>(&sigma, th[i].density);
-                        });
-                        Some(model)
-                    }
-                    None => None,
-                };
-                let (th, s, c) = (&self.particles.thermo, &solid.deviatoric, &self.scratch.correction);
-                let corrected = self.settings.gradient_correction;
-                parallel::for_each_mut(&mut self.scratch.pair_stress, |i, t| {
-                    let sigma = Matrix::<D>::from_fn(|r, k| s[i][(r, k)])
-                        - Matrix::<D>::identity() * th[i].total_pressure();
-                    *t = if corrected { sigma * c[i] } else { sigma };
-                });
-                rates::solid_accelerations::<D, K, F>(
-                    &self.particles,
-                    &self.scratch.pair_stress,
-                    self.search.list(),
-                    &self.contact,
-                    artificial.as_ref().map(|m| (m, self.artificial.as_slice())),
-                    monaghan.as_ref(),
-                    self.settings
-                        .hourglass
-                        .as_ref()
-                        .map(|hg| (hg, self.scratch.gradient.as_slice(), half_dt)),
-                    &mut acceleration[..active],
-                )
-            }
-            None => rates::accelerations_dispatch::<D, K, F>(
-                &self.particles,
-                self.search.list(),
-                monaghan.as_ref(),
-                &mut acceleration[..active],
-            ),
-        }
-        if self.settings.hourglass_stiffness.is_some() {
-            self.hourglass_stiffness_pass();
-            let a_hg = &self.scratch.hourglass_acceleration;
-            parallel::for_each_mut(&mut acceleration[..active], |i, a| *a += a_hg[i]);
-        }
+        self.scheme.forces(&self.particles, self.search.list(), half_dt, &mut acceleration[..active]);
         if !self.walls.is_empty() {
             let (x, th, walls) = (&self.particles.position, &self.particles.thermo, &self.walls);
             parallel::for_each_mut(&mut acceleration[..active], |i, a| {
@@ -637,18 +489,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.particles.acceleration = acceleration;
     }
 
-    /// The hourglass stiffness's accelerations (into the scratch), where it is on: the
-    /// deformation gradients of all evolving particles, then the springs of the active ones.
-    fn hourglass_stiffness_pass(&mut self) {
-        let Some(model) = self.settings.hourglass_stiffness else { return };
-        let (p, list, contact) = (&self.particles, self.search.list(), &self.contact);
-        let (f, reference) = (&mut self.scratch.deformation[..self.evolving], &self.reference);
-        rates::deformation_gradient::<D, K>(p, reference, list, contact, f);
-        let f = &self.scratch.deformation;
-        let out = &mut self.scratch.hourglass_acceleration[..p.active];
-        rates::hourglass_stiffness::<D, K>(p, reference, f, list, contact, &model, out);
-    }
-
     /// The rigid walls.
     pub fn walls(&self) -> &[Wall<D>] {
         &self.walls
@@ -658,7 +498,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     fn adapt_smoothing_lengths(&mut self, dt: Real) {
         let Some(eta) = self.settings.adaptive_smoothing else { return };
         let active = self.particles.active;
-        let kin = &self.kinematics;
+        let kin = self.scheme.kinematics();
         let p = &mut self.particles;
         let (thermo, mass, cap) = (&p.thermo, &p.mass, &self.h_cap);
         parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
@@ -667,119 +507,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         });
     }
 
-    /// Density, viscous pressure, energy, pressure and sound speed at `t^{n+1}`, and each
-    /// particle's stable step.
-    fn update_thermo(&mut self, dt: Real) {
-        let active = self.particles.active;
-        let vnr = self.von_neumann_richtmyer();
-        let viscosity = self.settings.viscosity;
-        let symmetric = self.settings.energy == EnergyForm::Symmetric;
-        let courant = self.settings.courant;
-        let materials = &self.materials;
-        let kin = &self.kinematics;
-        let p = &mut self.particles;
-        let (h, material) = (&p.smoothing_length, &p.material);
-        parallel::for_each_mut2(&mut p.thermo[..active], &mut self.stable_dt, |i, th, stable| {
-            let eos = &materials[material[i] as usize];
-            let k = &kin[i];
-            let rho_old = th.density;
-            let rho = rho_old + dt * k.density_rate;
-            let rho_mid = 0.5 * (rho_old + rho);
-            let div_v = -k.density_rate / rho_old;
-            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
-            let e = if symmetric {
-                // The symmetric pair sum already holds the (lagged) pressure work.
-                th.internal_energy + dt * k.pair_energy_rate
-            } else {
-                let (a, b) = eos.affine(rho);
-                let kappa = 0.5 * dt * div_v / rho_mid;
-                (th.internal_energy - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate)
-                    / (1.0 + kappa * b)
-            };
-            let pressure = eos.pressure(rho, e);
-            let c = eos.sound_speed(rho, e, pressure);
-            *th = crate::particles::Thermo {
-                density: rho,
-                internal_energy: e,
-                pressure,
-                sound_speed: c,
-                viscous_pressure: q,
-            };
-            *stable = stable_step(courant, h[i], c, k.max_relative_speed, div_v, &viscosity);
-        });
-        self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
-    }
-
-    /// The solid counterpart of [`Self::update_thermo`]: density, viscous pressure, deviatoric
-    /// stress (Jaumann rate and the material's return map, from the formulation's own `L`),
-    /// energy with the time-centred work `(sigma - q I) : D`, pressure, wave speed, stable step.
-    fn update_solid(&mut self, dt: Real) {
-        let evolving = self.evolving;
-        let vnr = self.von_neumann_richtmyer();
-        let viscosity = self.settings.viscosity;
-        let courant = self.settings.courant;
-        let (materials, strength) = (&self.materials, &self.strength);
-        let (kin, gradient) = (&self.kinematics, &self.scratch.gradient);
-        let (hourglass, heating) = (self.settings.hourglass, &self.scratch.hourglass_heating);
-        let kick_heating = &self.scratch.kick_heating;
-        let stiffness = self.settings.hourglass_stiffness.map_or(1.0, |s| (1.0 + s.beta).sqrt());
-        let Some(solid) = self.solid.as_mut() else { return };
-        let p = &mut self.particles;
-        let (h, material) = (&p.smoothing_length, &p.material);
-        let SolidState { deviatoric, plastic_strain } = solid;
-        // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
-        let work = &mut self.scratch.deviatoric_work;
-        parallel::for_each_mut3(
-            &mut deviatoric[..evolving],
-            &mut plastic_strain[..evolving],
-            work,
-            |i, s, eps, w| {
-                let l = crate::strength::embed(&gradient[i]);
-                let s_old = *s;
-                (*s, *eps) = strength[material[i] as usize].update(&s_old, *eps, &l, dt);
-                let d = (l + l.transpose()) * 0.5;
-                *w = ((s_old + *s) * 0.5).component_mul(&d).sum();
-            },
-        );
-        // 2. Density, energy (pressure work time-centred), pressure, wave speed, stable step.
-        let work = &self.scratch.deviatoric_work;
-        parallel::for_each_mut2(&mut p.thermo[..evolving], &mut self.stable_dt, |i, th, stable| {
-            let k = &kin[i];
-            let mat = material[i] as usize;
-            let eos = &materials[mat];
-            let rho_old = th.density;
-            let rho = rho_old + dt * k.density_rate;
-            let rho_mid = 0.5 * (rho_old + rho);
-            let div_v = gradient[i].trace();
-            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
-            let (a, b) = eos.affine(rho);
-            let kappa = 0.5 * dt * div_v / rho_mid;
-            let e = (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
-                + dt * (work[i] / rho_mid + k.pair_energy_rate + heating[i])
-                + kick_heating[i])
-                / (1.0 + kappa * b);
-            let pressure = eos.pressure(rho, e);
-            let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
-            *th = crate::particles::Thermo {
-                density: rho,
-                internal_energy: e,
-                pressure,
-                sound_speed: c,
-                viscous_pressure: q,
-            };
-            let hourglass_speed = hourglass.map_or(0.0, |hg| hg.signal_speed(c));
-            *stable =
-                stable_step(courant, h[i], c, k.max_relative_speed + hourglass_speed, div_v, &viscosity)
-                    / (k.gradient_gain.max(1.0).sqrt() * stiffness);
-        });
-        self.next_dt = self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min);
-    }
-
     /// The deviatoric stress and plastic strain of a solid scene.
     pub fn solid(&self) -> Option<&SolidState> {
-        self.solid.as_ref()
+        self.scheme.solid()
     }
-
     /// Stops the run at the first particle whose state is not physical.
     fn check(&self, step: u64) -> Result<(), Instability> {
         let p = &self.particles;
@@ -837,8 +568,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             }
         }
         if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
-            let particle = (0..self.stable_dt.len())
-                .min_by(|&a, &b| self.stable_dt[a].total_cmp(&self.stable_dt[b]))
+            let stable = self.scheme.stable_steps();
+            let particle = (0..stable.len())
+                .min_by(|&a, &b| stable[a].total_cmp(&stable[b]))
                 .unwrap_or(0);
             return Err(Instability {
                 step,
@@ -854,45 +586,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     }
 }
 
-/// The per-particle arrays of the solid pair loops, all particles long in a solid scene and empty
-/// in a fluid one.
-#[derive(Clone, Debug)]
-struct SolidScratch<const D: usize> {
-    /// Velocity gradients `L_i`.
-    gradient: Vec<Matrix<D>>,
-    /// Gradient corrections `C_i` (the identity where the correction is off).
-    correction: Vec<Matrix<D>>,
-    /// `sigma_i C_i`, the stress the momentum equation's pair loop reads.
-    pair_stress: Vec<Matrix<D>>,
-    /// Deviatoric power `(S^n + S^{n+1})/2 : D`.
-    deviatoric_work: Vec<Real>,
-    /// The hourglass viscosity's heating `de_i/dt` (zero where it is off).
-    hourglass_heating: Vec<Real>,
-    /// The deformation gradients `F_i` from the reference positions (hourglass stiffness).
-    deformation: Vec<Matrix<D>>,
-    /// The hourglass stiffness's part of `a^n`.
-    hourglass_acceleration: Vec<Vector<D>>,
-    /// Its work over the last kick, `-a_hg . (v^{n-1/2} + v^{n+1/2}) / 2 dt`, per unit mass: the
-    /// internal energy it adds in this step.
-    kick_heating: Vec<Real>,
-}
-
-impl<const D: usize> SolidScratch<D> {
-    fn new(solid: bool, n: usize) -> Self {
-        let n = if solid { n } else { 0 };
-        Self {
-            gradient: vec![Matrix::<D>::zeros(); n],
-            correction: vec![Matrix::<D>::identity(); n],
-            pair_stress: vec![Matrix::<D>::zeros(); n],
-            deviatoric_work: vec![0.0; n],
-            hourglass_heating: vec![0.0; n],
-            deformation: vec![Matrix::<D>::identity(); n],
-            hourglass_acceleration: vec![Vector::<D>::zeros(); n],
-            kick_heating: vec![0.0; n],
-        }
-    }
-}
-
 /// A stable step below this fraction of the first one stops the run as unstable.
 pub const DT_COLLAPSE: Real = 1e-6;
 
@@ -902,7 +595,7 @@ pub const DT_COLLAPSE: Real = 1e-6;
 pub struct Checkpoint<const D: usize> {
     /// The particles.
     pub particles: Particles<D>,
-    /// The largest smoothing length each active particle may adapt to.
+    /// The largest smoothing length each particle may adapt to (a boundary particle's own h).
     pub smoothing_length_cap: Vec<Real>,
     /// Simulated time.
     pub time: Real,
@@ -921,63 +614,27 @@ pub struct Checkpoint<const D: usize> {
     pub reference: Vec<Vector<D>>,
 }
 
-/// The state only a solid scene carries: per particle, the 3 x 3 deviatoric stress (plane or
-/// uniaxial strain) and the equivalent plastic strain.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SolidState {
-    /// Deviatoric stress `S`.
-    pub deviatoric: Vec<Tensor>,
-    /// Equivalent plastic strain.
-    pub plastic_strain: Vec<Real>,
-}
-
-/// The longitudinal wave speed `sqrt(c^2 + 4G / (3 rho))` from the bulk sound speed `c`.
-#[inline]
-fn with_shear(c: Real, shear_modulus: Real, rho: Real) -> Real {
-    if shear_modulus > 0.0 {
-        (c * c + 4.0 * shear_modulus / (3.0 * rho)).sqrt()
-    } else {
-        c
-    }
-}
-
-/// Room for the artificial stress tensors when a solid scene enables them.
-fn artificial_scratch<const D: usize>(solid: bool, settings: &Settings, n: usize) -> Vec<Matrix<D>> {
-    if solid && settings.artificial_stress.is_some() {
-        vec![Matrix::<D>::zeros(); n]
-    } else {
-        Vec::new()
-    }
-}
-
 /// The cap on an adaptive smoothing length, relative to its initial value. Without it a particle
 /// that escapes into vacuum grows an unbounded `h`, and since the neighbour grid is sized by the
 /// largest `h`, every particle would then search the whole domain (an O(N^2) step).
 pub const MAX_SMOOTHING_GROWTH: Real = 3.0;
 
-/// The stable step of one particle (see the module documentation).
-#[inline]
-fn stable_step(
-    courant: Real,
-    h: Real,
-    c: Real,
-    relative_speed: Real,
-    div_v: Real,
-    viscosity: &Viscosity,
-) -> Real {
-    let speed = match viscosity {
-        Viscosity::VonNeumannRichtmyer(m) => {
-            let q = m.signal_speed(c, div_v, h);
-            q + (q * q + c * c).sqrt() + relative_speed
+/// Builds the scheme of a scene: a solid's where the scene carries a solid state, a fluid's
+/// otherwise.
+fn build_scheme<const D: usize, K: Kernel, F: Discretisation>(
+    particles: &Particles<D>,
+    materials: Vec<Eos>,
+    strength: Vec<Strength>,
+    contact: ContactPairs,
+    state: Option<SolidState>,
+    reference: Vec<Vector<D>>,
+    settings: &Settings,
+) -> Box<dyn Scheme<D>> {
+    match state {
+        Some(state) => {
+            let setup = scheme::solid::SolidSetup { materials, strength, contact, state, reference };
+            scheme::solid::build::<D, K, F>(setup, settings, particles.len())
         }
-        // Monaghan (1992): the viscous term's own signal speed `1.2 (alpha c + beta mu)`, with
-        // the largest relative speed for `mu`.
-        Viscosity::Monaghan(m) => c + relative_speed + 1.2 * (m.alpha * c + m.beta * relative_speed),
-        Viscosity::None => c + relative_speed,
-    };
-    if speed > 0.0 {
-        courant * h / speed
-    } else {
-        Real::INFINITY
+        None => scheme::gas::build::<D, K, F>(materials, settings, particles.active),
     }
 }

@@ -23,7 +23,7 @@ pub use moving_frame_form1::MovingFrameForm1;
 pub use moving_frame_form2::MovingFrameForm2;
 
 /// A spatial semi-discretisation of the conservation equations.
-pub trait Discretisation: Copy + Default + Send + Sync + 'static {
+pub trait Discretisation: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
     /// The name used in case files (`simulation.formulation`).
     const NAME: &'static str;
     /// Whether the momentum equation carries the moving-frame term

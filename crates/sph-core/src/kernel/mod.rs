@@ -17,7 +17,7 @@ pub use wendland_c2::WendlandC2;
 pub use wendland_c4::WendlandC4;
 
 /// A radially symmetric smoothing kernel, normalised in 1, 2 and 3 dimensions.
-pub trait Kernel: Copy + Default + Send + Sync + 'static {
+pub trait Kernel: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
     /// The name used in case files (`simulation.kernel`).
     const NAME: &'static str;
     /// Support radius in units of `h`: `W = 0` for `r >= SUPPORT * h`.

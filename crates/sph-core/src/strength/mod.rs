@@ -2,6 +2,11 @@
 //! `L` of the particle's own formulation. Materials know nothing about neighbours: they map
 //! `(S, eps_p, L, dt)` to the new `(S, eps_p)`.
 //!
+//! A scheme that tracks the deformation gradient `F` instead of `L` (a total-Lagrangian one)
+//! reaches the same models through [`Strength::update_from_deformation`], which takes the
+//! velocity gradient of the step from `F`, and turns the Cauchy stress into the first
+//! Piola-Kirchhoff stress its momentum equation needs with [`first_piola`].
+//!
 //! Stress and rate tensors are 3 x 3 in every dimension: a 2D run is in plane strain and a 1D
 //! run in uniaxial strain, so the out-of-plane components (`S_zz`, which yields in plane strain)
 //! are carried exactly; [`embed`] pads a `D x D` velocity gradient with zeros.
@@ -76,5 +81,96 @@ impl Strength {
             Strength::Elastic(m) => (m.update(s, l, dt), plastic_strain),
             Strength::Plastic(m) => m.update(s, plastic_strain, l, dt),
         }
+    }
+}
+
+impl Strength {
+    /// The update of [`Strength::update`] over a step in which the deformation gradient went
+    /// from `f_old` to `f_new` (3 x 3, as [`embed`] pads them): the step's velocity gradient is
+    /// `L = (F_new - F_old) / dt F_mid^-1` with `F_mid = (F_old + F_new) / 2`, the midpoint rule,
+    /// exact for a constant `L` to second order. `None` where `F_mid` is singular.
+    pub fn update_from_deformation(
+        &self,
+        s: &Tensor,
+        plastic_strain: crate::types::Real,
+        f_old: &Tensor,
+        f_new: &Tensor,
+        dt: crate::types::Real,
+    ) -> Option<(Tensor, crate::types::Real)> {
+        let mid = ((f_old + f_new) * 0.5).try_inverse()?;
+        let l = (f_new - f_old) / dt * mid;
+        Some(self.update(s, plastic_strain, &l, dt))
+    }
+}
+
+/// The first Piola-Kirchhoff stress `P = J sigma F^-T` of the Cauchy stress `sigma` at the
+/// deformation gradient `f` (`J = det F`), the stress of a momentum equation written on the
+/// reference configuration; `None` where `F` is singular.
+pub fn first_piola(sigma: &Tensor, f: &Tensor) -> Option<Tensor> {
+    let inverse = f.try_inverse()?;
+    Some(sigma * inverse.transpose() * f.determinant())
+}
+
+#[cfg(test)]
+mod deformation_tests {
+    use super::*;
+    use crate::types::Real;
+
+    fn rotation(angle: Real) -> Tensor {
+        let (s, c) = angle.sin_cos();
+        Tensor::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    }
+
+    /// A rigid rotation does no work on the material: the stress is carried round with it
+    /// (objectivity of the Jaumann rate), to second order in the step.
+    #[test]
+    fn a_rigid_rotation_rotates_the_stress() {
+        let model = Strength::Elastic(Hypoelastic { shear_modulus: 0.8 });
+        let s0 = Tensor::new(0.01, 0.002, 0.0, 0.002, -0.004, 0.0, 0.0, 0.0, -0.006);
+        let (omega, steps) = (0.3, 2000);
+        let dt = 1.0 / steps as Real;
+        let mut s = s0;
+        for k in 0..steps {
+            let (f_old, f_new) = (rotation(omega * k as Real * dt), rotation(omega * (k + 1) as Real * dt));
+            (s, _) = model.update_from_deformation(&s, 0.0, &f_old, &f_new, dt).unwrap();
+        }
+        let q = rotation(omega);
+        let expected = q * s0 * q.transpose();
+        // L is exactly skew here, so the only error is the explicit update's: the fastest mode of
+        // S' = WS - SW turns at 2 omega, and forward Euler grows its amplitude by 2 omega^2 dt^2 a
+        // step, 2 omega^2 dt (9e-5) over the unit time; 1.5 times that is the bound.
+        let bound = 1.5 * 2.0 * omega * omega * dt;
+        assert!((s - expected).norm() < bound * s0.norm(), "{}", (s - expected).norm() / s0.norm());
+    }
+
+    /// For a constant velocity gradient the deformation-gradient entry gives the rate update's
+    /// stress: a uniaxial stretch at rate 1e-3 per unit time, elastic.
+    #[test]
+    fn a_stretch_matches_the_rate_form() {
+        let model = Strength::Elastic(Hypoelastic { shear_modulus: 0.8 });
+        let mut l = Tensor::zeros();
+        l[(0, 0)] = 1e-3;
+        let dt = 0.01;
+        let (mut by_f, mut by_l) = (Tensor::zeros(), Tensor::zeros());
+        let mut f = Tensor::identity();
+        for _ in 0..100 {
+            let f_new = f + l * f * dt;
+            (by_f, _) = model.update_from_deformation(&by_f, 0.0, &f, &f_new, dt).unwrap();
+            (by_l, _) = model.update(&by_l, 0.0, &l, dt);
+            f = f_new;
+        }
+        // With F_new = (I + L dt) F the recovered gradient is L (I + L dt / 2)^-1: relative
+        // difference L dt / 2 = 5e-6; the bound is twice that.
+        assert!((by_f - by_l).norm() < 1e-5 * by_l.norm(), "{by_f} {by_l}");
+    }
+
+    /// `P = J sigma F^-T`: for a pure stretch F = diag(2, 1, 1), P_xx = sigma_xx (J / 2 = 1) and
+    /// P_yy = 2 sigma_yy.
+    #[test]
+    fn the_first_piola_stress_of_a_stretch() {
+        let f = Tensor::from_diagonal(&nalgebra::Vector3::new(2.0, 1.0, 1.0));
+        let sigma = Tensor::from_diagonal(&nalgebra::Vector3::new(3.0, 5.0, 7.0));
+        let p = first_piola(&sigma, &f).unwrap();
+        assert!((p[(0, 0)] - 3.0).abs() < 1e-15 && (p[(1, 1)] - 10.0).abs() < 1e-15 && (p[(2, 2)] - 14.0).abs() < 1e-15);
     }
 }

@@ -8,7 +8,9 @@
 //! - Monaghan J J, Smoothed particle hydrodynamics, *Annu. Rev. Astron. Astrophys.* 30 (1992)
 //!   543-574.
 
-use crate::types::Real;
+use crate::kernel::Kernel;
+use crate::pair::{Input, Own, Pair, PairTerm, Rates};
+use crate::types::{Real, Vector};
 
 /// Monaghan (1992) viscosity.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,6 +39,35 @@ impl Monaghan {
             (-self.alpha * c * mu + self.beta * mu * mu) / rho
         } else {
             0.0
+        }
+    }
+}
+
+impl Monaghan {
+    /// `Pi_ij` of a pair from the two particles' states (mean sound speed and density).
+    #[inline(always)]
+    fn pair_pi<const D: usize>(&self, own: &Own<D>, input: &Input<'_, D>, pair: &Pair<D>) -> Real {
+        let (ti, tj) = (own.thermo, input.thermo[pair.j]);
+        let c = 0.5 * (ti.sound_speed + tj.sound_speed);
+        self.pi(pair.v_ij.dot(&pair.x_ij), pair.r2, pair.h_ij, c, 0.5 * (ti.density + tj.density))
+    }
+}
+
+/// The viscous heating `1/2 sum_j m_j Pi_ij v_ij . gW` (at the half step) and the viscous force
+/// `-sum_j m_j Pi_ij gW`, over the pairs coupled as one continuum.
+impl<const D: usize> PairTerm<D> for Monaghan {
+    #[inline(always)]
+    fn rates<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Rates<D>) {
+        if pair.coupled {
+            let pi = self.pair_pi(own, input, pair);
+            sum.energy += 0.5 * input.m[pair.j] * pi * pair.v_ij.dot(&pair.g);
+        }
+    }
+
+    #[inline(always)]
+    fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
+        if pair.coupled {
+            *sum -= pair.g * (input.m[pair.j] * self.pair_pi(own, input, pair));
         }
     }
 }

@@ -1,0 +1,312 @@
+//! The pair loops: one iterator that computes what every pair term needs once per pair, the
+//! [`PairTerm`] trait the terms implement, and the gather loop that sums them.
+//!
+//! A pair loop visits, for each particle `i` it writes, the neighbours `j` of the list within the
+//! kernel's support and builds one [`Pair`]: `x_ij`, `v_ij = v_i - v_j`, `r`, `h_ij`, `W` and
+//! `gW = grad_i W_ij`. It hands the pair to each term of the scene's term list, a tuple of types
+//! fixed when the scene is built, so the loop is monomorphised for exactly the terms the scene
+//! asked for: a term that is off is not in the list, and a field no term reads is never loaded.
+//!
+//! A step has up to three pair loops, and a term takes part in those it implements:
+//!
+//! 1. [`PairTerm::rates`], at the half step (`v^{n+1/2}` and `x_ij - v_ij dt/2`, see
+//!    [`crate::simulation`]): the continuity rate or the velocity gradient, the largest relative
+//!    speed, pairwise energy rates;
+//! 2. [`PairTerm::heating`], at the half step too, for terms whose heating needs the velocity
+//!    gradients of both particles (the hourglass viscosity); run only where such a term is on;
+//! 3. [`PairTerm::force`], at `x^{n+1}`: the acceleration.
+//!
+//! Every loop is gather-style: iteration `i` writes only particle `i`'s sums, in the order of its
+//! neighbour row, so 1 and N threads give bit-identical results.
+
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+use crate::parallel;
+use crate::particles::{Particles, Thermo};
+use crate::types::{Matrix, Real, Vector};
+
+/// One pair `(i, j)` as the terms see it.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<const D: usize> {
+    /// The neighbour's index.
+    pub j: usize,
+    /// `x_i - x_j`, at the time of the loop.
+    pub x_ij: Vector<D>,
+    /// `v_i - v_j`.
+    pub v_ij: Vector<D>,
+    /// `|x_ij|^2`.
+    pub r2: Real,
+    /// `|x_ij|`.
+    pub r: Real,
+    /// The mean smoothing length `(h_i + h_j) / 2`.
+    pub h_ij: Real,
+    /// `W(r, h_ij)`.
+    pub w: Real,
+    /// `grad_i W_ij`.
+    pub g: Vector<D>,
+    /// Whether the two particles interact as one continuum: false for particles of two bodies
+    /// that meet through contact (see [`crate::contact`]).
+    pub coupled: bool,
+}
+
+/// What particle `i` brings to its pairs, read once before its neighbour row.
+#[derive(Clone, Copy, Debug)]
+pub struct Own<const D: usize> {
+    /// The particle's index.
+    pub i: usize,
+    /// Its density, energy, pressure and sound speed.
+    pub thermo: Thermo,
+}
+
+/// The state a pair loop reads: the particles and the per-particle arrays of the scheme that
+/// the terms of this loop need (empty where the scene has none).
+#[derive(Clone, Copy, Debug)]
+pub struct Input<'a, const D: usize> {
+    /// Positions.
+    pub x: &'a [Vector<D>],
+    /// Velocities (the leapfrog's half-step velocities).
+    pub v: &'a [Vector<D>],
+    /// Masses.
+    pub m: &'a [Real],
+    /// Smoothing lengths.
+    pub h: &'a [Real],
+    /// Density, energy, pressure, sound speed.
+    pub thermo: &'a [Thermo],
+    /// Body ids.
+    pub body: &'a [i32],
+    /// The number of active particles (they come first; the rest are boundary particles).
+    pub active: usize,
+    /// The stress the momentum equation of a solid reads, `sigma_i C_i` (solid scenes).
+    pub stress: &'a [Matrix<D>],
+    /// The velocity gradients `L_i` of the step (solid scenes).
+    pub gradient: &'a [Matrix<D>],
+    /// Monaghan's artificial stress tensors `R_i` (where that term is on).
+    pub artificial: &'a [Matrix<D>],
+    /// Half the step: the rates loops place the pairs at `x_ij - v_ij half_dt`, and the force
+    /// loop's hourglass term evaluates its rate there.
+    pub half_dt: Real,
+}
+
+impl<'a, const D: usize> Input<'a, D> {
+    /// The particles' own fields, with no scheme arrays.
+    pub fn of(particles: &'a Particles<D>, half_dt: Real) -> Self {
+        Self {
+            x: &particles.position,
+            v: &particles.velocity,
+            m: &particles.mass,
+            h: &particles.smoothing_length,
+            thermo: &particles.thermo,
+            body: &particles.body,
+            active: particles.active,
+            stress: &[],
+            gradient: &[],
+            artificial: &[],
+            half_dt,
+        }
+    }
+}
+
+/// The sums of the first pair loop for one particle; each term adds to the fields it owns, and
+/// a field no term writes costs nothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rates<const D: usize> {
+    /// `d rho_i / dt` of a fluid.
+    pub density_rate: Real,
+    /// `-rho_i L_i`, the unnormalised velocity gradient of a solid.
+    pub gradient: Matrix<D>,
+    /// `-rho_i B_i`, the unnormalised correction matrix of Bonet and Lok.
+    pub correction: Matrix<D>,
+    /// The largest `|v_ij|^2` within the support.
+    pub max_speed2: Real,
+    /// Pairwise energy rates `de_i/dt`.
+    pub energy: Real,
+}
+
+impl<const D: usize> Default for Rates<D> {
+    fn default() -> Self {
+        Self {
+            density_rate: 0.0,
+            gradient: Matrix::<D>::zeros(),
+            correction: Matrix::<D>::zeros(),
+            max_speed2: 0.0,
+            energy: 0.0,
+        }
+    }
+}
+
+/// A term of the SPH equations that sums over pairs. A term implements the loops it takes part
+/// in; the others do nothing and compile to nothing. Tuples of terms are terms, applied in
+/// order, which is how a scene's term list is built.
+pub trait PairTerm<const D: usize>: Copy + Send + Sync + std::fmt::Debug + 'static {
+    /// Adds the pair's part of `i`'s first-loop sums.
+    #[inline(always)]
+    fn rates<K: Kernel>(&self, _input: &Input<'_, D>, _own: &Own<D>, _pair: &Pair<D>, _sum: &mut Rates<D>) {}
+
+    /// Adds the pair's part of `i`'s heating rate `de_i/dt` (the heating loop).
+    #[inline(always)]
+    fn heating<K: Kernel>(&self, _input: &Input<'_, D>, _own: &Own<D>, _pair: &Pair<D>, _sum: &mut Real) {}
+
+    /// Adds the pair's part of `i`'s acceleration.
+    #[inline(always)]
+    fn force<K: Kernel>(&self, _input: &Input<'_, D>, _own: &Own<D>, _pair: &Pair<D>, _sum: &mut Vector<D>) {}
+
+    /// The term's own signal speed for the stable step, per unit sound speed (zero by default).
+    #[inline(always)]
+    fn signal_factor(&self) -> Real {
+        0.0
+    }
+}
+
+/// The empty term list.
+impl<const D: usize> PairTerm<D> for () {}
+
+macro_rules! tuple_terms {
+    ($($t:ident . $n:tt),+) => {
+        impl<const D: usize, $($t: PairTerm<D>),+> PairTerm<D> for ($($t,)+) {
+            #[inline(always)]
+            fn rates<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Rates<D>) {
+                $(self.$n.rates::<K>(input, own, pair, sum);)+
+            }
+            #[inline(always)]
+            fn heating<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Real) {
+                $(self.$n.heating::<K>(input, own, pair, sum);)+
+            }
+            #[inline(always)]
+            fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
+                $(self.$n.force::<K>(input, own, pair, sum);)+
+            }
+            #[inline(always)]
+            fn signal_factor(&self) -> Real {
+                0.0 $(+ self.$n.signal_factor())+
+            }
+        }
+    };
+}
+
+tuple_terms!(A.0);
+tuple_terms!(A.0, B.1);
+tuple_terms!(A.0, B.1, C.2);
+tuple_terms!(A.0, B.1, C.2, E.3);
+tuple_terms!(A.0, B.1, C.2, E.3, F.4);
+tuple_terms!(A.0, B.1, C.2, E.3, F.4, G.5);
+tuple_terms!(A.0, B.1, C.2, E.3, F.4, G.5, H.6);
+tuple_terms!(A.0, B.1, C.2, E.3, F.4, G.5, H.6, I.7);
+
+/// Which pairs interact as one continuum: every pair, or every pair but those of two bodies in
+/// contact. Chosen per scheme, so a fluid's loops never look at body ids.
+pub trait Coupling: Sync {
+    /// Whether particles `i` and `j` interact as one continuum.
+    fn coupled(&self, body: &[i32], i: usize, j: usize) -> bool;
+}
+
+/// Every pair is coupled (fluid scenes).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Continuum;
+
+impl Coupling for Continuum {
+    #[inline(always)]
+    fn coupled(&self, _body: &[i32], _i: usize, _j: usize) -> bool {
+        true
+    }
+}
+
+impl Coupling for crate::contact::ContactPairs {
+    #[inline(always)]
+    fn coupled(&self, body: &[i32], i: usize, j: usize) -> bool {
+        !self.separates(body[i], body[j])
+    }
+}
+
+/// Calls `f` with each pair of `i` in `row` that lies within the kernel's support. With
+/// `HALF_STEP` the pairs are placed at the half step, `x_ij - v_ij half_dt`.
+#[inline(always)]
+pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool>(
+    input: &Input<'_, D>,
+    coupling: &C,
+    i: usize,
+    row: &[u32],
+    mut f: impl FnMut(&Pair<D>),
+) {
+    let (x, v, h) = (input.x, input.v, input.h);
+    let (xi, vi, hi) = (x[i], v[i], h[i]);
+    for &j in row {
+        let j = j as usize;
+        let v_ij = vi - v[j];
+        let x_ij = if HALF_STEP { (xi - x[j]) - v_ij * input.half_dt } else { xi - x[j] };
+        let h_ij = 0.5 * (hi + h[j]);
+        let r2 = x_ij.norm_squared();
+        let reach = K::SUPPORT * h_ij;
+        if r2 >= reach * reach {
+            continue;
+        }
+        let r = r2.sqrt();
+        f(&Pair {
+            j,
+            x_ij,
+            v_ij,
+            r2,
+            r,
+            h_ij,
+            w: K::value::<D>(r, h_ij),
+            g: K::gradient::<D>(&x_ij, r, h_ij),
+            coupled: coupling.coupled(input.body, i, j),
+        });
+    }
+}
+
+/// The first pair loop: `finish(i, sums, out_i)` for each `i` of `out` once its pairs are summed.
+/// (`finish` is called once per particle, through a reference, so that the loop is compiled once
+/// per term list and not once per caller.)
+pub fn rates<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, R: parallel::Rows>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: R,
+    finish: &(dyn Fn(usize, &Rates<D>, R::Row) + Sync),
+) {
+    parallel::for_each_row(out, |i, row| {
+        let own = Own { i, thermo: input.thermo[i] };
+        let mut sum = Rates::default();
+        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), |pair| {
+            terms.rates::<K>(input, &own, pair, &mut sum)
+        });
+        finish(i, &sum, row);
+    });
+}
+
+/// The heating loop: `out[i] = sum_j` of the terms' heating at the half step.
+pub fn heating<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: &mut [Real],
+) {
+    parallel::for_each_mut(out, |i, o| {
+        let own = Own { i, thermo: input.thermo[i] };
+        let mut sum = 0.0;
+        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), |pair| {
+            terms.heating::<K>(input, &own, pair, &mut sum)
+        });
+        *o = sum;
+    });
+}
+
+/// The force loop: `out[i] = sum_j` of the terms' accelerations at the current positions.
+pub fn forces<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: &mut [Vector<D>],
+) {
+    parallel::for_each_mut(out, |i, o| {
+        let own = Own { i, thermo: input.thermo[i] };
+        let mut sum = Vector::<D>::zeros();
+        for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), |pair| {
+            terms.force::<K>(input, &own, pair, &mut sum)
+        });
+        *o = sum;
+    });
+}

@@ -1,0 +1,221 @@
+//! The scheme of a fluid: stress `sigma = -(p + q) I`, no strength.
+//!
+//! - rates (at the half step): the continuity rate in the formulation's form, the largest
+//!   relative speed, the pairwise energy rates (the symmetric energy equation, Monaghan's
+//!   heating, artificial conductivity where they are on);
+//! - update: `rho^{n+1} = rho^n + dt d rho/dt`, the von Neumann-Richtmyer pressure `q^{n+1/2}`,
+//!   and the energy with the time-centred work `de = -((p^n + p^{n+1}) / 2 + q) / rho^{n+1/2}
+//!   div v dt` plus the pair rates, solved in closed form because every equation of state is
+//!   affine in `e`; then `p^{n+1}`, `c^{n+1}` and the stable step;
+//! - forces: the pressure force in the formulation's form, the pair terms' forces, the
+//!   moving-frame term where the formulation has it.
+
+use std::marker::PhantomData;
+
+use super::{stable_step, Finish, Kinematics, Scheme, SolidState, Then};
+use crate::eos::{Eos, EquationOfState};
+use crate::formulation::Discretisation;
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+use crate::pair::{self, Continuum, Input, PairTerm, Rates};
+use crate::parallel;
+use crate::particles::{Particles, Thermo};
+use crate::simulation::{EnergyForm, Settings};
+use crate::terms::{Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
+use crate::types::{Real, Vector};
+use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
+
+/// The fluid scheme with the rates loop's terms `R` and the force loop's terms `A`.
+#[derive(Clone)]
+pub struct Gas<const D: usize, K, F, R, A> {
+    core: Core<D>,
+    rates: R,
+    forces: A,
+    _scheme: PhantomData<(K, F)>,
+}
+
+/// What the fluid scheme keeps whatever its terms: the stages that are not pair loops are
+/// methods of this, compiled once per dimension.
+#[derive(Clone, Debug)]
+struct Core<const D: usize> {
+    materials: Vec<Eos>,
+    settings: Settings,
+    active: usize,
+    kinematics: Vec<Kinematics>,
+    stable_dt: Vec<Real>,
+}
+
+/// Builds the fluid scheme of `settings` for `active` evolving particles. Each loop's term list
+/// is the formulation's part (continuity and the largest relative speed; the pressure force),
+/// then each option the settings turn on, then (forces) the moving-frame term.
+pub fn build<const D: usize, K: Kernel, F: Discretisation>(
+    materials: Vec<Eos>,
+    settings: &Settings,
+    active: usize,
+) -> Box<dyn Scheme<D>> {
+    let core = Core {
+        materials,
+        settings: *settings,
+        active,
+        kinematics: vec![Kinematics::default(); active],
+        stable_dt: vec![Real::INFINITY; active],
+    };
+    let monaghan = match settings.viscosity {
+        Viscosity::Monaghan(m) => Some(m),
+        _ => None,
+    };
+    // The rates loop's options; its end builds the force loop's list (`Forces`).
+    let forces = Forces::<D, K, F> { core, monaghan, _scheme: PhantomData };
+    let rates = Then {
+        term: (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy),
+        next: Then { term: monaghan, next: Then { term: settings.conductivity, next: forces } },
+    };
+    rates.finish((Divergence::<F>::default(), MaxSpeed))
+}
+
+/// The rates list is done: build the force list, with the force loop's options.
+struct Forces<const D: usize, K, F> {
+    core: Core<D>,
+    monaghan: Option<Monaghan>,
+    _scheme: PhantomData<(K, F)>,
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Forces<D, K, F> {
+    fn finish<R: PairTerm<D>>(self, rates: R) -> Box<dyn Scheme<D>> {
+        let done = Done::<D, K, F, R> { core: self.core, rates, _scheme: PhantomData };
+        Then { term: self.monaghan, next: done }.finish(PressureForce::<F>::default())
+    }
+}
+
+/// Both lists are done: the scheme.
+struct Done<const D: usize, K, F, R> {
+    core: Core<D>,
+    rates: R,
+    _scheme: PhantomData<(K, F)>,
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>> Finish<D> for Done<D, K, F, R> {
+    fn finish<A: PairTerm<D>>(self, forces: A) -> Box<dyn Scheme<D>> {
+        Box::new(Gas::<D, K, F, R, _> {
+            core: self.core,
+            rates: self.rates,
+            forces: (forces, MovingFrame::<F>::default()),
+            _scheme: PhantomData,
+        })
+    }
+}
+
+impl<const D: usize> Core<D> {
+    fn von_neumann_richtmyer(&self) -> Option<VonNeumannRichtmyer> {
+        match self.settings.viscosity {
+            Viscosity::VonNeumannRichtmyer(q) => Some(q),
+            _ => None,
+        }
+    }
+
+    /// Writes particle `i`'s kinematics from its rates sums.
+    fn collect(i: usize, s: &Rates<D>, o: &mut Kinematics) {
+        let _ = i;
+        *o = Kinematics {
+            density_rate: s.density_rate,
+            max_relative_speed: s.max_speed2.sqrt(),
+            pair_energy_rate: s.energy,
+            gradient_gain: 1.0,
+        };
+    }
+
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
+        let active = self.active;
+        let vnr = self.von_neumann_richtmyer();
+        let viscosity = self.settings.viscosity;
+        let symmetric = self.settings.energy == EnergyForm::Symmetric;
+        let courant = self.settings.courant;
+        let materials = &self.materials;
+        let kin = &self.kinematics;
+        let p = particles;
+        let (h, material) = (&p.smoothing_length, &p.material);
+        parallel::for_each_mut2(&mut p.thermo[..active], &mut self.stable_dt, |i, th, stable| {
+            let eos = &materials[material[i] as usize];
+            let k = &kin[i];
+            let rho_old = th.density;
+            let rho = rho_old + dt * k.density_rate;
+            let rho_mid = 0.5 * (rho_old + rho);
+            let div_v = -k.density_rate / rho_old;
+            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
+            let e = if symmetric {
+                // The symmetric pair sum already holds the (lagged) pressure work.
+                th.internal_energy + dt * k.pair_energy_rate
+            } else {
+                let (a, b) = eos.affine(rho);
+                let kappa = 0.5 * dt * div_v / rho_mid;
+                (th.internal_energy - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate)
+                    / (1.0 + kappa * b)
+            };
+            let pressure = eos.pressure(rho, e);
+            let c = eos.sound_speed(rho, e, pressure);
+            *th = Thermo { density: rho, internal_energy: e, pressure, sound_speed: c, viscous_pressure: q };
+            let speed = k.max_relative_speed + signal_factor * c;
+            *stable = stable_step(courant, h[i], c, speed, div_v, &viscosity);
+        });
+        self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
+    }
+
+    fn start_step(&mut self, particles: &Particles<D>, signal_factor: Real) -> Real {
+        let (courant, viscosity) = (self.settings.courant, self.settings.viscosity);
+        let (kin, p) = (&self.kinematics, particles);
+        parallel::for_each_mut(&mut self.stable_dt, |i, stable| {
+            let th = &p.thermo[i];
+            let div_v = -kin[i].density_rate / th.density;
+            let speed = kin[i].max_relative_speed + signal_factor * th.sound_speed;
+            *stable = stable_step(courant, p.smoothing_length[i], th.sound_speed, speed, div_v, &viscosity);
+        });
+        self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
+    }
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for Gas<D, K, F, R, A> {
+    fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
+        Box::new(self.clone())
+    }
+
+    fn evolving(&self) -> usize {
+        self.core.active
+    }
+
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
+        let input = Input::of(particles, half_dt);
+        let out = &mut self.core.kinematics[..];
+        pair::rates::<D, K, _, _, _>(&input, list, &Continuum, &self.rates, out, &Core::<D>::collect);
+    }
+
+    fn kinematics(&self) -> &[Kinematics] {
+        &self.core.kinematics
+    }
+
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real) -> Real {
+        let factor = self.rates.signal_factor() + self.forces.signal_factor();
+        self.core.update(particles, dt, factor)
+    }
+
+    fn forces(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, out: &mut [Vector<D>]) {
+        let input = Input::of(particles, half_dt);
+        pair::forces::<D, K, _, _>(&input, list, &Continuum, &self.forces, out);
+    }
+
+    fn start_step(&mut self, particles: &Particles<D>) -> Real {
+        let factor = self.rates.signal_factor() + self.forces.signal_factor();
+        self.core.start_step(particles, factor)
+    }
+
+    fn stable_steps(&self) -> &[Real] {
+        &self.core.stable_dt
+    }
+
+    fn solid(&self) -> Option<&SolidState> {
+        None
+    }
+
+    fn reference(&self) -> &[Vector<D>] {
+        &[]
+    }
+}

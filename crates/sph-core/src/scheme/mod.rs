@@ -1,0 +1,173 @@
+//! Schemes: the stages of a step that depend on what a scene is made of.
+//!
+//! [`crate::simulation::Simulation`] is the integrator: it kicks and drifts, keeps the neighbour
+//! list, the clock, the instability checks and the walls. Everything else a step does belongs to
+//! the scene's [`Scheme`], which owns its scratch arrays and its extra state:
+//!
+//! - [`gas::Gas`]: a fluid, `sigma = -(p + q) I`: the continuity rate, the energy equation in the
+//!   closed form of the affine equations of state, the pressure force;
+//! - [`solid::Solid`]: materials with strength: the velocity gradient in the formulation's form,
+//!   the strength model's stress update, the stress force, contact between bodies, and the
+//!   options of solids (kernel-gradient correction, hourglass control, artificial stress).
+//!
+//! Each scheme is generic over the dimension, the kernel, the formulation and its list of pair
+//! terms ([`crate::pair::PairTerm`]), which the builders below fix once from the settings; the
+//! simulation holds it as a `Box<dyn Scheme<D>>` and calls one stage at a time, so nothing is
+//! asked per stage, and nothing per pair, about what kind of scene it is.
+//!
+//! A total-Lagrangian scheme would be a third implementation, with its own reference
+//! neighbours and deformation gradient ([`crate::reference`]).
+
+use crate::neighbours::NeighbourList;
+use crate::pair::PairTerm;
+use crate::particles::Particles;
+use crate::types::{Real, Vector};
+
+pub mod gas;
+pub mod solid;
+
+pub use solid::SolidState;
+
+/// What the first pair loop of a step found for one particle, besides the scheme's own arrays.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Kinematics {
+    /// The continuity rate `d rho_i / dt` (so `div v_i = -rate / rho_i`).
+    pub density_rate: Real,
+    /// The largest `|v_ij|` over the neighbours within the kernel support.
+    pub max_relative_speed: Real,
+    /// The energy rate of the pair terms (the symmetric energy equation, viscous heating).
+    pub pair_energy_rate: Real,
+    /// How much the gradient correction amplifies the kernel gradient (the spectral norm of
+    /// `C_i`; 1 without it). The stable step shrinks by its square root.
+    pub gradient_gain: Real,
+}
+
+/// The stages of a step that depend on the scene (see the module documentation). The order in
+/// which [`crate::simulation::Simulation::step_by`] calls them is: [`Scheme::before_kick`], the
+/// kick and drift, the neighbour update, [`Scheme::rates`], [`Scheme::update`],
+/// [`Scheme::forces`].
+pub trait Scheme<const D: usize>: Send + Sync {
+    /// A copy of the scheme, boxed (a simulation can be cloned).
+    fn boxed_clone(&self) -> Box<dyn Scheme<D>>;
+
+    /// The number of particles whose density and stress evolve (`0..evolving`): all of them in a
+    /// solid scene (a clamp of boundary particles carries stress; only its motion is prescribed),
+    /// the active ones in a fluid.
+    fn evolving(&self) -> usize;
+
+    /// Called before the kick that takes `v^{n-1/2}` to `v^{n+1/2}` by `kick`, for work the
+    /// scheme accounts for itself (the hourglass stiffness's).
+    fn before_kick(&mut self, _particles: &Particles<D>, _kick: Real) {}
+
+    /// The first pair loop, at the half step `half_dt` before the current positions (and the
+    /// heating loop where a term needs one).
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real);
+
+    /// What the last [`Scheme::rates`] found for particle `i < evolving`.
+    fn kinematics(&self) -> &[Kinematics];
+
+    /// The state at `t^{n+1}` from the rates (density, energy, pressure, sound speed, and the
+    /// stress of a solid), and each evolving particle's stable step; returns the smallest.
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real) -> Real;
+
+    /// The accelerations of the active particles (`out`) at the current positions; `half_dt`
+    /// places the half step at which the rates were taken.
+    fn forces(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, out: &mut [Vector<D>]);
+
+    /// The stable step of every evolving particle from the current state and the last rates
+    /// (before the first step); returns the smallest.
+    fn start_step(&mut self, particles: &Particles<D>) -> Real;
+
+    /// The stable step of each evolving particle, as last computed.
+    fn stable_steps(&self) -> &[Real];
+
+    /// Called once when a run is resumed from a checkpoint, after the neighbour list is built,
+    /// for scratch that depends on positions only.
+    fn resumed(&mut self, _particles: &Particles<D>, _list: &NeighbourList) {}
+
+    /// The state only a solid scene carries (`None` in a fluid).
+    fn solid(&self) -> Option<&SolidState>;
+
+    /// The reference (initial) positions a solid scheme keeps (empty in a fluid).
+    fn reference(&self) -> &[Vector<D>];
+}
+
+/// A scheme shows its name only: its type, with every term, would fill a screen.
+impl<const D: usize> std::fmt::Debug for dyn Scheme<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.solid().is_some() { "Solid" } else { "Gas" })
+    }
+}
+
+impl<const D: usize> Clone for Box<dyn Scheme<D>> {
+    fn clone(&self) -> Self {
+        self.boxed_clone()
+    }
+}
+
+/// The end of a builder chain: receives the finished term list and builds the scheme.
+pub trait Finish<const D: usize> {
+    /// Builds the scheme with the term list `terms`.
+    fn finish<T: PairTerm<D>>(self, terms: T) -> Box<dyn Scheme<D>>;
+}
+
+/// One link of a builder chain: appends `term` to the list when it is `Some` and hands the list
+/// on to `next`, so that the loops are compiled for exactly the terms a scene has. A scheme's
+/// builder is a chain of these, one per optional term.
+#[derive(Debug)]
+pub struct Then<T, N> {
+    /// The optional term.
+    pub term: Option<T>,
+    /// The rest of the chain.
+    pub next: N,
+}
+
+impl<const D: usize, T: PairTerm<D>, N: Finish<D>> Finish<D> for Then<T, N> {
+    fn finish<L: PairTerm<D>>(self, list: L) -> Box<dyn Scheme<D>> {
+        match self.term {
+            Some(term) => self.next.finish((list, term)),
+            None => self.next.finish(list),
+        }
+    }
+}
+
+/// The longitudinal wave speed `sqrt(c^2 + 4G / (3 rho))` from the bulk sound speed `c`.
+#[inline]
+pub fn with_shear(c: Real, shear_modulus: Real, rho: Real) -> Real {
+    if shear_modulus > 0.0 {
+        (c * c + 4.0 * shear_modulus / (3.0 * rho)).sqrt()
+    } else {
+        c
+    }
+}
+
+/// The stable step of one particle, `C h / (signal speed)`: with von Neumann-Richtmyer's
+/// viscosity `Q + sqrt(Q^2 + c^2) + max_j |v_ij|` (`Q` its signal speed); with Monaghan's
+/// `c + max_j |v_ij| + 1.2 (alpha c + beta max_j |v_ij|)` (its own step limit, Monaghan 1992);
+/// without viscosity `c + max_j |v_ij|`. `relative_speed` holds the pair terms' own signal
+/// speeds too. Relative rather than absolute speed keeps the step, and so the whole run,
+/// invariant under a uniform translation.
+#[inline]
+pub fn stable_step(
+    courant: Real,
+    h: Real,
+    c: Real,
+    relative_speed: Real,
+    div_v: Real,
+    viscosity: &crate::viscosity::Viscosity,
+) -> Real {
+    use crate::viscosity::Viscosity;
+    let speed = match viscosity {
+        Viscosity::VonNeumannRichtmyer(m) => {
+            let q = m.signal_speed(c, div_v, h);
+            q + (q * q + c * c).sqrt() + relative_speed
+        }
+        Viscosity::Monaghan(m) => c + relative_speed + 1.2 * (m.alpha * c + m.beta * relative_speed),
+        Viscosity::None => c + relative_speed,
+    };
+    if speed > 0.0 {
+        courant * h / speed
+    } else {
+        Real::INFINITY
+    }
+}

@@ -1,0 +1,417 @@
+//! The scheme of a scene with strength: stress `sigma = -(p + q) I + S`.
+//!
+//! - rates (at the half step): the velocity gradient `L_i = -(1/rho_i) sum_j w_ij v_ij (x) gW` in
+//!   the formulation's own form over the pairs coupled as one continuum (its trace gives the
+//!   continuity rate), with the kernel-gradient correction `L_i B_i^-1` where it is on; the
+//!   largest relative speed; Monaghan's heating; then, where the hourglass viscosity is on, its
+//!   heating on those `L`;
+//! - update: the strength model's stress update and return map from `L`, the deviatoric power
+//!   `(S^n + S^{n+1})/2 : D`, then density, viscous pressure, energy (pressure work time-centred
+//!   as for a fluid), pressure, wave speed and the stable step;
+//! - forces: `sum_j m_j (a_ij T_i + b_ij T_j) gW` with `T_i = sigma_i C_i`, the contact force
+//!   between bodies in contact, the options' forces (artificial stress, Monaghan's viscosity,
+//!   the hourglass viscosity), the moving-frame term; then the hourglass stiffness, whose part of
+//!   `a^n` the next kick turns into internal energy.
+//!
+//! Boundary particles of a solid (a clamp) evolve density and stress like the body; only their
+//! motion is prescribed, so a clamp carries the bending moment.
+
+use std::marker::PhantomData;
+
+use super::{stable_step, with_shear, Finish, Kinematics, Scheme, Then};
+use crate::contact::{ContactForce, ContactPairs};
+use crate::eos::{Eos, EquationOfState};
+use crate::formulation::Discretisation;
+use crate::gradient_correction::{regular_inverse, spectral_norm, BonetLok};
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+use crate::pair::{self, Input, PairTerm, Rates};
+use crate::parallel;
+use crate::particles::{Particles, Thermo};
+use crate::reference;
+use crate::simulation::Settings;
+use crate::strength::{Strength, Tensor};
+use crate::terms::{MaxSpeed, MovingFrame, StressForce, VelocityGradient};
+use crate::types::{Matrix, Real, Vector};
+use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
+
+/// The state only a solid scene carries: per particle, the 3 x 3 deviatoric stress (plane or
+/// uniaxial strain) and the equivalent plastic strain.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolidState {
+    /// Deviatoric stress `S`.
+    pub deviatoric: Vec<Tensor>,
+    /// Equivalent plastic strain.
+    pub plastic_strain: Vec<Real>,
+}
+
+/// What a solid scheme is built from, besides the settings.
+#[derive(Clone, Debug)]
+pub struct SolidSetup<const D: usize> {
+    /// Each material's equation of state.
+    pub materials: Vec<Eos>,
+    /// Each material's strength.
+    pub strength: Vec<Strength>,
+    /// Which bodies meet through contact.
+    pub contact: ContactPairs,
+    /// The stress and plastic strain to start from (zero for a new run).
+    pub state: SolidState,
+    /// The reference positions of the hourglass stiffness.
+    pub reference: Vec<Vector<D>>,
+}
+
+/// The solid scheme with the rates loop's terms `R` and the force loop's terms `A`.
+#[derive(Clone)]
+pub struct Solid<const D: usize, K, F, R, A> {
+    core: Core<D>,
+    rates: R,
+    forces: A,
+    _scheme: PhantomData<(K, F)>,
+}
+
+/// What the solid scheme keeps whatever its terms: the stages that are not pair loops are
+/// methods of this, compiled once per dimension.
+#[derive(Clone, Debug)]
+struct Core<const D: usize> {
+    setup: SolidSetup<D>,
+    settings: Settings,
+    kinematics: Vec<Kinematics>,
+    stable_dt: Vec<Real>,
+    scratch: Scratch<D>,
+}
+
+/// The per-particle arrays of the solid pair loops, all particles long.
+#[derive(Clone, Debug)]
+struct Scratch<const D: usize> {
+    /// Velocity gradients `L_i`.
+    gradient: Vec<Matrix<D>>,
+    /// Gradient corrections `C_i` (the identity where the correction is off).
+    correction: Vec<Matrix<D>>,
+    /// `sigma_i C_i`, the stress the momentum equation's pair loop reads.
+    pair_stress: Vec<Matrix<D>>,
+    /// Deviatoric power `(S^n + S^{n+1})/2 : D`.
+    deviatoric_work: Vec<Real>,
+    /// The heating loop's `de_i/dt` (zero where no term heats there).
+    heating: Vec<Real>,
+    /// Monaghan's artificial stress tensors `R_i` (empty where that term is off).
+    artificial: Vec<Matrix<D>>,
+    /// The deformation gradients `F_i` from the reference positions (hourglass stiffness).
+    deformation: Vec<Matrix<D>>,
+    /// The hourglass stiffness's part of `a^n`.
+    hourglass_acceleration: Vec<Vector<D>>,
+    /// Its work over the last kick, `-a_hg . (v^{n-1/2} + v^{n+1/2}) / 2 dt`, per unit mass: the
+    /// internal energy it adds in this step.
+    kick_heating: Vec<Real>,
+}
+
+impl<const D: usize> Scratch<D> {
+    fn new(n: usize, artificial: bool) -> Self {
+        Self {
+            gradient: vec![Matrix::<D>::zeros(); n],
+            correction: vec![Matrix::<D>::identity(); n],
+            pair_stress: vec![Matrix::<D>::zeros(); n],
+            deviatoric_work: vec![0.0; n],
+            heating: vec![0.0; n],
+            artificial: if artificial { vec![Matrix::<D>::zeros(); n] } else { Vec::new() },
+            deformation: vec![Matrix::<D>::identity(); n],
+            hourglass_acceleration: vec![Vector::<D>::zeros(); n],
+            kick_heating: vec![0.0; n],
+        }
+    }
+}
+
+/// Builds the solid scheme of `settings` for `n` particles. Each loop's term list is the
+/// formulation's part (the largest relative speed and the velocity gradient; the contact and
+/// stress forces), then each option the settings turn on, then (forces) the moving-frame term.
+pub fn build<const D: usize, K: Kernel, F: Discretisation>(
+    setup: SolidSetup<D>,
+    settings: &Settings,
+    n: usize,
+) -> Box<dyn Scheme<D>> {
+    let monaghan = match settings.viscosity {
+        Viscosity::Monaghan(m) => Some(m),
+        _ => None,
+    };
+    let core = Core {
+        scratch: Scratch::new(n, settings.artificial_stress.is_some()),
+        setup,
+        settings: *settings,
+        kinematics: vec![Kinematics::default(); n],
+        stable_dt: vec![Real::INFINITY; n],
+    };
+    // The rates loop's options; its end builds the force loop's list (`Forces`).
+    let forces = Forces::<D, K, F> { core, monaghan, _scheme: PhantomData };
+    let rates = Then {
+        term: settings.gradient_correction.then(BonetLok::<F>::default),
+        next: Then { term: monaghan, next: forces },
+    };
+    rates.finish((MaxSpeed, VelocityGradient::<F>::default()))
+}
+
+/// The rates list is done: build the force list, with the force loop's options.
+struct Forces<const D: usize, K, F> {
+    core: Core<D>,
+    monaghan: Option<Monaghan>,
+    _scheme: PhantomData<(K, F)>,
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Forces<D, K, F> {
+    fn finish<R: PairTerm<D>>(self, rates: R) -> Box<dyn Scheme<D>> {
+        let settings = self.core.settings;
+        let contact = ContactForce { distance: self.core.setup.contact.distance };
+        let done = Done::<D, K, F, R> { core: self.core, rates, _scheme: PhantomData };
+        let forces = Then {
+            term: settings.artificial_stress,
+            next: Then { term: self.monaghan, next: Then { term: settings.hourglass, next: done } },
+        };
+        forces.finish((contact, StressForce::<F>::default()))
+    }
+}
+
+/// Both lists are done: the scheme.
+struct Done<const D: usize, K, F, R> {
+    core: Core<D>,
+    rates: R,
+    _scheme: PhantomData<(K, F)>,
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>> Finish<D> for Done<D, K, F, R> {
+    fn finish<A: PairTerm<D>>(self, forces: A) -> Box<dyn Scheme<D>> {
+        Box::new(Solid::<D, K, F, R, _> {
+            core: self.core,
+            rates: self.rates,
+            forces: (forces, MovingFrame::<F>::default()),
+            _scheme: PhantomData,
+        })
+    }
+}
+
+impl<const D: usize> Core<D> {
+    fn von_neumann_richtmyer(&self) -> Option<VonNeumannRichtmyer> {
+        match self.settings.viscosity {
+            Viscosity::VonNeumannRichtmyer(q) => Some(q),
+            _ => None,
+        }
+    }
+
+    /// How much the hourglass stiffness shortens the stable step, `sqrt(1 + beta)` (1 without).
+    fn stiffness_factor(&self) -> Real {
+        self.settings.hourglass_stiffness.map_or(1.0, |s| (1.0 + s.beta).sqrt())
+    }
+
+    /// The hourglass stiffness's accelerations (into the scratch), where it is on: the
+    /// deformation gradients of all evolving particles, then the springs of the active ones.
+    fn hourglass_stiffness<K: Kernel>(&mut self, p: &Particles<D>, list: &NeighbourList) {
+        let Some(model) = self.settings.hourglass_stiffness else { return };
+        let (reference, contact) = (&self.setup.reference, &self.setup.contact);
+        let scratch = &mut self.scratch;
+        reference::deformation_gradient::<D, K>(p, reference, list, contact, &mut scratch.deformation[..]);
+        let f = &scratch.deformation;
+        let out = &mut scratch.hourglass_acceleration[..p.active];
+        reference::hourglass_stiffness::<D, K>(p, reference, f, list, contact, &model, out);
+    }
+
+    fn before_kick(&mut self, particles: &Particles<D>, kick: Real) {
+        if self.settings.hourglass_stiffness.is_none() {
+            return;
+        }
+        // The hourglass stiffness's work over this kick goes into the internal energy.
+        let (v, a, a_hg) = (&particles.velocity, &particles.acceleration, &self.scratch.hourglass_acceleration);
+        parallel::for_each_mut(&mut self.scratch.kick_heating[..particles.active], |i, heat| {
+            *heat = -a_hg[i].dot(&(v[i] + a[i] * (0.5 * kick))) * kick;
+        });
+    }
+
+    /// Particle `i`'s velocity gradient, correction and kinematics from its rates sums.
+    fn collect(
+        thermo: &[Thermo],
+        corrected: bool,
+        i: usize,
+        s: &Rates<D>,
+        (o, l_out, c_out): (&mut Kinematics, &mut Matrix<D>, &mut Matrix<D>),
+    ) {
+        let rho_i = thermo[i].density;
+        let mut l = s.gradient / rho_i;
+        if corrected {
+            let b = s.correction / rho_i;
+            *c_out = Matrix::<D>::identity();
+            if let Some(inverse) = regular_inverse(&b) {
+                l *= inverse;
+                *c_out = inverse.transpose();
+            }
+        }
+        let gain = if corrected { spectral_norm(c_out) } else { 1.0 };
+        *l_out = l;
+        *o = Kinematics {
+            density_rate: -rho_i * l.trace(),
+            max_relative_speed: s.max_speed2.sqrt(),
+            pair_energy_rate: s.energy,
+            gradient_gain: gain,
+        };
+    }
+
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
+        let evolving = self.kinematics.len();
+        let vnr = self.von_neumann_richtmyer();
+        let viscosity = self.settings.viscosity;
+        let courant = self.settings.courant;
+        let stiffness = self.stiffness_factor();
+        let (materials, strength) = (&self.setup.materials, &self.setup.strength);
+        let kin = &self.kinematics;
+        let scratch = &mut self.scratch;
+        let (gradient, heating, kick_heating) = (&scratch.gradient, &scratch.heating, &scratch.kick_heating);
+        let p = particles;
+        let (h, material) = (&p.smoothing_length, &p.material);
+        let SolidState { deviatoric, plastic_strain } = &mut self.setup.state;
+        // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
+        let work = &mut scratch.deviatoric_work;
+        parallel::for_each_mut3(
+            &mut deviatoric[..evolving],
+            &mut plastic_strain[..evolving],
+            work,
+            |i, s, eps, w| {
+                let l = crate::strength::embed(&gradient[i]);
+                let s_old = *s;
+                (*s, *eps) = strength[material[i] as usize].update(&s_old, *eps, &l, dt);
+                let d = (l + l.transpose()) * 0.5;
+                *w = ((s_old + *s) * 0.5).component_mul(&d).sum();
+            },
+        );
+        // 2. Density, energy (pressure work time-centred), pressure, wave speed, stable step.
+        let work = &scratch.deviatoric_work;
+        parallel::for_each_mut2(&mut p.thermo[..evolving], &mut self.stable_dt, |i, th, stable| {
+            let k = &kin[i];
+            let mat = material[i] as usize;
+            let eos = &materials[mat];
+            let rho_old = th.density;
+            let rho = rho_old + dt * k.density_rate;
+            let rho_mid = 0.5 * (rho_old + rho);
+            let div_v = gradient[i].trace();
+            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
+            let (a, b) = eos.affine(rho);
+            let kappa = 0.5 * dt * div_v / rho_mid;
+            let e = (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
+                + dt * (work[i] / rho_mid + k.pair_energy_rate + heating[i])
+                + kick_heating[i])
+                / (1.0 + kappa * b);
+            let pressure = eos.pressure(rho, e);
+            let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
+            *th = Thermo { density: rho, internal_energy: e, pressure, sound_speed: c, viscous_pressure: q };
+            let speed = k.max_relative_speed + signal_factor * c;
+            *stable = stable_step(courant, h[i], c, speed, div_v, &viscosity)
+                / (k.gradient_gain.max(1.0).sqrt() * stiffness);
+        });
+        self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
+    }
+
+    /// `sigma_i C_i` for the force loop, and the artificial stress tensors where they are on.
+    fn pair_stresses(&mut self, particles: &Particles<D>) {
+        let scratch = &mut self.scratch;
+        let (th, s) = (&particles.thermo, &self.setup.state.deviatoric);
+        if let Some(model) = self.settings.artificial_stress {
+            parallel::for_each_mut(&mut scratch.artificial, |i, r| {
+                let sigma = s[i] - Tensor::identity() * th[i].total_pressure();
+                *r = model.tensor::<D>(&sigma, th[i].density);
+            });
+        }
+        let (c, corrected) = (&scratch.correction, self.settings.gradient_correction);
+        parallel::for_each_mut(&mut scratch.pair_stress, |i, t| {
+            let sigma =
+                Matrix::<D>::from_fn(|r, k| s[i][(r, k)]) - Matrix::<D>::identity() * th[i].total_pressure();
+            *t = if corrected { sigma * c[i] } else { sigma };
+        });
+    }
+
+    fn start_step(&mut self, particles: &Particles<D>, signal_factor: Real) -> Real {
+        let (courant, viscosity) = (self.settings.courant, self.settings.viscosity);
+        let stiffness = self.stiffness_factor();
+        let (kin, p) = (&self.kinematics, particles);
+        parallel::for_each_mut(&mut self.stable_dt, |i, stable| {
+            let th = &p.thermo[i];
+            let div_v = -kin[i].density_rate / th.density;
+            let speed = kin[i].max_relative_speed + signal_factor * th.sound_speed;
+            *stable = stable_step(courant, p.smoothing_length[i], th.sound_speed, speed, div_v, &viscosity)
+                / (kin[i].gradient_gain.max(1.0).sqrt() * stiffness);
+        });
+        self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
+    }
+}
+
+impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for Solid<D, K, F, R, A> {
+    fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
+        Box::new(self.clone())
+    }
+
+    fn evolving(&self) -> usize {
+        self.core.kinematics.len()
+    }
+
+    fn before_kick(&mut self, particles: &Particles<D>, kick: Real) {
+        self.core.before_kick(particles, kick);
+    }
+
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
+        let input = Input::of(particles, half_dt);
+        let core = &mut self.core;
+        let corrected = core.settings.gradient_correction;
+        let contact = &core.setup.contact;
+        let scratch = &mut core.scratch;
+        let rows = (&mut core.kinematics[..], &mut scratch.gradient[..], &mut scratch.correction[..]);
+        let thermo = &particles.thermo;
+        let collect = |i: usize, s: &Rates<D>, row| Core::<D>::collect(thermo, corrected, i, s, row);
+        pair::rates::<D, K, _, _, _>(&input, list, contact, &self.rates, rows, &collect);
+        // The heating loop, for the one term that heats there (compiled once, not per list).
+        if let Some(hourglass) = &core.settings.hourglass {
+            let input = Input { gradient: &scratch.gradient, ..input };
+            pair::heating::<D, K, _, _>(&input, list, contact, hourglass, &mut scratch.heating);
+        }
+    }
+
+    fn kinematics(&self) -> &[Kinematics] {
+        &self.core.kinematics
+    }
+
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real) -> Real {
+        let factor = self.rates.signal_factor() + self.forces.signal_factor();
+        self.core.update(particles, dt, factor)
+    }
+
+    fn forces(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, out: &mut [Vector<D>]) {
+        self.core.pair_stresses(particles);
+        let core = &mut self.core;
+        let input = Input {
+            stress: &core.scratch.pair_stress,
+            gradient: &core.scratch.gradient,
+            artificial: &core.scratch.artificial,
+            ..Input::of(particles, half_dt)
+        };
+        pair::forces::<D, K, _, _>(&input, list, &core.setup.contact, &self.forces, out);
+        if core.settings.hourglass_stiffness.is_some() {
+            core.hourglass_stiffness::<K>(particles, list);
+            let a_hg = &core.scratch.hourglass_acceleration;
+            parallel::for_each_mut(out, |i, a| *a += a_hg[i]);
+        }
+    }
+
+    fn start_step(&mut self, particles: &Particles<D>) -> Real {
+        let factor = self.rates.signal_factor() + self.forces.signal_factor();
+        self.core.start_step(particles, factor)
+    }
+
+    fn stable_steps(&self) -> &[Real] {
+        &self.core.stable_dt
+    }
+
+    fn resumed(&mut self, particles: &Particles<D>, list: &NeighbourList) {
+        // The hourglass stiffness's part of `a^n` depends on positions only: recompute it.
+        self.core.hourglass_stiffness::<K>(particles, list);
+    }
+
+    fn solid(&self) -> Option<&SolidState> {
+        Some(&self.core.setup.state)
+    }
+
+    fn reference(&self) -> &[Vector<D>] {
+        &self.core.setup.reference
+    }
+}
