@@ -6,7 +6,7 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 CARGO ?= cargo
 
-.PHONY: test rust-test python-test python-module venv sod stability clean
+.PHONY: test rust-test python-test python-module venv sod stability convergence-docs scaling-docs clean
 
 test: rust-test python-test
 
@@ -40,8 +40,17 @@ sod:
 # The numerical stability study (issue 7): runs it and writes docs/stability.md with its data in
 # docs/stability/*.csv, then draws the plots (about ten minutes on two cores).
 stability: venv
-	$(CARGO) run --release --bin sph-stability
+	$(CARGO) run --release -p sph-studies --bin sph-stability
 	$(PYTHON) scripts/plot_stability.py
+
+# The generated sections of docs/performance.md and their data in docs/performance/ (run time
+# against error on Sod: a few minutes; scaling of the block impact up to 10^6 particles: longer).
+# `sph convergence` and `sph scaling` without --docs write into out/ instead.
+convergence-docs:
+	$(CARGO) run --release -- convergence cases/sod.toml --docs
+
+scaling-docs:
+	$(CARGO) run --release -- scaling --docs
 
 clean:
 	rm -rf out $(VENV)

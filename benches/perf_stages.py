@@ -16,7 +16,7 @@ import re, sys, collections
 
 STAGES = [
     ("set-up (scene build, first list, first forces)", r"scene::particles|scene::start|Particles<_>::push|partition_boundary|with_strength|Simulation<.*>::new"),
-    ("output (snapshots, restart folder, history)", r"sph_cli::snapshot|sph_cli::run::Output|write_restart|restart_state|RestartState|Solver>::state|sph_cli::xdmf|history|H5|hdf5|diagnostics|Diagnostics|synchronised_velocity"),
+    ("output (snapshots, restart folder, history)", r"sph_io::snapshot|sph_io::contents|sph_io::restart|sph_io::history|sph_cli::run::Output|write_restart|restart_state|RestartState|Solver>::state|sph_io::xdmf|history|H5|hdf5|diagnostics|Diagnostics|synchronised_velocity"),
     ("stress update (Jaumann + J2 return map)", r"Strength::update|jaumann_rate|J2Plasticity|Hypoelastic|for_each_mut3"),
     ("kinematics pair loop (L, continuity)", r"rates::solid_kinematics|rates::kinematics"),
     ("force pair loop (momentum, contact)", r"rates::solid_accelerations|rates::accelerations"),

@@ -1,5 +1,5 @@
 """Draws the plots of docs/stability.md from the CSV files that `sph-stability` writes into
-docs/stability/ (run it after `cargo run --release --bin sph-stability`; `make stability` runs
+docs/stability/ (run it after `cargo run --release -p sph-studies --bin sph-stability`; `make stability` runs
 both). Needs matplotlib (requirements-test.txt).
 
     python scripts/plot_stability.py [docs/stability]

@@ -13,10 +13,7 @@
 //! - Rigid rotation with the correction: `e_ij = 0`, so the viscosity must leave the rotation as
 //!   unstressed as without it, and the angular momentum as well kept.
 
-#[path = "common/stability.rs"]
-mod stability;
-
-use stability::*;
+use sph_studies::stability::*;
 
 #[test]
 fn the_hourglass_viscosity_gives_the_free_plate_its_bending_period() {

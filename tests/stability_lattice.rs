@@ -10,11 +10,8 @@
 //! - Long runs: the 1D elastic bar breathing for 30 periods conserves energy to a drift of a few
 //!   1e-4 of the kinetic energy per period (the clamped plate: tests/stability_tension.rs).
 
-#[path = "common/stability.rs"]
-mod stability;
-
 use sph_core::scene;
-use stability::*;
+use sph_studies::stability::*;
 
 #[test]
 fn jitter_is_bounded_deterministic_and_seeded() {

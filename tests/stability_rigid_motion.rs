@@ -17,10 +17,7 @@
 //!   lost. No formulation holds there; the test pins the measured failure so that a fix (a
 //!   kernel-gradient correction) shows up.
 
-#[path = "common/stability.rs"]
-mod stability;
-
-use stability::*;
+use sph_studies::stability::*;
 
 #[test]
 fn a_body_at_rest_or_translated_fast_stays_exactly_unstressed() {

@@ -7,10 +7,7 @@
 //! docs/stability.md to be updated). The numbers quoted are at the sizes run here; the report
 //! (`make stability`) runs larger ones.
 
-#[path = "common/stability.rs"]
-mod stability;
-
-use stability::*;
+use sph_studies::stability::*;
 
 /// The moving-frame forms' momentum error is the momentum their extra term creates (the
 /// stress part is antisymmetric): measured through the term itself, within 5%.

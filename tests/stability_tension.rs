@@ -15,10 +15,7 @@
 //!   adds energy, and in strong tension (and in the plate even at a gentle swing) it goes
 //!   unstable.
 
-#[path = "common/stability.rs"]
-mod stability;
-
-use stability::*;
+use sph_studies::stability::*;
 
 fn show(r: &TensionRow) {
     println!(

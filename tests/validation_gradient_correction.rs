@@ -13,10 +13,7 @@
 //! - Its momentum equation stays pairwise antisymmetric: in the block impact y-momentum stays
 //!   zero to round-off and the impact mirror-symmetric (tests/validation_block.rs).
 
-#[path = "common/stability.rs"]
-mod stability;
-
-use stability::*;
+use sph_studies::stability::*;
 
 /// E' = E / (1 - nu^2) of the plane-strain steel of the stability cases (E = 2.1, nu = 0.3).
 const PLANE_STRAIN_MODULUS: f64 = 2.1 / (1.0 - 0.09);

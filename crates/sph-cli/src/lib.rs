@@ -1,10 +1,5 @@
-//! The `sph` command's library: case parsing, running, and output (HDF5 snapshots, XDMF index,
-//! history).
+//! The `sph` command's library: running a case into its output directory (snapshots, XDMF
+//! index, history, restart folder, all written through `sph-io`) and continuing it from there.
 #![deny(missing_docs)]
 
-pub mod convergence;
-pub mod page;
 pub mod run;
-pub mod scaling;
-pub mod snapshot;
-pub mod xdmf;

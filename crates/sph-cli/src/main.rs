@@ -12,9 +12,9 @@ use std::time::{Duration, Instant};
 
 use clap::{Args, Parser, Subcommand};
 use sph_cli::run::{self, Monitor, RunError, Summary};
-use sph_cli::snapshot::{read_snapshot, OwnedData};
 use sph_core::case::Case;
 use sph_core::scene::{self, Solver};
+use sph_io::snapshot::{read_snapshot, OwnedData};
 
 /// A smoothed particle hydrodynamics solver with the conventional and the moving-referential-
 /// frame (Vignjevic et al. 2009) formulations. `sph CASE.toml` runs a case.
@@ -61,20 +61,21 @@ enum Command {
         common: Common,
     },
     /// Run time against error: sweep resolutions, formulations and kernels of a 1D Riemann
-    /// problem (cases/sod.toml), writing convergence.csv, convergence.svg and a section of
-    /// docs/performance.md.
+    /// problem (cases/sod.toml), writing out/convergence/convergence.{csv,svg} and a section of
+    /// out/convergence.md (with --docs: docs/performance/ and docs/performance.md).
     Convergence {
         #[command(flatten)]
-        args: sph_cli::convergence::ConvergenceArgs,
+        args: sph_studies::convergence::ConvergenceArgs,
         #[command(flatten)]
         common: Common,
     },
     /// Particle-steps per second against particle count and threads: refine a case (the 2D
     /// block impact by default) to each size, measure each size and thread count in a process of
-    /// its own, writing scaling.csv and a section of docs/performance.md.
+    /// its own, writing out/scaling/scaling.csv and a section of out/scaling.md (with --docs:
+    /// docs/performance/ and docs/performance.md).
     Scaling {
         #[command(flatten)]
-        args: sph_cli::scaling::ScalingArgs,
+        args: sph_studies::scaling::ScalingArgs,
     },
 }
 
@@ -118,9 +119,9 @@ fn main() -> ExitCode {
         Command::Info { snapshot } => info_command(&snapshot),
         Command::Restart { dir, common } => with_threads(&common, || restart_command(&dir, &common)),
         Command::Convergence { args, common } => {
-            with_threads(&common, || sph_cli::convergence::command(&args, &common.set, common.quiet))
+            with_threads(&common, || sph_studies::convergence::command(&args, &common.set, common.quiet))
         }
-        Command::Scaling { args } => sph_cli::scaling::command(&args),
+        Command::Scaling { args } => sph_studies::scaling::command(&args),
     }
 }
 

@@ -2,24 +2,19 @@
 //! the XDMF index, and the summary. Everything that can be checked is checked before the output
 //! directory is touched, so bad input writes nothing.
 
-use std::collections::BTreeMap;
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use sph_core::case::Case;
-use sph_core::scene::{self, RestartState, Solver, State};
+use sph_core::scene::{self, Solver};
 use sph_core::{Diagnostics, Instability};
-
-use crate::snapshot::{read_snapshot, write_snapshot, Field, FieldData, Header, OwnedData, SnapshotError};
-use crate::xdmf::{write_xdmf, XdmfEntry};
-
-/// The restart folder in an output directory: the complete state at the last output time, as
-/// `state.h5` (HDF5, the snapshot layout with the integrator's fields) and `clock.toml`. It is a
-/// folder so that the directory's `*.h5` files stay the snapshots, one per output time.
-pub const RESTART_DIR: &str = "restart";
+use sph_io::contents::snapshot_contents;
+use sph_io::history::{History, HISTORY_FILE};
+use sph_io::restart::{read_restart, write_restart, RestartError, RESTART_DIR};
+use sph_io::snapshot::{read_snapshot, write_snapshot, Field, SnapshotError};
+use sph_io::xdmf::{write_xdmf, XdmfEntry};
 /// The resolved case in an output directory.
 pub const CASE_FILE: &str = "run.toml";
 
@@ -128,7 +123,7 @@ pub fn output_directory(case: &Case, override_dir: Option<&Path>, default_name: 
 fn is_run_output(name: &str) -> bool {
     name == CASE_FILE
         || name == RESTART_DIR
-        || name == "history.csv"
+        || name == HISTORY_FILE
         || name.ends_with(".xdmf")
         || (name.starts_with("snapshot_") && name.ends_with(".h5"))
         || (name.starts_with('.') && name.ends_with(".tmp"))
@@ -199,7 +194,10 @@ pub fn restart(dir: &Path, overrides: &[String], monitor: &mut dyn Monitor) -> R
         ))
     })?;
     let case = Case::from_toml_str(&text, overrides)?;
-    let state = read_restart(&dir.join(RESTART_DIR))?;
+    let state = read_restart(&dir.join(RESTART_DIR)).map_err(|e| match e {
+        RestartError::Snapshot(e) => RunError::Snapshot(e),
+        other => RunError::Directory(other.to_string()),
+    })?;
     let solver = scene::resume(&case, &state)?;
     let name = case.simulation.name.clone().unwrap_or_else(|| "run".into());
     let output = Output::reopen(dir, &name, solver.dimension(), state.time)?;
@@ -264,202 +262,25 @@ fn drive(
     })
 }
 
-/// The header and fields of a snapshot of `solver`, whose `state` is `solver.state()`: the one
-/// definition of what a snapshot holds, shared by the CLI's run loop and the Python module's
-/// `Simulation.write_snapshot`, so that both write the same layout.
-pub fn snapshot_contents<'a>(solver: &dyn Solver, state: &'a State) -> (Header, Vec<Field<'a>>) {
-    let (n, d) = (solver.len(), state.dimension);
-    let header = Header {
-        time: solver.time(),
-        step: solver.steps(),
-        dimension: d,
-        formulation: solver.formulation().to_string(),
-        kernel: solver.kernel().to_string(),
-    };
-    let s = state;
-    let fields = vec![
-        Field { name: "position", shape: vec![n, d], data: FieldData::Real(&s.position) },
-        Field { name: "velocity", shape: vec![n, d], data: FieldData::Real(&s.velocity) },
-        Field { name: "density", shape: vec![n], data: FieldData::Real(&s.density) },
-        Field { name: "pressure", shape: vec![n], data: FieldData::Real(&s.pressure) },
-        Field { name: "internal_energy", shape: vec![n], data: FieldData::Real(&s.internal_energy) },
-        Field { name: "mass", shape: vec![n], data: FieldData::Real(&s.mass) },
-        Field { name: "smoothing_length", shape: vec![n], data: FieldData::Real(&s.smoothing_length) },
-        Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
-    ];
-    let mut fields = fields;
-    if let Some(stress) = &s.stress {
-        fields.push(Field { name: "stress", shape: vec![n, d, d], data: FieldData::Real(stress) });
-    }
-    if let Some(v) = &s.von_mises {
-        fields.push(Field { name: "von_mises", shape: vec![n], data: FieldData::Real(v) });
-    }
-    if let Some(e) = &s.plastic_strain {
-        fields.push(Field { name: "plastic_strain", shape: vec![n], data: FieldData::Real(e) });
-    }
-    (header, fields)
-}
-
-/// Writes the restart folder `dir` of `solver`: `state.h5` (the snapshot layout, with the
-/// integrator's fields) and `clock.toml`.
-pub fn write_restart(dir: &Path, solver: &dyn Solver) -> Result<(), SnapshotError> {
-    fs::create_dir_all(dir).map_err(|error| SnapshotError::Io {
-        path: dir.to_path_buf(),
-        action: "create the restart folder".into(),
-        error,
-    })?;
-    let path = &dir.join("state.h5");
-    let s = solver.restart_state();
-    let (n, d) = (s.mass.len(), s.dimension);
-    let header = Header {
-        time: s.time,
-        step: s.steps,
-        dimension: d,
-        formulation: solver.formulation().to_string(),
-        kernel: solver.kernel().to_string(),
-    };
-    let real = |name, shape, data| Field { name, shape, data: FieldData::Real(data) };
-    // The caps exist for the active particles; boundary rows repeat their fixed h.
-    let mut cap = s.smoothing_length.clone();
-    cap[..s.active].copy_from_slice(&s.smoothing_length_cap);
-    let fields = [
-        real("position", vec![n, d], &s.position),
-        real("velocity_half_step", vec![n, d], &s.velocity_half_step),
-        real("acceleration", vec![n, d], &s.acceleration),
-        real("density", vec![n], &s.density),
-        real("internal_energy", vec![n], &s.internal_energy),
-        real("pressure", vec![n], &s.pressure),
-        real("sound_speed", vec![n], &s.sound_speed),
-        real("viscous_pressure", vec![n], &s.viscous_pressure),
-        real("smoothing_length", vec![n], &s.smoothing_length),
-        real("smoothing_length_cap", vec![n], &cap),
-        real("mass", vec![n], &s.mass),
-        Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
-        Field { name: "material", shape: vec![n], data: FieldData::Integer(&s.material) },
-    ];
-    let mut fields = fields.to_vec();
-    if !s.deviatoric.is_empty() {
-        fields.push(real("deviatoric", vec![n, 3, 3], &s.deviatoric));
-        fields.push(real("plastic_strain", vec![n], &s.plastic_strain));
-    }
-    if !s.reference_position.is_empty() {
-        fields.push(real("reference_position", vec![n, s.dimension], &s.reference_position));
-    }
-    write_snapshot(path, &header, &fields, false)?;
-    // The integrator's clock, in a small text file beside it (`{:?}` prints each f64 exactly).
-    let clock = format!(
-        "step = {}\nactive = {}\nlast_dt = {:?}\nnext_dt = {:?}\nfirst_dt = {:?}\n",
-        s.steps, s.active, s.step_sizes[0], s.step_sizes[1], s.step_sizes[2]
-    );
-    let clock_path = dir.join("clock.toml");
-    fs::write(&clock_path, clock).map_err(|error| SnapshotError::Io {
-        path: clock_path,
-        action: "write the restart clock".into(),
-        error,
-    })
-}
-
-/// Reads a restart folder written by [`write_restart`].
-pub fn read_restart(dir: &Path) -> Result<RestartState, RunError> {
-    let path = &dir.join("state.h5");
-    if !path.exists() {
-        return Err(RunError::Directory(format!(
-            "{} does not exist: the run wrote no restart state",
-            path.display()
-        )));
-    }
-    let (header, fields) = read_snapshot(path)?;
-    let mut real: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-    let mut int: BTreeMap<String, Vec<i32>> = BTreeMap::new();
-    for f in fields {
-        match f.data {
-            OwnedData::Real(v) => {
-                real.insert(f.name, v);
-            }
-            OwnedData::Integer(v) => {
-                int.insert(f.name, v);
-            }
-        }
-    }
-    let bad = |what: &str| RunError::Directory(format!("the restart file {} lacks `{what}`", path.display()));
-    let clock_path = dir.join("clock.toml");
-    let clock: toml::Table = fs::read_to_string(&clock_path)
-        .ok()
-        .and_then(|t| t.parse().ok())
-        .ok_or_else(|| bad("its clock, clock.toml"))?;
-    let int_of = |k: &str| clock.get(k).and_then(|v| v.as_integer()).ok_or_else(|| bad(k));
-    let real_of = |k: &str| clock.get(k).and_then(|v| v.as_float()).ok_or_else(|| bad(k));
-    if int_of("step")? as u64 != header.step {
-        return Err(RunError::Directory(format!(
-            "{} and {} are from different steps: the run was stopped while writing them",
-            path.display(),
-            clock_path.display()
-        )));
-    }
-    let active = int_of("active")? as usize;
-    let step_sizes = [real_of("last_dt")?, real_of("next_dt")?, real_of("first_dt")?];
-    let mut take = |k: &str| real.remove(k).ok_or_else(|| bad(k));
-    let state = RestartState {
-        dimension: header.dimension,
-        active,
-        time: header.time,
-        steps: header.step,
-        step_sizes,
-        position: take("position")?,
-        velocity_half_step: take("velocity_half_step")?,
-        acceleration: take("acceleration")?,
-        density: take("density")?,
-        internal_energy: take("internal_energy")?,
-        pressure: take("pressure")?,
-        sound_speed: take("sound_speed")?,
-        viscous_pressure: take("viscous_pressure")?,
-        smoothing_length: take("smoothing_length")?,
-        smoothing_length_cap: {
-            let mut cap = take("smoothing_length_cap")?;
-            cap.truncate(active);
-            cap
-        },
-        mass: take("mass")?,
-        body: int.remove("body").ok_or_else(|| bad("body"))?,
-        material: int.remove("material").ok_or_else(|| bad("material"))?,
-        deviatoric: real.remove("deviatoric").unwrap_or_default(),
-        plastic_strain: real.remove("plastic_strain").unwrap_or_default(),
-        reference_position: real.remove("reference_position").unwrap_or_default(),
-    };
-    Ok(state)
-}
-
 /// The files of one run's output directory.
 struct Output {
     dir: PathBuf,
     xdmf: PathBuf,
-    history: fs::File,
+    history: History,
     entries: Vec<XdmfEntry>,
     written: Vec<PathBuf>,
-    dimension: usize,
 }
 
 impl Output {
-    fn history_header(dimension: usize) -> String {
-        let axes = ["x", "y", "z"];
-        let momentum: Vec<String> = axes[..dimension].iter().map(|a| format!("momentum_{a}")).collect();
-        format!("time,step,mass,{},kinetic_energy,internal_energy,total_energy\n", momentum.join(","))
-    }
-
     fn create(dir: &Path, name: &str, dimension: usize) -> Result<Self, RunError> {
-        let path = dir.join("history.csv");
-        let mut history =
-            fs::File::create(&path).map_err(|source| RunError::Io { path: path.clone(), source })?;
-        history
-            .write_all(Self::history_header(dimension).as_bytes())
-            .map_err(|source| RunError::Io { path, source })?;
+        let history = History::create(dir, dimension)
+            .map_err(|source| RunError::Io { path: dir.join(HISTORY_FILE), source })?;
         Ok(Self {
             dir: dir.to_path_buf(),
             xdmf: dir.join(format!("{name}.xdmf")),
             history,
             entries: Vec::new(),
             written: Vec::new(),
-            dimension,
         })
     }
 
@@ -469,18 +290,7 @@ impl Output {
             let path = path.to_path_buf();
             move |source| RunError::Io { path, source }
         };
-        let path = dir.join("history.csv");
-        let old = fs::read_to_string(&path).map_err(io(&path))?;
-        let mut kept = Self::history_header(dimension);
-        for line in old.lines().skip(1) {
-            let time: f64 = line.split(',').next().and_then(|v| v.parse().ok()).unwrap_or(f64::INFINITY);
-            if time <= t {
-                kept.push_str(line);
-                kept.push('\n');
-            }
-        }
-        fs::write(&path, kept).map_err(io(&path))?;
-        let history = fs::OpenOptions::new().append(true).open(&path).map_err(io(&path))?;
+        let history = History::reopen(dir, dimension, t).map_err(io(&dir.join(HISTORY_FILE)))?;
         let mut snapshots: Vec<PathBuf> = fs::read_dir(dir)
             .map_err(io(dir))?
             .filter_map(|e| e.ok().map(|e| e.path()))
@@ -508,26 +318,13 @@ impl Output {
             history,
             entries,
             written: Vec::new(),
-            dimension,
         })
     }
 
     fn history_row(&mut self, solver: &dyn Solver, d: &Diagnostics) -> Result<(), RunError> {
-        let momentum: Vec<String> =
-            d.momentum[..self.dimension].iter().map(|m| format!("{m:.17e}")).collect();
-        writeln!(
-            self.history,
-            "{:.17e},{},{:.17e},{},{:.17e},{:.17e},{:.17e}",
-            solver.time(),
-            solver.steps(),
-            d.mass,
-            momentum.join(","),
-            d.kinetic_energy,
-            d.internal_energy,
-            d.total_energy()
-        )
-        .and_then(|_| self.history.flush())
-        .map_err(|source| RunError::Io { path: self.dir.join("history.csv"), source })
+        self.history
+            .row(solver.time(), solver.steps(), d)
+            .map_err(|source| RunError::Io { path: self.history.path().to_path_buf(), source })
     }
 
     fn snapshot(&mut self, solver: &dyn Solver, compress: bool) -> Result<PathBuf, RunError> {

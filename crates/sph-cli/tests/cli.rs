@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use sph_cli::snapshot::{read_snapshot, OwnedData};
+use sph_io::snapshot::{read_snapshot, OwnedData};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -118,7 +118,7 @@ fn an_energy_blow_up_exits_3_naming_the_courant_number() {
     let (header, fields) = read_snapshot(&out.join("snapshot_0001.h5")).expect("the last snapshot");
     assert!(header.time > 0.0 && header.time < 1.0, "{}", header.time);
     for f in &fields {
-        if let sph_cli::snapshot::OwnedData::Real(values) = &f.data {
+        if let sph_io::snapshot::OwnedData::Real(values) = &f.data {
             assert!(values.iter().all(|x| x.is_finite()), "{} holds a NaN", f.name);
         }
     }

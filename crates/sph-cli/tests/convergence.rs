@@ -185,3 +185,29 @@ fn bad_names_and_broken_markers_are_refused_before_anything_runs() {
     assert_eq!(std::fs::read_to_string(&page).unwrap(), broken);
     assert!(!out.exists());
 }
+
+/// Without `--output` the sweep writes into `out/convergence/` and `out/convergence.md` of the
+/// working directory, never into the repository's docs; `--docs` (docs/performance) and
+/// `--output` together are refused.
+#[test]
+fn the_default_output_is_out_convergence_and_docs_is_explicit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let case = repo().join("cases/sod.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["convergence", case.to_str().unwrap(), "--resolutions", "100", "--formulations"])
+        .args(["conventional", "--kernels", "cubic-spline", "--quiet"])
+        .current_dir(dir.path())
+        .output()
+        .expect("run sph");
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in ["out/convergence/convergence.csv", "out/convergence/convergence.svg", "out/convergence.md"] {
+        assert!(dir.path().join(file).exists(), "{file}");
+    }
+    assert!(!dir.path().join("docs").exists());
+    let page = std::fs::read_to_string(dir.path().join("out/convergence.md")).unwrap();
+    assert!(page.contains("](convergence/convergence.svg)"), "the picture, relative to the page");
+
+    let o = sph(&["convergence", "cases/sod.toml", "--docs", "--output", "elsewhere"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--docs") && stderr(&o).contains("--output"), "{}", stderr(&o));
+}

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use sph_cli::snapshot::{read_snapshot, OwnedData};
+use sph_io::snapshot::{read_snapshot, OwnedData};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

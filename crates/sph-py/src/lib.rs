@@ -3,7 +3,7 @@
 //!
 //! This crate only converts and wraps. [`case::PyCase`] and [`simulation::PySimulation`] are
 //! newtypes around [`sph_core::case::Case`] and a [`sph_core::scene::Solver`]; snapshots are
-//! written and read by `sph-cli`'s own functions, so Python and the CLI share one layout. Every
+//! written and read by `sph-io`, as the CLI's are, so Python and the CLI share one layout. Every
 //! call into the solver, the case parser or HDF5 goes through [`detached`], the one helper that releases the GIL and turns
 //! a panic into an exception; the errors are the classes of [`errors`], all under
 //! `sph.SphError`. The Python-facing documentation (docstrings) is the doc comments here; the
@@ -17,7 +17,7 @@ use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sph_cli::snapshot::{self, OwnedData};
+use sph_io::snapshot::{self, OwnedData};
 
 pub mod case;
 pub mod errors;

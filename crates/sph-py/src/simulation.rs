@@ -421,8 +421,8 @@ impl PySimulation {
         let compress = compress.unwrap_or(self.case.output.compress);
         self.with_solver(py, |s| {
             let state = s.state();
-            let (header, fields) = sph_cli::run::snapshot_contents(s, &state);
-            sph_cli::snapshot::write_snapshot(&path, &header, &fields, compress)
+            let (header, fields) = sph_io::contents::snapshot_contents(s, &state);
+            sph_io::snapshot::write_snapshot(&path, &header, &fields, compress)
         })?
         .map_err(|e| SphError::new_err(e.to_string()))
     }

@@ -16,10 +16,10 @@
 //! prints one line, which the parent parses.
 //!
 //! The results go to `scaling.csv` in the output directory and to a generated section of the
-//! markdown page beside it (`docs/performance.md` for the default `docs/performance`), between
-//! [`BEGIN_MARKER`] and [`END_MARKER`]; the rest of the page is left as it is. Bad input (a case
-//! that does not validate, an empty list, broken markers) exits with code 2 before anything is
-//! measured or written.
+//! markdown page beside it (`out/scaling.md` for the default `out/scaling`; `docs/performance.md`
+//! with `--docs`), between [`BEGIN_MARKER`] and [`END_MARKER`]; the rest of the page is left as
+//! it is. Bad input (a case that does not validate, an empty list, broken markers) exits with
+//! code 2 before anything is measured or written.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -87,9 +87,13 @@ pub struct ScalingArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Directory for scaling.csv; the markdown page is its sibling `<DIR>.md`
-    /// (docs/performance.md for the default).
-    #[arg(long, short, default_value = "docs/performance")]
+    /// (out/scaling.md for the default).
+    #[arg(long, short, default_value = "out/scaling")]
     pub output: PathBuf,
+    /// Rewrite the repository's docs: the same as `--output docs/performance`, so the section of
+    /// docs/performance.md and docs/performance/scaling.csv (`make scaling-docs`).
+    #[arg(long, conflicts_with = "output")]
+    pub docs: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -322,6 +326,10 @@ impl Plan {
     /// Reads the case, checks the options, the case and the page's markers, so that bad input
     /// is reported before anything runs.
     pub fn new(args: &ScalingArgs) -> Result<Self, ScalingError> {
+        let mut args = args.clone();
+        if args.docs {
+            args.output = PathBuf::from(crate::page::DOCS_OUTPUT);
+        }
         let path = args.case.clone();
         let text = std::fs::read_to_string(&path)
             .map_err(|source| ScalingError::Read { path: path.clone(), source })?;
@@ -354,7 +362,7 @@ impl Plan {
             });
         }
         let page = page_path(&args.output)?;
-        let plan = Self { path, text, args: args.clone(), targets, threads, page };
+        let plan = Self { path, text, args, targets, threads, page };
         plan.case(1.0)?;
         if let Ok(existing) = std::fs::read_to_string(&plan.page) {
             splice(Some(&existing), "")

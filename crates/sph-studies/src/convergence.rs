@@ -8,8 +8,9 @@
 //! so `0.1 < x < 0.9` for Sod) at the end time, and the observed order between successive
 //! resolutions, go to `convergence.csv`, a log-log plot of density error against wall time to
 //! `convergence.svg`, and a generated section of the markdown page beside the output directory
-//! (`docs/performance.md` for the default `docs/performance`), between the markers
-//! [`BEGIN_MARKER`] and [`END_MARKER`]; the rest of that page is left as it is.
+//! (`out/convergence.md` for the default `out/convergence`; `docs/performance.md` with `--docs`),
+//! between the markers [`BEGIN_MARKER`] and [`END_MARKER`]; the rest of that page is left as it
+//! is.
 //!
 //! A run that goes unstable is a row with its failure step, not an abort. Bad input (an unknown
 //! name, a case that is not a Riemann problem, broken markers in the page) exits with code 2
@@ -68,9 +69,24 @@ pub struct ConvergenceArgs {
     #[arg(long, value_delimiter = ',', default_value = "cubic-spline,wendland-c2")]
     pub kernels: Vec<String>,
     /// Directory for convergence.csv and convergence.svg; the markdown page is its sibling
-    /// `<DIR>.md` (docs/performance.md for the default).
-    #[arg(long, short, default_value = "docs/performance")]
+    /// `<DIR>.md` (out/convergence.md for the default).
+    #[arg(long, short, default_value = "out/convergence")]
     pub output: PathBuf,
+    /// Rewrite the repository's docs: the same as `--output docs/performance`, so the section of
+    /// docs/performance.md and docs/performance/convergence.{csv,svg} (`make convergence-docs`).
+    #[arg(long, conflicts_with = "output")]
+    pub docs: bool,
+}
+
+impl ConvergenceArgs {
+    /// The output directory: [`crate::page::DOCS_OUTPUT`] with `--docs`, else `--output`.
+    pub fn output(&self) -> PathBuf {
+        if self.docs {
+            PathBuf::from(crate::page::DOCS_OUTPUT)
+        } else {
+            self.output.clone()
+        }
+    }
 }
 
 /// Why a sweep could not be run or its results not written.
@@ -391,7 +407,8 @@ impl Plan {
             .problem
             .solve()
             .map_err(|e| ConvergenceError::NotRiemann { path: path.clone(), reason: e.to_string() })?;
-        let page = page_path(&args.output)?;
+        let output = args.output();
+        let page = page_path(&output)?;
         let plan = Self {
             path,
             text,
@@ -400,7 +417,7 @@ impl Plan {
             formulations: args.formulations.iter().map(|s| s.trim().to_string()).collect(),
             kernels: args.kernels.iter().map(|s| s.trim().to_string()).collect(),
             setup,
-            output: args.output.clone(),
+            output,
             page,
         };
         for f in &plan.formulations {

@@ -2,7 +2,7 @@
 //! docs/stability.md, section 5, that the report does not run itself):
 //!
 //! ```sh
-//! cargo run --release -p sph-cli --example hourglass_scan -- DX COEFFICIENT...
+//! cargo run --release -p sph-studies --example hourglass_scan -- DX COEFFICIENT...
 //! ```
 //!
 //! runs the free plate for each coefficient of `simulation.hourglass` and prints its period,
@@ -11,11 +11,7 @@
 //! more overrides; `LONG=1`, the clamped plate's full period instead; `CLAMPED=1`, its
 //! quarter-period estimate; `SHAPE=1`, its mid-line deflection at the tip's first maximum.
 
-#[path = "../../../tests/common/stability.rs"]
-#[allow(dead_code)]
-mod stability;
-
-use stability::*;
+use sph_studies::stability::*;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();

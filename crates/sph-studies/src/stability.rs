@@ -1,15 +1,14 @@
-//! The numerical stability study (issue #7): the runs and measurements shared by
+//! The numerical stability study (issue #7): the runs and measurements shared by the root's
 //! `tests/stability_*.rs` (small sizes, with assertions) and the report generator
-//! `crates/sph-cli/src/bin/sph-stability.rs` (larger sizes, tables and plots in
-//! `docs/stability.md`). Both include this file by path, so the report measures exactly what the
-//! tests assert.
+//! `crates/sph-studies/src/bin/sph-stability.rs` (larger sizes, tables and plots in
+//! `docs/stability.md`). Both use this module, so the report measures exactly what the tests
+//! assert.
 //!
 //! Everything goes through the public API of `sph_core`. Most runs are built by
 //! [`scene::build`] from a case (the study's cases are in `cases/`); where a run needs what no
 //! case key gives (a velocity field such as Noh's `u = -r/|r|`, the moving-frame term's share of
 //! the acceleration, or a formulation with that term switched off) it is built by [`typed`] as a
 //! concrete `Simulation<D, CubicSpline, F>`, the way `scene::build` builds it.
-#![allow(dead_code)]
 
 use std::marker::PhantomData;
 use std::path::PathBuf;
@@ -725,6 +724,7 @@ pub struct RigidRow {
 }
 
 const SQUARE_HALF: Real = 0.2;
+/// The shear modulus G of the study's steel, E / (2 (1 + nu)) with E = 2.1 and nu = 0.3 [Mbar].
 pub const STEEL_SHEAR: Real = 0.8076923076923077;
 
 /// Runs the elastic square in `motion` to `t_end` with `formulation`, sampling `samples` times.

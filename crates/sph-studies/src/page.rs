@@ -2,6 +2,10 @@
 //! belongs to one command (`sph convergence`, `sph scaling`), which rewrites it on every run and
 //! leaves everything outside its markers, other commands' sections included, as it was.
 
+/// The output directory of `sph convergence --docs` and `sph scaling --docs`: their data goes
+/// into it and their sections into the repository's page beside it, `docs/performance.md`.
+pub const DOCS_OUTPUT: &str = "docs/performance";
+
 /// Replaces the text between `begin` and `end` in `existing` with `section` (the markers stay, and
 /// so does everything outside them); appends a marked section to a page without markers, and
 /// makes `new_page(marked section)` when there is no page. Markers out of order, unpaired or

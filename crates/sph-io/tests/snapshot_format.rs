@@ -5,11 +5,11 @@ use std::fs;
 use std::path::Path;
 
 use hdf5::types::{FloatSize, IntSize, TypeDescriptor};
-use sph_cli::snapshot::{
+use sph_io::snapshot::{
     read_snapshot, write_snapshot, Field, FieldData, Header, OwnedData, OwnedField, SnapshotError,
     POSITION_XYZ_PATH,
 };
-use sph_cli::xdmf::{write_xdmf, XdmfEntry};
+use sph_io::xdmf::{write_xdmf, XdmfEntry};
 
 /// Owned values of a snapshot, from which `Field`s borrow.
 struct Values {
