@@ -1,11 +1,13 @@
 //! The files of a run, shared by the `sph` command, the Python module and the studies: HDF5
 //! snapshots ([`snapshot`]) and what a solver state puts in them ([`contents`]), the XDMF index
 //! that ParaView opens ([`xdmf`]), the restart folder ([`restart`]) and `history.csv`
-//! ([`history`]). It defines each layout once, so that every writer and reader agrees on it.
+//! ([`history`]), and the CSV tables of the studies ([`table`]). It defines each layout once, so
+//! that every writer and reader agrees on it.
 #![deny(missing_docs)]
 
 pub mod contents;
 pub mod history;
 pub mod restart;
 pub mod snapshot;
+pub mod table;
 pub mod xdmf;

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use serde::{Deserialize, Serialize};
 use sph_core::scene::{RestartState, Solver};
 
 use crate::snapshot::{read_snapshot, write_snapshot, Field, FieldData, Header, OwnedData, SnapshotError};
@@ -13,6 +14,9 @@ use crate::snapshot::{read_snapshot, write_snapshot, Field, FieldData, Header, O
 /// The restart folder in an output directory. It is a folder so that the directory's `*.h5`
 /// files stay the snapshots, one per output time.
 pub const RESTART_DIR: &str = "restart";
+
+/// The clock file in the restart folder.
+const CLOCK_FILE: &str = "clock.toml";
 
 /// Why a restart folder could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -23,13 +27,21 @@ pub enum RestartError {
         /// The state file looked for.
         path: PathBuf,
     },
-    /// The state file or its clock lacks a value.
+    /// The state file lacks a field.
     #[error("the restart file {} lacks `{what}`", path.display())]
     Lacks {
         /// The state file.
         path: PathBuf,
-        /// The missing field or clock entry.
+        /// The missing field.
         what: String,
+    },
+    /// The clock file is missing or does not hold the clock.
+    #[error("the restart clock {} cannot be read: {reason}", path.display())]
+    Clock {
+        /// The clock file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
     },
     /// The state and the clock are from different steps.
     #[error(
@@ -46,6 +58,22 @@ pub enum RestartError {
     /// The state file could not be read.
     #[error("{0}")]
     Snapshot(#[from] SnapshotError),
+}
+
+/// `clock.toml`: the integrator's clock beside the state (TOML writes each `f64` exactly).
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Clock {
+    /// The step of the state.
+    step: u64,
+    /// Evolving particles (the rest are boundary particles).
+    active: usize,
+    /// The last step size taken.
+    last_dt: f64,
+    /// The next stable step size.
+    next_dt: f64,
+    /// The first step size of the run.
+    first_dt: f64,
 }
 
 /// Writes the restart folder `dir` of `solver`: `state.h5` (the snapshot layout, with the
@@ -94,13 +122,15 @@ pub fn write_restart(dir: &Path, solver: &dyn Solver) -> Result<(), SnapshotErro
         fields.push(real("reference_position", vec![n, s.dimension], &s.reference_position));
     }
     write_snapshot(path, &header, &fields, false)?;
-    // The integrator's clock, in a small text file beside it (`{:?}` prints each f64 exactly).
-    let clock = format!(
-        "step = {}\nactive = {}\nlast_dt = {:?}\nnext_dt = {:?}\nfirst_dt = {:?}\n",
-        s.steps, s.active, s.step_sizes[0], s.step_sizes[1], s.step_sizes[2]
-    );
-    let clock_path = dir.join("clock.toml");
-    fs::write(&clock_path, clock).map_err(|error| SnapshotError::Io {
+    let [last_dt, next_dt, first_dt] = s.step_sizes;
+    let clock = Clock { step: s.steps, active: s.active, last_dt, next_dt, first_dt };
+    let clock_path = dir.join(CLOCK_FILE);
+    let text = toml::to_string(&clock).map_err(|e| SnapshotError::Io {
+        path: clock_path.clone(),
+        action: "write the restart clock".into(),
+        error: std::io::Error::other(e),
+    })?;
+    fs::write(&clock_path, text).map_err(|error| SnapshotError::Io {
         path: clock_path,
         action: "write the restart clock".into(),
         error,
@@ -127,18 +157,15 @@ pub fn read_restart(dir: &Path) -> Result<RestartState, RestartError> {
         }
     }
     let bad = |what: &str| RestartError::Lacks { path: path.clone(), what: what.to_string() };
-    let clock_path = dir.join("clock.toml");
-    let clock: toml::Table = fs::read_to_string(&clock_path)
-        .ok()
-        .and_then(|t| t.parse().ok())
-        .ok_or_else(|| bad("its clock, clock.toml"))?;
-    let int_of = |k: &str| clock.get(k).and_then(|v| v.as_integer()).ok_or_else(|| bad(k));
-    let real_of = |k: &str| clock.get(k).and_then(|v| v.as_float()).ok_or_else(|| bad(k));
-    if int_of("step")? as u64 != header.step {
+    let clock_path = dir.join(CLOCK_FILE);
+    let clock_error = |reason: String| RestartError::Clock { path: clock_path.clone(), reason };
+    let text = fs::read_to_string(&clock_path).map_err(|e| clock_error(e.to_string()))?;
+    let clock: Clock = toml::from_str(&text).map_err(|e| clock_error(e.message().to_string()))?;
+    if clock.step != header.step {
         return Err(RestartError::Mismatch { state: path.clone(), clock: clock_path });
     }
-    let active = int_of("active")? as usize;
-    let step_sizes = [real_of("last_dt")?, real_of("next_dt")?, real_of("first_dt")?];
+    let active = clock.active;
+    let step_sizes = [clock.last_dt, clock.next_dt, clock.first_dt];
     let mut take = |k: &str| real.remove(k).ok_or_else(|| bad(k));
     let state = RestartState {
         dimension: header.dimension,
@@ -168,4 +195,17 @@ pub fn read_restart(dir: &Path) -> Result<RestartState, RestartError> {
         reference_position: real.remove("reference_position").unwrap_or_default(),
     };
     Ok(state)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_clock_reads_back_bit_for_bit() {
+        let clock = Clock { step: 12, active: 100, last_dt: 0.1 + 0.2, next_dt: 1e-300, first_dt: 5e-324 };
+        let text = toml::to_string(&clock).unwrap();
+        assert_eq!(toml::from_str::<Clock>(&text).unwrap(), clock, "{text}");
+        assert!(toml::from_str::<Clock>("step = 1\nactive = 2\nlast_dt = 0.1\n").is_err());
+    }
 }

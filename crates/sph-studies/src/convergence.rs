@@ -20,12 +20,17 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::{Instant, SystemTime, UNIX_EPOCH};
+use std::time::Instant;
 
+use serde::Serialize;
 use sph_core::case::{BodySection, Case, CaseError, EosSection, Shape};
 use sph_core::exact::riemann::{Primitive, RiemannProblem, Solution};
 use sph_core::scene;
 use sph_core::Real;
+use sph_io::table::{write_rows, Fixed, Scientific};
+
+use crate::convergence_plot;
+use crate::provenance::Provenance;
 
 /// Opens the generated section of the markdown page.
 pub const BEGIN_MARKER: &str = "<!-- convergence:begin -->";
@@ -36,11 +41,6 @@ pub const TARGET_DENSITY_ERROR: Real = 0.01;
 /// Fraction of the tube left out at each end when measuring errors (0.1 < x < 0.9 for Sod).
 const END_MARGIN: Real = 0.1;
 
-/// The CSV columns, in order (documented in [`CSV_COLUMNS_DOC`]).
-pub const CSV_HEADER: &str = "formulation,kernel,resolution,spacing,particles,boundary_particles,steps,\
-wall_seconds,particle_steps_per_second,status,failure_step,failure_time,samples,l1_density,l1_velocity,\
-l1_pressure,order_density,order_velocity,order_pressure,failure_reason";
-
 /// What each CSV column holds, for the generated page.
 pub const CSV_COLUMNS_DOC: &str = "`formulation`, `kernel`; `resolution` N (particles in the tube) and \
 `spacing` = L/N; `particles` (evolving) and `boundary_particles`; `steps` taken (up to the failure for \
@@ -50,7 +50,7 @@ an unstable run); `wall_seconds` of the solver alone (build + advance) and `part
 `l1_pressure` (mean absolute error against the exact solution at the end time; empty when unstable); \
 `order_density`, `order_velocity`, `order_pressure` (log2 of the error ratio over log2 of the N ratio \
 against the next coarser completed resolution of the same formulation and kernel; empty for the first); \
-`failure_reason` (quoted)";
+`failure_reason` (the solver's message; quoted where it holds a comma or a quote)";
 
 /// The options of `sph convergence` (besides `--set`, `--threads` and `--quiet`, which it
 /// shares with `sph run`).
@@ -134,6 +134,14 @@ pub enum ConvergenceError {
         /// What is wrong with the markers.
         message: String,
     },
+    /// The plot could not be drawn.
+    #[error("cannot write {path}: {message}")]
+    Plot {
+        /// The picture.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// An output file could not be written.
     #[error("cannot write {path}: {source}")]
     Write {
@@ -148,7 +156,7 @@ impl ConvergenceError {
     /// The process exit code: 2 for bad input, 1 for an output error.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Write { .. } => 1,
+            Self::Write { .. } | Self::Plot { .. } => 1,
             _ => 2,
         }
     }
@@ -478,16 +486,9 @@ fn parse(path: &Path, text: &str, set: &[String], sweep: &[String]) -> Result<Ca
     })
 }
 
-/// `<dir>.md` beside the output directory `dir`.
+/// `<dir>.md` beside the output directory `dir` (see [`crate::page::page_path`]).
 pub fn page_path(output: &Path) -> Result<PathBuf, ConvergenceError> {
-    let name = output.file_name().and_then(|n| n.to_str()).ok_or_else(|| ConvergenceError::Option {
-        option: "--output",
-        message: format!(
-            "`{}` does not end in a directory name (the page is named after it)",
-            output.display()
-        ),
-    })?;
-    Ok(output.with_file_name(format!("{name}.md")))
+    crate::page::page_path(output).map_err(|message| ConvergenceError::Option { option: "--output", message })
 }
 
 /// Runs one (formulation, kernel, resolution), timing build and advance.
@@ -591,7 +592,7 @@ pub fn sweep(plan: &Plan, progress: &mut dyn FnMut(&str)) -> Result<Vec<Run>, Co
                 runs.push(run_one(plan, f, k, n)?);
                 fill_orders(&mut runs);
                 progress(&format!("{}\n", progress_result(runs.last().expect("just pushed"))));
-                write_file(&csv_path, &csv(&runs))?;
+                write_csv(&csv_path, &runs)?;
             }
         }
     }
@@ -623,38 +624,69 @@ fn write_file(path: &Path, text: &str) -> Result<(), ConvergenceError> {
     std::fs::write(path, text).map_err(|source| ConvergenceError::Write { path: path.to_path_buf(), source })
 }
 
-/// `convergence.csv`: [`CSV_HEADER`], then one row per run.
-pub fn csv(runs: &[Run]) -> String {
-    let mut out = format!("{CSV_HEADER}\n");
-    for r in runs {
-        let (status, step, time, samples, reason) = match &r.outcome {
-            Outcome::Completed { samples, .. } => ("completed", String::new(), String::new(), *samples, ""),
+/// One row of `convergence.csv` (its columns, in order, are documented in [`CSV_COLUMNS_DOC`]).
+#[derive(Serialize)]
+struct CsvRow<'a> {
+    formulation: &'a str,
+    kernel: &'a str,
+    resolution: usize,
+    spacing: Real,
+    particles: usize,
+    boundary_particles: usize,
+    steps: u64,
+    wall_seconds: Fixed<6>,
+    particle_steps_per_second: Scientific<6>,
+    status: &'static str,
+    failure_step: Option<u64>,
+    failure_time: Option<Real>,
+    samples: usize,
+    l1_density: Option<Real>,
+    l1_velocity: Option<Real>,
+    l1_pressure: Option<Real>,
+    order_density: Option<Real>,
+    order_velocity: Option<Real>,
+    order_pressure: Option<Real>,
+    failure_reason: &'a str,
+}
+
+impl<'a> CsvRow<'a> {
+    fn of(r: &'a Run) -> Self {
+        let (status, failure_step, failure_time, samples, failure_reason) = match &r.outcome {
+            Outcome::Completed { samples, .. } => ("completed", None, None, *samples, ""),
             Outcome::Unstable { step, time, reason } => {
-                ("unstable", step.to_string(), format!("{time:e}"), 0, reason.as_str())
+                ("unstable", Some(*step), Some(*time), 0, reason.as_str())
             }
         };
-        let triple = |e: Option<Errors>| match e {
-            Some(e) => format!("{:e},{:e},{:e}", e.density, e.velocity, e.pressure),
-            None => ",,".to_string(),
-        };
-        let _ = writeln!(
-            out,
-            "{},{},{},{:e},{},{},{},{:.6},{:.6e},{status},{step},{time},{samples},{},{},\"{}\"",
-            r.formulation,
-            r.kernel,
-            r.resolution,
-            r.spacing,
-            r.particles,
-            r.boundary_particles,
-            r.steps,
-            r.wall_seconds,
-            r.throughput(),
-            triple(r.errors()),
-            triple(r.order),
-            reason.replace('"', "\"\"")
-        );
+        let (errors, order) = (r.errors(), r.order);
+        Self {
+            formulation: &r.formulation,
+            kernel: &r.kernel,
+            resolution: r.resolution,
+            spacing: r.spacing,
+            particles: r.particles,
+            boundary_particles: r.boundary_particles,
+            steps: r.steps,
+            wall_seconds: Fixed(r.wall_seconds),
+            particle_steps_per_second: Scientific(r.throughput()),
+            status,
+            failure_step,
+            failure_time,
+            samples,
+            l1_density: errors.map(|e| e.density),
+            l1_velocity: errors.map(|e| e.velocity),
+            l1_pressure: errors.map(|e| e.pressure),
+            order_density: order.map(|e| e.density),
+            order_velocity: order.map(|e| e.velocity),
+            order_pressure: order.map(|e| e.pressure),
+            failure_reason,
+        }
     }
-    out
+}
+
+/// Writes `convergence.csv` to `path`: a header, then one row per run.
+pub fn write_csv(path: &Path, runs: &[Run]) -> Result<(), ConvergenceError> {
+    write_rows(path, runs.iter().map(CsvRow::of))
+        .map_err(|source| ConvergenceError::Write { path: path.to_path_buf(), source })
 }
 
 /// Replaces this command's section of the page `existing` (see [`crate::page::splice`]); a new
@@ -677,94 +709,8 @@ fn new_page(marked: &str) -> String {
     )
 }
 
-/// Parameters of the plot's frame.
-struct Frame {
-    width: Real,
-    height: Real,
-    left: Real,
-    right: Real,
-    top: Real,
-    bottom: Real,
-    x_decades: (i32, i32),
-    y_decades: (i32, i32),
-}
-
-impl Frame {
-    fn x(&self, v: Real) -> Real {
-        let (a, b) = self.x_decades;
-        self.left + (v.log10() - a as Real) / (b - a) as Real * (self.right - self.left)
-    }
-    fn y(&self, v: Real) -> Real {
-        let (a, b) = self.y_decades;
-        self.bottom - (v.log10() - a as Real) / (b - a) as Real * (self.bottom - self.top)
-    }
-}
-
-/// The decades `[floor(log10 min), ceil(log10 max)]` spanning `values`, at least one wide.
-fn decades(values: impl Iterator<Item = Real>, fallback: (i32, i32)) -> (i32, i32) {
-    let (lo, hi) = values
-        .filter(|v| *v > 0.0 && v.is_finite())
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-    if !lo.is_finite() {
-        return fallback;
-    }
-    let (a, b) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
-    if a == b {
-        (a, a + 1)
-    } else {
-        (a, b)
-    }
-}
-
-const COLOURS: [&str; 6] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
-const DASHES: [&str; 4] = ["", "6 3", "2 2", "8 3 2 3"];
-
-/// `convergence.svg`: L1 density error against wall time, log-log, one polyline with markers per
-/// formulation / kernel (colour by formulation, marker and dash by kernel), decade ticks and
-/// labels, a legend; unstable runs have no point and are named in the legend.
-pub fn svg(runs: &[Run], title: &str, window: &str) -> String {
-    let completed: Vec<&Run> = runs.iter().filter(|r| r.errors().is_some()).collect();
-    let frame = Frame {
-        width: 900.0,
-        height: 560.0,
-        left: 80.0,
-        right: 600.0,
-        top: 50.0,
-        bottom: 490.0,
-        x_decades: decades(completed.iter().map(|r| r.wall_seconds), (-3, 0)),
-        y_decades: decades(completed.iter().filter_map(|r| r.errors()).map(|e| e.density), (-3, -1)),
-    };
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" \
-         font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n\
-         <text x=\"{cx}\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">{}</text>\n",
-        escape(title),
-        w = frame.width,
-        h = frame.height,
-        cx = (frame.left + frame.right) / 2.0,
-    );
-    out += &axes(&frame, window);
-    let (formulations, kernels) = (unique(runs, |r| &r.formulation), unique(runs, |r| &r.kernel));
-    let mut legend_row = 0;
-    for (fi, f) in formulations.iter().enumerate() {
-        for (ki, k) in kernels.iter().enumerate() {
-            let series: Vec<&Run> = runs.iter().filter(|r| r.formulation == **f && r.kernel == **k).collect();
-            if series.is_empty() {
-                continue;
-            }
-            let style =
-                Style { colour: COLOURS[fi % COLOURS.len()], dash: DASHES[ki % DASHES.len()], marker: ki };
-            out += &polyline(&frame, &series, &style, legend_row == 0);
-            out += &legend_entry(&frame, legend_row, &format!("{f}, {k}"), &unstable_note(&series), &style);
-            legend_row += 1;
-        }
-    }
-    out += "</svg>\n";
-    out
-}
-
 /// The distinct values of `key` in order of first appearance.
-fn unique<'a>(runs: &'a [Run], key: impl Fn(&'a Run) -> &'a String) -> Vec<&'a String> {
+pub(crate) fn unique<'a>(runs: &'a [Run], key: impl Fn(&'a Run) -> &'a String) -> Vec<&'a String> {
     let mut out: Vec<&String> = Vec::new();
     for r in runs {
         if !out.contains(&key(r)) {
@@ -772,286 +718,6 @@ fn unique<'a>(runs: &'a [Run], key: impl Fn(&'a Run) -> &'a String) -> Vec<&'a S
         }
     }
     out
-}
-
-/// How a series draws.
-struct Style {
-    colour: &'static str,
-    dash: &'static str,
-    marker: usize,
-}
-
-/// The frame, decade grid lines, major and minor ticks, tick labels and axis titles.
-fn axes(f: &Frame, window: &str) -> String {
-    let mut out = String::from("<g stroke=\"#000\" stroke-width=\"1\" fill=\"none\">\n");
-    let _ = writeln!(
-        out,
-        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/>",
-        f.left,
-        f.top,
-        f.right - f.left,
-        f.bottom - f.top
-    );
-    let mut labels = String::new();
-    for d in f.x_decades.0..=f.x_decades.1 {
-        for m in 1..10 {
-            let v = (m as Real) * (10.0 as Real).powi(d);
-            if d == f.x_decades.1 && m > 1 {
-                break;
-            }
-            let x = f.x(v);
-            let len = if m == 1 { 7.0 } else { 4.0 };
-            if m == 1 && d > f.x_decades.0 && d < f.x_decades.1 {
-                let _ = writeln!(
-                    out,
-                    "<line x1=\"{x:.2}\" y1=\"{}\" x2=\"{x:.2}\" y2=\"{}\" stroke=\"#ddd\"/>",
-                    f.top, f.bottom
-                );
-            }
-            let _ = writeln!(
-                out,
-                "<line x1=\"{x:.2}\" y1=\"{}\" x2=\"{x:.2}\" y2=\"{}\"/>",
-                f.bottom,
-                f.bottom - len
-            );
-            if m == 1 {
-                let _ = writeln!(
-                    labels,
-                    "<text x=\"{x:.2}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-                    f.bottom + 20.0,
-                    power(d)
-                );
-            }
-        }
-    }
-    for d in f.y_decades.0..=f.y_decades.1 {
-        for m in 1..10 {
-            let v = (m as Real) * (10.0 as Real).powi(d);
-            if d == f.y_decades.1 && m > 1 {
-                break;
-            }
-            let y = f.y(v);
-            let len = if m == 1 { 7.0 } else { 4.0 };
-            if m == 1 && d > f.y_decades.0 && d < f.y_decades.1 {
-                let _ = writeln!(
-                    out,
-                    "<line x1=\"{}\" y1=\"{y:.2}\" x2=\"{}\" y2=\"{y:.2}\" stroke=\"#ddd\"/>",
-                    f.left, f.right
-                );
-            }
-            let _ = writeln!(
-                out,
-                "<line x1=\"{}\" y1=\"{y:.2}\" x2=\"{}\" y2=\"{y:.2}\"/>",
-                f.left,
-                f.left + len
-            );
-            if m == 1 {
-                let _ = writeln!(
-                    labels,
-                    "<text x=\"{}\" y=\"{:.2}\" text-anchor=\"end\">{}</text>",
-                    f.left - 8.0,
-                    y + 4.0,
-                    power(d)
-                );
-            }
-        }
-    }
-    out += "</g>\n";
-    out += &labels;
-    let _ = writeln!(
-        out,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">wall time of the solver [s]</text>",
-        (f.left + f.right) / 2.0,
-        f.bottom + 45.0
-    );
-    let _ = writeln!(
-        out,
-        "<text transform=\"translate({} {}) rotate(-90)\" text-anchor=\"middle\">L1 density error over {}</text>",
-        f.left - 55.0,
-        (f.top + f.bottom) / 2.0,
-        escape(window)
-    );
-    out
-}
-
-/// `10^d` as SVG text with a raised exponent.
-fn power(d: i32) -> String {
-    format!("10<tspan dy=\"-6\" font-size=\"9\">{d}</tspan>")
-}
-
-/// One series: its polyline, a marker per completed run (with a tooltip), and N beside each
-/// marker when `label` (the first series, so the reader can tell the resolutions apart).
-fn polyline(f: &Frame, series: &[&Run], style: &Style, label: bool) -> String {
-    let points: Vec<(Real, Real, &Run)> =
-        series.iter().filter_map(|r| r.errors().map(|e| (f.x(r.wall_seconds), f.y(e.density), *r))).collect();
-    if points.is_empty() {
-        return String::new();
-    }
-    let mut out = String::new();
-    let coords: Vec<String> = points.iter().map(|(x, y, _)| format!("{x:.2},{y:.2}")).collect();
-    let dash =
-        if style.dash.is_empty() { String::new() } else { format!(" stroke-dasharray=\"{}\"", style.dash) };
-    let _ = writeln!(
-        out,
-        "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\"{dash}/>",
-        coords.join(" "),
-        style.colour
-    );
-    for (x, y, r) in &points {
-        let tip = format!(
-            "{} N = {}: {:.3} s, L1 rho {:.3e}",
-            r.label(),
-            r.resolution,
-            r.wall_seconds,
-            r.errors().map_or(0.0, |e| e.density)
-        );
-        out += &marker(*x, *y, style, &escape(&tip));
-        if label {
-            let _ = writeln!(
-                out,
-                "<text x=\"{:.2}\" y=\"{:.2}\" font-size=\"9\" fill=\"#555\">{}</text>",
-                x + 5.0,
-                y - 6.0,
-                r.resolution
-            );
-        }
-    }
-    out
-}
-
-/// A marker of kernel shape `style.marker` (circle, square, triangle, diamond) at `(x, y)`.
-fn marker(x: Real, y: Real, style: &Style, tip: &str) -> String {
-    let c = style.colour;
-    let shape = match style.marker % 4 {
-        0 => format!("<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"3.5\" fill=\"{c}\">"),
-        1 => {
-            format!("<rect x=\"{:.2}\" y=\"{:.2}\" width=\"7\" height=\"7\" fill=\"{c}\">", x - 3.5, y - 3.5)
-        }
-        2 => format!(
-            "<polygon points=\"{x:.2},{:.2} {:.2},{:.2} {:.2},{:.2}\" fill=\"{c}\">",
-            y - 4.5,
-            x - 4.0,
-            y + 3.0,
-            x + 4.0,
-            y + 3.0
-        ),
-        _ => format!(
-            "<polygon points=\"{x:.2},{:.2} {:.2},{y:.2} {x:.2},{:.2} {:.2},{y:.2}\" fill=\"{c}\">",
-            y - 4.5,
-            x + 4.5,
-            y + 4.5,
-            x - 4.5
-        ),
-    };
-    let close = if shape.starts_with("<circle") {
-        "</circle>"
-    } else if shape.starts_with("<rect") {
-        "</rect>"
-    } else {
-        "</polygon>"
-    };
-    format!("{shape}<title>{tip}</title>{close}\n")
-}
-
-/// A legend row to the right of the plot: a line and marker, the name, and a note.
-fn legend_entry(f: &Frame, row: usize, name: &str, note: &str, style: &Style) -> String {
-    let x = f.right + 20.0;
-    let y = f.top + 10.0 + 34.0 * row as Real;
-    let dash =
-        if style.dash.is_empty() { String::new() } else { format!(" stroke-dasharray=\"{}\"", style.dash) };
-    let mut out = format!(
-        "<line x1=\"{x}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"{}\" stroke-width=\"1.5\"{dash}/>\n",
-        x + 30.0,
-        style.colour
-    );
-    out += &marker(x + 15.0, y, style, &escape(name));
-    let _ = writeln!(out, "<text x=\"{}\" y=\"{}\">{}</text>", x + 38.0, y + 4.0, escape(name));
-    if !note.is_empty() {
-        let _ = writeln!(
-            out,
-            "<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555\">{}</text>",
-            x + 38.0,
-            y + 17.0,
-            escape(note)
-        );
-    }
-    out
-}
-
-/// "unstable at N = ..." for a series with unstable runs, else empty.
-fn unstable_note(series: &[&Run]) -> String {
-    let bad: Vec<String> =
-        series.iter().filter(|r| r.errors().is_none()).map(|r| r.resolution.to_string()).collect();
-    match bad.len() {
-        0 => String::new(),
-        n if n == series.len() => "unstable at every N (no points)".into(),
-        _ => format!("unstable at N = {}", bad.join(", ")),
-    }
-}
-
-/// Escapes text for XML.
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
-
-/// What the page's section says about where and how the numbers were made.
-#[derive(Clone, Debug)]
-pub struct Provenance {
-    /// The command line as typed (with `sph` for the program).
-    pub command: String,
-    /// The date, `YYYY-MM-DD` (UTC).
-    pub date: String,
-    /// Logical cores (`nproc`).
-    pub cores: usize,
-    /// The CPU model, where the system says.
-    pub cpu: Option<String>,
-    /// Rayon worker threads used.
-    pub threads: usize,
-}
-
-impl Provenance {
-    /// The present command line, date and machine.
-    pub fn now() -> Self {
-        let args: Vec<String> = std::env::args().skip(1).map(|a| quote(&a)).collect();
-        Self {
-            command: format!("sph {}", args.join(" ")),
-            date: today(),
-            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
-            cpu: cpu_model(),
-            threads: rayon::current_num_threads(),
-        }
-    }
-}
-
-/// Quotes a shell word that needs it.
-fn quote(arg: &str) -> String {
-    if !arg.is_empty() && arg.chars().all(|c| c.is_ascii_alphanumeric() || "-_=.,/:+".contains(c)) {
-        arg.to_string()
-    } else {
-        format!("'{}'", arg.replace('\'', "'\\''"))
-    }
-}
-
-/// Today's date in UTC, from the system clock (days to civil date, H. Hinnant's algorithm).
-fn today() -> String {
-    let secs = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
-    let z = (secs / 86_400) as i64 + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!("{year:04}-{month:02}-{day:02}")
-}
-
-/// The CPU model from /proc/cpuinfo (Linux), if there is one.
-fn cpu_model() -> Option<String> {
-    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("model name"))?;
-    Some(line.split_once(':')?.1.trim().to_string())
 }
 
 /// Formats `v` with four significant digits, fixed-point.
@@ -1387,7 +1053,7 @@ fn trim(v: Real) -> String {
 
 /// Writes the CSV (already written by [`sweep`]), the SVG and the page's section.
 pub fn write_outputs(plan: &Plan, runs: &[Run], provenance: &Provenance) -> Result<(), ConvergenceError> {
-    write_file(&plan.output.join("convergence.csv"), &csv(runs))?;
+    write_csv(&plan.output.join("convergence.csv"), runs)?;
     let p = &plan.setup.problem;
     let title = format!(
         "{}: L1 density error against wall time (left rho {}, right rho {})",
@@ -1395,7 +1061,9 @@ pub fn write_outputs(plan: &Plan, runs: &[Run], provenance: &Provenance) -> Resu
         p.left.density,
         p.right.density
     );
-    write_file(&plan.output.join("convergence.svg"), &svg(runs, &title, &window_text(&plan.setup)))?;
+    let svg = convergence_plot::svg(runs, &title, &window_text(&plan.setup))
+        .map_err(|message| ConvergenceError::Plot { path: plan.output.join("convergence.svg"), message })?;
+    write_file(&plan.output.join("convergence.svg"), &svg)?;
     let existing = std::fs::read_to_string(&plan.page).ok();
     let page = splice(existing.as_deref(), &section(plan, runs, provenance))
         .map_err(|message| ConvergenceError::Markers { path: plan.page.clone(), message })?;
@@ -1476,12 +1144,5 @@ mod tests {
         assert!(runs[0].order.is_none());
         assert!((runs[1].order.unwrap().density - 1.0).abs() < 1e-12, "a factor 4 over a factor 4 in N");
         assert!(runs[2].order.is_none() && runs[3].order.is_none(), "no order across an unstable run");
-    }
-
-    #[test]
-    fn the_date_is_a_calendar_date() {
-        let d = today();
-        assert_eq!(d.len(), 10, "{d}");
-        assert!(d[..4].parse::<u32>().unwrap() >= 2024 && &d[4..5] == "-" && &d[7..8] == "-", "{d}");
     }
 }

@@ -2,9 +2,21 @@
 //! belongs to one command (`sph convergence`, `sph scaling`), which rewrites it on every run and
 //! leaves everything outside its markers, other commands' sections included, as it was.
 
+use std::path::{Path, PathBuf};
+
 /// The output directory of `sph convergence --docs` and `sph scaling --docs`: their data goes
 /// into it and their sections into the repository's page beside it, `docs/performance.md`.
 pub const DOCS_OUTPUT: &str = "docs/performance";
+
+/// The page of the output directory `output`: `<output>.md` beside it, so that the page's links
+/// into the directory are `<name>/<file>`; an error (what to change) when `output` does not end
+/// in a directory name.
+pub fn page_path(output: &Path) -> Result<PathBuf, String> {
+    let name = output.file_name().and_then(|n| n.to_str()).ok_or_else(|| {
+        format!("`{}` does not end in a directory name (the page is named after it)", output.display())
+    })?;
+    Ok(output.with_file_name(format!("{name}.md")))
+}
 
 /// Replaces the text between `begin` and `end` in `existing` with `section` (the markers stay, and
 /// so does everything outside them); appends a marked section to a page without markers, and

@@ -27,11 +27,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
 
+use serde::Serialize;
 use sph_core::case::{Case, CaseError};
 use sph_core::scene;
 use sph_core::Real;
+use sph_io::table::{write_rows, Fixed, Scientific};
 
-use crate::convergence::Provenance;
+use crate::provenance::Provenance;
 
 /// Opens the generated section of the markdown page.
 pub const BEGIN_MARKER: &str = "<!-- scaling:begin -->";
@@ -41,12 +43,6 @@ pub const END_MARKER: &str = "<!-- scaling:end -->";
 const PROBE_TAG: &str = "sph-scaling-probe";
 /// The most repeats a child makes to fill `--min-seconds` (a bound for tiny scenes).
 const MAX_REPEATS: u64 = 25;
-
-/// The CSV columns, in order (documented in [`CSV_COLUMNS_DOC`]).
-pub const CSV_HEADER: &str = "case,dimension,target_particles,particles,evolving_particles,spacing_scale,\
-spacing,neighbours_per_particle,threads,build_seconds,warmup_steps,steps,repeats,seconds,seconds_per_step,\
-particle_steps_per_second,ns_per_particle_step,speedup,peak_rss_kib,baseline_rss_kib,\
-peak_bytes_per_particle,status";
 
 /// What each CSV column holds, for the generated page.
 pub const CSV_COLUMNS_DOC: &str = "`case`, `dimension`; `target_particles` (as asked) and `particles` \
@@ -424,16 +420,9 @@ fn particle_count(case: &Case) -> Result<(usize, usize), CaseError> {
     }
 }
 
-/// `<dir>.md` beside the output directory `dir`.
+/// `<dir>.md` beside the output directory `dir` (see [`crate::page::page_path`]).
 pub fn page_path(output: &Path) -> Result<PathBuf, ScalingError> {
-    let name = output.file_name().and_then(|n| n.to_str()).ok_or_else(|| ScalingError::Option {
-        option: "--output",
-        message: format!(
-            "`{}` does not end in a directory name (the page is named after it)",
-            output.display()
-        ),
-    })?;
-    Ok(output.with_file_name(format!("{name}.md")))
+    crate::page::page_path(output).map_err(|message| ScalingError::Option { option: "--output", message })
 }
 
 /// A field of `/proc/self/status` in KiB (`VmHWM`, `VmRSS`); 0 where there is none.
@@ -583,7 +572,7 @@ pub fn sweep(plan: &Plan, progress: &mut dyn FnMut(&str)) -> Result<Vec<Measurem
                 m.bytes_per_particle(),
                 if m.probe.unstable_at.is_some() { format!(", {}", m.status()) } else { String::new() }
             ));
-            write_file(&csv_path, &csv(plan, &rows))?;
+            write_csv(&csv_path, plan, &rows)?;
         }
     }
     Ok(rows)
@@ -593,38 +582,61 @@ fn write_file(path: &Path, text: &str) -> Result<(), ScalingError> {
     std::fs::write(path, text).map_err(|source| ScalingError::Write { path: path.to_path_buf(), source })
 }
 
-/// `scaling.csv`: [`CSV_HEADER`], then one row per measurement.
-pub fn csv(plan: &Plan, rows: &[Measurement]) -> String {
-    let mut out = format!("{CSV_HEADER}\n");
+/// One row of `scaling.csv` (its columns, in order, are documented in [`CSV_COLUMNS_DOC`]).
+#[derive(Serialize)]
+struct CsvRow {
+    case: String,
+    dimension: usize,
+    target_particles: usize,
+    particles: usize,
+    evolving_particles: usize,
+    spacing_scale: Real,
+    spacing: Real,
+    neighbours_per_particle: Fixed<3>,
+    threads: usize,
+    build_seconds: Fixed<6>,
+    warmup_steps: u64,
+    steps: u64,
+    repeats: u64,
+    seconds: Fixed<6>,
+    seconds_per_step: Scientific<6>,
+    particle_steps_per_second: Scientific<6>,
+    ns_per_particle_step: Fixed<3>,
+    speedup: Option<Fixed<3>>,
+    peak_rss_kib: u64,
+    baseline_rss_kib: u64,
+    peak_bytes_per_particle: Fixed<1>,
+    status: String,
+}
+
+/// Writes `scaling.csv` to `path`: a header, then one row per measurement.
+pub fn write_csv(path: &Path, plan: &Plan, rows: &[Measurement]) -> Result<(), ScalingError> {
     let dimension = plan.case(1.0).map_or(0, |c| c.simulation.dimension);
-    for m in rows {
-        let _ = writeln!(
-            out,
-            "{},{dimension},{},{},{},{:e},{:e},{:.3},{},{:.6},{},{},{},{:.6},{:.6e},{:.6e},{:.3},{},{},{},{:.1},{}",
-            plan.path.display(),
-            m.size.target,
-            m.probe.particles,
-            m.probe.evolving,
-            m.size.scale,
-            m.size.spacing,
-            m.neighbours(),
-            m.threads,
-            m.probe.build_seconds,
-            m.probe.warmup_steps,
-            m.probe.steps,
-            m.probe.repeats,
-            m.probe.seconds,
-            m.seconds_per_step(),
-            m.throughput(),
-            m.ns_per_particle_step(),
-            m.speedup.map(|s| format!("{s:.3}")).unwrap_or_default(),
-            m.probe.peak_kib,
-            m.probe.baseline_kib,
-            m.bytes_per_particle(),
-            m.status()
-        );
-    }
-    out
+    let rows = rows.iter().map(|m| CsvRow {
+        case: plan.path.display().to_string(),
+        dimension,
+        target_particles: m.size.target,
+        particles: m.probe.particles,
+        evolving_particles: m.probe.evolving,
+        spacing_scale: m.size.scale,
+        spacing: m.size.spacing,
+        neighbours_per_particle: Fixed(m.neighbours()),
+        threads: m.threads,
+        build_seconds: Fixed(m.probe.build_seconds),
+        warmup_steps: m.probe.warmup_steps,
+        steps: m.probe.steps,
+        repeats: m.probe.repeats,
+        seconds: Fixed(m.probe.seconds),
+        seconds_per_step: Scientific(m.seconds_per_step()),
+        particle_steps_per_second: Scientific(m.throughput()),
+        ns_per_particle_step: Fixed(m.ns_per_particle_step()),
+        speedup: m.speedup.map(Fixed),
+        peak_rss_kib: m.probe.peak_kib,
+        baseline_rss_kib: m.probe.baseline_kib,
+        peak_bytes_per_particle: Fixed(m.bytes_per_particle()),
+        status: m.status(),
+    });
+    write_rows(path, rows).map_err(|source| ScalingError::Write { path: path.to_path_buf(), source })
 }
 
 /// Replaces this command's section of the page `existing` (see [`crate::page::splice`]); a new
@@ -747,7 +759,7 @@ pub fn findings(rows: &[Measurement]) -> Vec<String> {
 
 /// Writes the CSV and the page's section.
 pub fn write_outputs(plan: &Plan, rows: &[Measurement], provenance: &Provenance) -> Result<(), ScalingError> {
-    write_file(&plan.args.output.join("scaling.csv"), &csv(plan, rows))?;
+    write_csv(&plan.args.output.join("scaling.csv"), plan, rows)?;
     let existing = std::fs::read_to_string(&plan.page).ok();
     let page = splice(existing.as_deref(), &section(plan, rows, provenance))
         .map_err(|message| ScalingError::Markers { path: plan.page.clone(), message })?;

@@ -14,6 +14,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use serde::Serialize;
+use sph_io::table::{write_rows_after, Fixed};
 use sph_studies::stability::*;
 
 type Real = f64;
@@ -45,14 +47,9 @@ impl Report {
     fn image(&mut self, file: &str, caption: &str) {
         let _ = writeln!(self.md, "![{caption}](stability/{file})\n\n*{caption}*\n");
     }
-    fn csv(&self, name: &str, header: &str, rows: &[String]) {
-        let mut text = String::from(header);
-        text.push('\n');
-        for r in rows {
-            text.push_str(r);
-            text.push('\n');
-        }
-        std::fs::write(self.dir.join(name), text).unwrap_or_else(|e| panic!("{name}: {e}"));
+    /// Writes `docs/stability/<name>`: the columns `header`, then a record per row (a tuple).
+    fn csv<R: Serialize>(&self, name: &str, header: &[&str], rows: &[R]) {
+        write_rows_after(&self.dir.join(name), header, rows).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
     fn progress(&self, what: &str) {
         eprintln!("[{:6.1} s] {what}", self.clock.elapsed().as_secs_f64());
@@ -237,13 +234,13 @@ fn rigid_motions(r: &mut Report, head: &mut Headline) {
                             vs = vs.max(vm[i]);
                         }
                     }
-                    history.push(format!(
-                        "{f},{},{},{},{},{}",
+                    history.push((
+                        f,
                         s.time,
                         (s.total() - row.outcome.first().total()) / row.outcome.first().kinetic,
                         angular_momentum(st) / l0 - 1.0,
                         vi,
-                        vs
+                        vs,
                     ));
                 }
             }
@@ -266,7 +263,7 @@ fn rigid_motions(r: &mut Report, head: &mut Headline) {
     );
     r.csv(
         "rotation.csv",
-        "formulation,time,energy,angular_momentum,von_mises_interior,von_mises_surface",
+        &["formulation", "time", "energy", "angular_momentum", "von_mises_interior", "von_mises_surface"],
         &history,
     );
     let centrifugal = 7.8 * omega * omega * 0.04;
@@ -359,9 +356,9 @@ fn rigid_motions(r: &mut Report, head: &mut Headline) {
     r.table(&["variant", "e-folding time"], &variants);
     let mut rows = vec![];
     for (t, v) in &noise {
-        rows.push(format!("conventional,0,{t},{v},0"));
+        rows.push(("conventional", 0, *t, *v, 0));
     }
-    r.csv("lattice_at_rest.csv", "formulation,jitter,time,rms_speed,disorder", &rows);
+    r.csv("lattice_at_rest.csv", &["formulation", "jitter", "time", "rms_speed", "disorder"], &rows);
 }
 
 fn least_squares(points: &[(Real, Real)]) -> Real {
@@ -373,17 +370,19 @@ fn least_squares(points: &[(Real, Real)]) -> Real {
     cov / var
 }
 
-fn profile_rows(problem: &str, f: &str, kind: &str, row: &RiemannRow) -> Vec<String> {
+/// A row of `profiles.csv`: problem, formulation, kind, time, x, then density, velocity and
+/// pressure, computed and exact.
+type ProfileRow<'a> = (&'a str, &'a str, &'a str, Real, Real, Real, Real, Real, Real, Real, Real);
+
+fn profile_rows<'a>(problem: &'a str, f: &'a str, kind: &'a str, row: &RiemannRow) -> Vec<ProfileRow<'a>> {
     let st = &row.outcome.last;
     let t = row.outcome.end().time;
     (0..st.active)
         .map(|i| {
             let x = st.position[i];
             let w = row.exact.sample(x, t);
-            format!(
-                "{problem},{f},{kind},{t},{x},{},{},{},{},{},{}",
-                st.density[i], st.velocity[i], st.pressure[i], w.density, w.velocity, w.pressure
-            )
+            let (rho, u, p) = (st.density[i], st.velocity[i], st.pressure[i]);
+            (problem, f, kind, t, x, rho, u, p, w.density, w.velocity, w.pressure)
         })
         .collect()
 }
@@ -502,7 +501,19 @@ fn relative_velocity(r: &mut Report, head: &mut Headline) {
     );
     r.csv(
         "profiles.csv",
-        "problem,formulation,kind,time,x,density,velocity,pressure,exact_density,exact_velocity,exact_pressure",
+        &[
+            "problem",
+            "formulation",
+            "kind",
+            "time",
+            "x",
+            "density",
+            "velocity",
+            "pressure",
+            "exact_density",
+            "exact_velocity",
+            "exact_pressure",
+        ],
         &profiles,
     );
     r.image("riemann_profiles.png", "Density at the end time (or where the run stopped) against the exact solution, at the first resolution of the table");
@@ -620,8 +631,9 @@ fn relative_velocity(r: &mut Report, head: &mut Headline) {
                 format!("{:.0}", row.outcome.seconds),
             ]);
             let step = if dx < 0.015 { 3 } else { 1 };
+            // Five decimals keep the file small (the plot cannot show more).
             csv.extend(
-                row.profile.iter().step_by(step).map(|(rr, rho)| format!("{f},{dx},{rr:.5},{rho:.5}")),
+                row.profile.iter().step_by(step).map(|&(rr, rho)| (f, dx, Fixed::<5>(rr), Fixed::<5>(rho))),
             );
         }
     }
@@ -639,7 +651,7 @@ fn relative_velocity(r: &mut Report, head: &mut Headline) {
         ],
         &rows,
     );
-    r.csv("noh2d.csv", "formulation,dx,r,density", &csv);
+    r.csv("noh2d.csv", &["formulation", "dx", "r", "density"], &csv);
     r.image(
         "noh_2d.png",
         "Noh 2D at t = 0.6: density against radius, every particle, against the exact solution",
@@ -670,13 +682,7 @@ fn relative_velocity(r: &mut Report, head: &mut Headline) {
                 form_energy = form_energy.min(c.energy_error);
             }
             row.push(format!("{} ({})", f3(c.l1_relative), pe(c.energy_error)));
-            csv.push(format!(
-                "{f},{v},{},{},{},{}",
-                2.0 * v / 1.29,
-                c.l1_relative,
-                c.energy_error,
-                c.outcome.term_share
-            ));
+            csv.push((f, v, 2.0 * v / 1.29, c.l1_relative, c.energy_error, c.outcome.term_share));
         }
         rows.push(row);
     }
@@ -684,7 +690,7 @@ fn relative_velocity(r: &mut Report, head: &mut Headline) {
     header.extend(speeds.iter().map(|v| format!("V = {v} (Mach {:.1})", 2.0 * v / 1.29)));
     let header: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     r.table(&header, &rows);
-    r.csv("collision.csv", "formulation,speed,mach,l1,energy,term_share", &csv);
+    r.csv("collision.csv", &["formulation", "speed", "mach", "l1", "energy", "term_share"], &csv);
     r.image(
         "collision.png",
         "Colliding streams: relative L1 density error against the collision Mach number 2V/c",
@@ -826,17 +832,18 @@ fn impact_section(r: &mut Report, head: &mut Headline) {
                     );
                 }
                 for s in &row.outcome.samples {
-                    csv.push(format!("{f},{v},{dx},{},{},{},{}", s.time, s.kinetic, s.total(), s.min_pair));
+                    csv.push((f, v, dx, s.time, s.kinetic, s.total(), s.min_pair));
                 }
                 if dx == 0.02 && (v == 0.05 || v == 0.2) {
                     let st = &row.outcome.last;
                     for i in 0..st.active {
-                        states.push(format!(
-                            "{f},{v},{},{},{},{}",
+                        states.push((
+                            f,
+                            v,
                             st.position[2 * i],
                             st.position[2 * i + 1],
                             st.plastic_strain.as_ref().map_or(0.0, |e| e[i]),
-                            st.body[i]
+                            st.body[i],
                         ));
                     }
                 }
@@ -877,8 +884,8 @@ fn impact_section(r: &mut Report, head: &mut Headline) {
         ],
         &rows,
     );
-    r.csv("impact.csv", "formulation,speed,dx,time,kinetic,total,min_pair", &csv);
-    r.csv("impact_state.csv", "formulation,speed,x,y,plastic_strain,body", &states);
+    r.csv("impact.csv", &["formulation", "speed", "dx", "time", "kinetic", "total", "min_pair"], &csv);
+    r.csv("impact_state.csv", &["formulation", "speed", "x", "y", "plastic_strain", "body"], &states);
     let summary: Vec<String> = FORMULATIONS
         .iter()
         .enumerate()
@@ -972,16 +979,16 @@ fn tension(r: &mut Report, head: &mut Headline) {
                     &format!("bar, {rate} /us (strain ~{:.1}%)", 100.0 * rate / 0.602),
                 ));
                 for s in &row.outcome.samples {
-                    csv.push(format!("bar {rate},{f},{artificial},{},{}", s.time, s.min_pair_tension));
+                    csv.push((format!("bar {rate}"), f, artificial, s.time, s.min_pair_tension));
                 }
                 if f == "conventional" && rate == 0.02 {
                     let st = &row.outcome.last;
                     for i in 0..st.active {
-                        pairing.push(format!(
-                            "{artificial},{},{},{}",
+                        pairing.push((
+                            artificial,
                             st.position[2 * i],
                             st.position[2 * i + 1],
-                            st.pressure[i]
+                            st.pressure[i],
                         ));
                     }
                 }
@@ -1012,7 +1019,7 @@ fn tension(r: &mut Report, head: &mut Headline) {
                 }
                 rows.push(tension_table_row(&row, &format!("block rebound, {v} cm/us")));
                 for s in &row.outcome.samples {
-                    csv.push(format!("rebound {v},{f},{artificial},{},{}", s.time, s.min_pair_tension));
+                    csv.push((format!("rebound {v}"), f, artificial, s.time, s.min_pair_tension));
                 }
             }
         }
@@ -1039,7 +1046,7 @@ fn tension(r: &mut Report, head: &mut Headline) {
                 }
                 rows.push(tension_table_row(&row, &format!("clamped plate, tip {} cm/us", 2.0 * w)));
                 for s in &row.outcome.samples {
-                    csv.push(format!("plate {},{f},{artificial},{},{}", 2.0 * w, s.time, s.min_pair_tension));
+                    csv.push((format!("plate {}", 2.0 * w), f, artificial, s.time, s.min_pair_tension));
                 }
                 if w == 0.001 && !artificial {
                     let times: Vec<Real> = long.outcome.samples.iter().map(|s| s.time).collect();
@@ -1048,7 +1055,7 @@ fn tension(r: &mut Report, head: &mut Headline) {
                             measured_period(&times, &tip).unwrap_or(Real::NAN) / long.period;
                     }
                     for (t, y) in times.iter().zip(&tip) {
-                        tips.push(format!("{f},{t},{y}"));
+                        tips.push((f, *t, *y));
                     }
                 }
             }
@@ -1067,9 +1074,9 @@ fn tension(r: &mut Report, head: &mut Headline) {
         ],
         &rows,
     );
-    r.csv("tension.csv", "case,formulation,artificial,time,min_pair_tension", &csv);
-    r.csv("pairing.csv", "artificial,x,y,pressure", &pairing);
-    r.csv("plate_tip.csv", "formulation,time,tip", &tips);
+    r.csv("tension.csv", &["case", "formulation", "artificial", "time", "min_pair_tension"], &csv);
+    r.csv("pairing.csv", &["artificial", "x", "y", "pressure"], &pairing);
+    r.csv("plate_tip.csv", &["formulation", "time", "tip"], &tips);
     let onset: Vec<String> = FORMULATIONS
         .iter()
         .enumerate()
@@ -1162,7 +1169,7 @@ fn perturbed(r: &mut Report, head: &mut Headline) {
                 f3(row.speed_decay()),
             ]);
             for n in &row.noise {
-                csv.push(format!("{f},{jitter},{},{},{}", n[0], n[1], n[3]));
+                csv.push((f, jitter, n[0], n[1], n[3]));
             }
         }
     }
@@ -1179,7 +1186,7 @@ fn perturbed(r: &mut Report, head: &mut Headline) {
         ],
         &rows,
     );
-    r.csv("noise.csv", "formulation,jitter,time,rms_speed,disorder", &csv);
+    r.csv("noise.csv", &["formulation", "jitter", "time", "rms_speed", "disorder"], &csv);
     r.para(&format!(
         "With jitter the disorder falls to {:.2} to {:.2} of its start and the motion decays \
          slowly (the viscosity acts only in compression): the lattice relaxes towards a glass. \
@@ -1277,7 +1284,7 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
         let ke0 = row.outcome.first().kinetic;
         let e0 = row.outcome.first().total();
         for s in &row.outcome.samples {
-            csv.push(format!("1D bar,{f},{},{}", s.time / row.period, (s.total() - e0) / ke0));
+            csv.push(("1D bar", f, s.time / row.period, (s.total() - e0) / ke0));
         }
     }
     for f in FORMULATIONS {
@@ -1295,14 +1302,14 @@ fn long_runs(r: &mut Report, head: &mut Headline) {
         let ke0 = row.outcome.first().kinetic;
         let e0 = row.outcome.first().total();
         for s in &row.outcome.samples {
-            csv.push(format!("clamped plate,{f},{},{}", s.time / row.period, (s.total() - e0) / ke0));
+            csv.push(("clamped plate", f, s.time / row.period, (s.total() - e0) / ke0));
         }
     }
     r.table(
         &["case", "formulation", "run", "period", "drift / period", "largest deviation", "amplitude"],
         &rows,
     );
-    r.csv("long.csv", "case,formulation,periods,energy", &csv);
+    r.csv("long.csv", &["case", "formulation", "periods", "energy"], &csv);
     r.progress("plate diagnosis");
     let (plain, corrected) = ([correction(false)], [correction(true)]);
     let quarter = [clamped_quarter_period(0.02, &plain), clamped_quarter_period(0.01, &plain)];
@@ -1461,12 +1468,7 @@ fn time_step(r: &mut Report, head: &mut Headline) {
                 ("noh_1d", &noh.outcome, noh.l1[0], all_finite(&noh.outcome.last)),
                 ("toro_3", &toro.outcome, toro.l1[0], all_finite(&toro.outcome.last)),
             ] {
-                csv.push(format!(
-                    "{case},{f},{c},{},{},{}",
-                    if o.ok() { "ok" } else { "stops" },
-                    value,
-                    finite
-                ));
+                csv.push((case, f, c, if o.ok() { "ok" } else { "stops" }, value, finite));
                 assert!(finite, "{case}, {f}, C = {c}: a NaN got into the state");
             }
         }
@@ -1476,7 +1478,7 @@ fn time_step(r: &mut Report, head: &mut Headline) {
         }
     }
     r.table(&["formulation", "C", "Sod L1", "block energy", "Noh L1", "Toro 3 L1"], &rows);
-    r.csv("courant.csv", "case,formulation,courant,status,value,finite", &csv);
+    r.csv("courant.csv", &["case", "formulation", "courant", "status", "value", "finite"], &csv);
     let limits: Vec<String> = FORMULATIONS
         .iter()
         .enumerate()
