@@ -11,7 +11,7 @@ WHEELS := target/wheels
 # The PATH without the directories that hold cargo or rustc: installing the wheel must not need them.
 NO_RUST_PATH := $(shell echo "$$PATH" | tr ':' '\n' | while read -r d; do [ -x "$$d/cargo" ] || [ -x "$$d/rustc" ] || printf '%s:' "$$d"; done | sed 's/:$$//')
 
-.PHONY: test rust-test python-test python-module wheel venv sod stability clean
+.PHONY: test rust-test python-test python-module wheel venv sod stability convergence-docs scaling-docs clean
 
 test: rust-test python-test
 
@@ -57,8 +57,17 @@ sod:
 # The numerical stability study (issue 7): runs it and writes docs/stability.md with its data in
 # docs/stability/*.csv, then draws the plots (about ten minutes on two cores).
 stability: venv
-	$(CARGO) run --release --bin sph-stability
+	$(CARGO) run --release -p sph-studies --bin sph-stability
 	$(PYTHON) scripts/plot_stability.py
+
+# The generated sections of docs/performance.md and their data in docs/performance/ (run time
+# against error on Sod: a few minutes; scaling of the block impact up to 10^6 particles: longer).
+# `sph convergence` and `sph scaling` without --docs write into out/ instead.
+convergence-docs:
+	$(CARGO) run --release -- convergence cases/sod.toml --docs
+
+scaling-docs:
+	$(CARGO) run --release -- scaling --docs
 
 clean:
 	rm -rf out $(VENV) $(BUILD_VENV) $(WHEELS)
