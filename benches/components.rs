@@ -26,9 +26,7 @@ use sph_core::case::Case;
 use sph_core::formulation::{Conventional, Discretisation};
 use sph_core::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use sph_core::neighbours::{NeighbourList, NeighbourSearch};
-use sph_core::rates::{self, Kinematics};
-use sph_core::viscosity::Viscosity;
-use sph_core::{parallel, scene, EnergyForm, Matrix, Particles, Real, Simulation, Vector};
+use sph_core::{parallel, scene, Particles, Real, Simulation, Vector};
 use std::time::{Duration, Instant};
 
 /// The simulation a case describes, as a concrete type (as `scene::build` makes it, minus the
@@ -238,47 +236,19 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
         probe.steps() - s0
     );
     drop(probe);
-    let contact = scene::contact_pairs(case);
     {
+        // Each pair loop through a copy of the scene's own scheme (its rates and its forces,
+        // the stress built per particle included, as a step runs them).
         let mut stepped = sim.clone();
-        let mut kin = vec![Kinematics::default(); active];
-        let mut gradient = vec![Matrix::<2>::zeros(); active];
-        let mut correction = vec![Matrix::<2>::identity(); active];
-        let mut stress = vec![Matrix::<2>::zeros(); sim.particles().len()];
+        let (mut rates_scheme, mut forces_scheme) = (sim.scheme().boxed_clone(), sim.scheme().boxed_clone());
         let mut acceleration = vec![Vector::<2>::zeros(); active];
         let pieces = interleaved_pieces(
             &mut stepped,
             rounds,
+            &mut |s: &Sim| rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt()),
             &mut |s: &Sim| {
-                rates::solid_kinematics::<2, CubicSpline, Conventional>(
-                    s.particles(),
-                    s.neighbours().list(),
-                    0.5 * s.last_dt(),
-                    &contact,
-                    None,
-                    false,
-                    &mut kin,
-                    &mut gradient,
-                    &mut correction,
-                )
-            },
-            &mut |s: &Sim| {
-                // sigma = S - (p + q) I per particle, as the solver builds it before the loop.
-                let (th, dev) = (&s.particles().thermo, &s.solid().expect("a solid scene").deviatoric);
-                for (i, t) in stress.iter_mut().enumerate() {
-                    *t = Matrix::<2>::from_fn(|r, k| dev[i][(r, k)])
-                        - Matrix::<2>::identity() * th[i].total_pressure();
-                }
-                rates::solid_accelerations::<2, CubicSpline, Conventional>(
-                    s.particles(),
-                    &stress,
-                    s.neighbours().list(),
-                    &contact,
-                    None,
-                    None,
-                    None,
-                    &mut acceleration,
-                )
+                let half_dt = 0.5 * s.last_dt();
+                forces_scheme.forces(s.particles(), s.neighbours().list(), half_dt, &mut acceleration)
             },
         );
         report(name, rounds, &pieces);
@@ -303,44 +273,13 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
         });
     }
     let half_dt = 0.5 * sim.last_dt();
-    let mut kin = vec![Kinematics::default(); active];
-    let mut gradient = vec![Matrix::<2>::zeros(); active];
-    let mut correction = vec![Matrix::<2>::identity(); active];
+    let mut scheme = sim.scheme().boxed_clone();
     let mut acceleration = vec![Vector::<2>::zeros(); active];
     group.bench_function("kinematics", |b| {
-        b.iter(|| {
-            rates::solid_kinematics::<2, CubicSpline, Conventional>(
-                sim.particles(),
-                sim.neighbours().list(),
-                half_dt,
-                &contact,
-                None,
-                false,
-                &mut kin,
-                &mut gradient,
-                &mut correction,
-            )
-        })
+        b.iter(|| scheme.rates(sim.particles(), sim.neighbours().list(), half_dt))
     });
-    let (th, dev) = (&sim.particles().thermo, &sim.solid().expect("a solid scene").deviatoric);
-    let stress: Vec<Matrix<2>> = (0..sim.particles().len())
-        .map(|i| {
-            Matrix::<2>::from_fn(|r, k| dev[i][(r, k)]) - Matrix::<2>::identity() * th[i].total_pressure()
-        })
-        .collect();
     group.bench_function("forces", |b| {
-        b.iter(|| {
-            rates::solid_accelerations::<2, CubicSpline, Conventional>(
-                sim.particles(),
-                &stress,
-                sim.neighbours().list(),
-                &contact,
-                None,
-                None,
-                None,
-                &mut acceleration,
-            )
-        })
+        b.iter(|| scheme.forces(sim.particles(), sim.neighbours().list(), half_dt, &mut acceleration))
     });
     group.bench_function("floor", |b| {
         b.iter(|| floor::<2, CubicSpline>(sim.particles(), sim.neighbours().list(), &mut acceleration))
@@ -366,36 +305,16 @@ fn breakdown_gas<const D: usize>(
         "breakdown/{name}: {active} evolving particles, {:.1} listed neighbours each",
         sim.neighbours().list().pairs() as Real / active as Real
     );
-    let settings = scene::settings(case);
-    let symmetric = settings.energy == EnergyForm::Symmetric;
-    let monaghan = match settings.viscosity {
-        Viscosity::Monaghan(m) => Some(m),
-        _ => None,
-    };
     {
         let mut stepped = sim.clone();
-        let mut kin = vec![Kinematics::default(); active];
+        let (mut rates_scheme, mut forces_scheme) = (sim.scheme().boxed_clone(), sim.scheme().boxed_clone());
         let mut acceleration = vec![Vector::<D>::zeros(); active];
         let pieces = interleaved_pieces(
             &mut stepped,
             rounds,
+            &mut |s: &Sim<D>| rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt()),
             &mut |s: &Sim<D>| {
-                rates::kinematics_dispatch::<D, CubicSpline, Conventional>(
-                    s.particles(),
-                    s.neighbours().list(),
-                    0.5 * s.last_dt(),
-                    symmetric,
-                    monaghan.as_ref(),
-                    &mut kin,
-                )
-            },
-            &mut |s: &Sim<D>| {
-                rates::accelerations_dispatch::<D, CubicSpline, Conventional>(
-                    s.particles(),
-                    s.neighbours().list(),
-                    monaghan.as_ref(),
-                    &mut acceleration,
-                )
+                forces_scheme.forces(s.particles(), s.neighbours().list(), 0.0, &mut acceleration)
             },
         );
         report(name, rounds, &pieces);
@@ -420,29 +339,13 @@ fn breakdown_gas<const D: usize>(
         });
     }
     let half_dt = 0.5 * sim.last_dt();
-    let mut kin = vec![Kinematics::default(); active];
+    let mut scheme = sim.scheme().boxed_clone();
     let mut acceleration = vec![Vector::<D>::zeros(); active];
     group.bench_function("kinematics", |b| {
-        b.iter(|| {
-            rates::kinematics_dispatch::<D, CubicSpline, Conventional>(
-                sim.particles(),
-                sim.neighbours().list(),
-                half_dt,
-                symmetric,
-                monaghan.as_ref(),
-                &mut kin,
-            )
-        })
+        b.iter(|| scheme.rates(sim.particles(), sim.neighbours().list(), half_dt))
     });
     group.bench_function("forces", |b| {
-        b.iter(|| {
-            rates::accelerations_dispatch::<D, CubicSpline, Conventional>(
-                sim.particles(),
-                sim.neighbours().list(),
-                monaghan.as_ref(),
-                &mut acceleration,
-            )
-        })
+        b.iter(|| scheme.forces(sim.particles(), sim.neighbours().list(), 0.0, &mut acceleration))
     });
     group.bench_function("floor", |b| {
         b.iter(|| floor::<D, CubicSpline>(sim.particles(), sim.neighbours().list(), &mut acceleration))

@@ -15,10 +15,22 @@ use sph_core::scene::{self, State};
 const SCENES: &[(&str, &[&str], u64)] = &[
     ("sod", &[], 200),
     ("sod", &["simulation.formulation=moving-frame-form1"], 200),
-    ("sod", &["simulation.formulation=moving-frame-form2", "bodies.1.density=0.6", "bodies.3.density=0.6"], 200),
+    (
+        "sod",
+        &["simulation.formulation=moving-frame-form2", "bodies.1.density=0.6", "bodies.3.density=0.6"],
+        200,
+    ),
     ("sod", &["simulation.energy=symmetric"], 200),
     ("sod", &["viscosity.model=monaghan"], 200),
-    ("sod", &["viscosity.model=monaghan", "simulation.energy=symmetric", "simulation.formulation=moving-frame-form1"], 200),
+    (
+        "sod",
+        &[
+            "viscosity.model=monaghan",
+            "simulation.energy=symmetric",
+            "simulation.formulation=moving-frame-form1",
+        ],
+        200,
+    ),
     ("sod", &["simulation.kernel=wendland-c4", "viscosity.model=none"], 100),
     ("sod", &["simulation.smoothing_length=constant"], 200),
     ("shock_tube_2d", &[], 60),
@@ -30,14 +42,30 @@ const SCENES: &[(&str, &[&str], u64)] = &[
     ("block", &["simulation.gradient_correction=bonet-lok", "simulation.hourglass=0.5"], 60),
     ("block", &["simulation.gradient_correction=bonet-lok", "simulation.hourglass_stiffness=1"], 60),
     ("block", &["simulation.kernel=quintic-spline", "artificial_stress.epsilon=0.3"], 40),
-    ("stability_plate", &["simulation.gradient_correction=bonet-lok", "simulation.hourglass=0.5", "simulation.hourglass_stiffness=1"], 80),
+    (
+        "stability_plate",
+        &[
+            "simulation.gradient_correction=bonet-lok",
+            "simulation.hourglass=0.5",
+            "simulation.hourglass_stiffness=1",
+        ],
+        80,
+    ),
     ("stability_plate", &["simulation.formulation=moving-frame-form1", "viscosity.model=monaghan"], 80),
     ("stability_square", &["simulation.gradient_correction=bonet-lok"], 60),
     ("stability_bar", &[], 60),
     ("stability_bar_1d", &["simulation.formulation=moving-frame-form2"], 60),
     ("stability_box", &[], 40),
     ("taylor_bar", &["simulation.spacing=0.08"], 25),
-    ("taylor_bar", &["simulation.spacing=0.08", "simulation.formulation=moving-frame-form1", "simulation.gradient_correction=none"], 25),
+    (
+        "taylor_bar",
+        &[
+            "simulation.spacing=0.08",
+            "simulation.formulation=moving-frame-form1",
+            "simulation.gradient_correction=none",
+        ],
+        25,
+    ),
 ];
 
 fn fnv(hash: &mut u64, bits: u64) {
@@ -57,7 +85,16 @@ fn digest(values: &[f64]) -> u64 {
 
 fn fields(st: &State) -> Vec<(&'static str, u64)> {
     // The fields the old digest hashed, in its order (velocity before the scalars).
-    let names = ["position", "velocity", "density", "pressure", "internal_energy", "smoothing_length", "stress", "plastic_strain"];
+    let names = [
+        "position",
+        "velocity",
+        "density",
+        "pressure",
+        "internal_energy",
+        "smoothing_length",
+        "stress",
+        "plastic_strain",
+    ];
     names
         .iter()
         .filter_map(|&name| {
@@ -84,6 +121,12 @@ fn main() {
         }
         let st = solver.state();
         let hashes: Vec<String> = fields(&st).iter().map(|(f, h)| format!("{f}={h:016x}")).collect();
-        println!("{name} [{}] steps {} t {:e} {status}: {}", overrides.join(" "), solver.steps(), solver.time(), hashes.join(" "));
+        println!(
+            "{name} [{}] steps {} t {:e} {status}: {}",
+            overrides.join(" "),
+            solver.steps(),
+            solver.time(),
+            hashes.join(" ")
+        );
     }
 }

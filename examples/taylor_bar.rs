@@ -19,18 +19,18 @@ fn main() {
                     let st = &r.last;
                     let mut out = String::from("x,y,z,vx,vy,vz,rho,p,eps_p,von_mises\n");
                     for i in 0..st.active {
-                        let eps = st.plastic_strain.as_ref().map_or(0.0, |e| e[i]);
-                        let vm = st.von_mises.as_ref().map_or(0.0, |e| e[i]);
+                        let eps = st.plastic_strain().map_or(0.0, |e| e[i]);
+                        let vm = st.von_mises().map_or(0.0, |e| e[i]);
                         out += &format!(
                             "{},{},{},{},{},{},{},{},{},{}\n",
-                            st.position[3 * i],
-                            st.position[3 * i + 1],
-                            st.position[3 * i + 2],
-                            st.velocity[3 * i],
-                            st.velocity[3 * i + 1],
-                            st.velocity[3 * i + 2],
-                            st.density[i],
-                            st.pressure[i],
+                            st.position()[3 * i],
+                            st.position()[3 * i + 1],
+                            st.position()[3 * i + 2],
+                            st.velocity()[3 * i],
+                            st.velocity()[3 * i + 1],
+                            st.velocity()[3 * i + 2],
+                            st.density()[i],
+                            st.pressure()[i],
                             eps,
                             vm
                         );

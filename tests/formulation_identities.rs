@@ -1,11 +1,12 @@
 //! The formulations' pair sums on a disordered 2D particle set: the signs checked physically,
 //! the form-2 identity, Galilean invariance of the rates, and what each conserves.
 
+use sph_core::eos::{Eos, IdealGas};
 use sph_core::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use sph_core::kernel::CubicSpline;
 use sph_core::neighbours::NeighbourSearch;
-use sph_core::rates::{accelerations, kinematics, Kinematics};
-use sph_core::viscosity::Monaghan;
+use sph_core::scheme::{gas, Kinematics};
+use sph_core::Settings;
 use sph_core::{Particles, Real, Vector};
 
 const N: usize = 24;
@@ -43,11 +44,13 @@ fn particles(
 fn rates<F: Discretisation>(p: &Particles<2>) -> (Vec<Kinematics>, Vec<Vector<2>>) {
     let mut search = NeighbourSearch::<2>::new(2.0 * 1.3 * DX, 0.0);
     search.build(&p.position, p.active);
-    let mut k = vec![Kinematics::default(); p.active];
+    // The fluid scheme's own pair loops (the default settings add no pair term).
+    let materials = vec![Eos::IdealGas(IdealGas { gamma: 1.4 })];
+    let mut scheme = gas::build::<2, CubicSpline, F>(materials, &Settings::default(), p.active);
+    scheme.rates(p, search.list(), 0.0);
     let mut a = vec![Vector::<2>::zeros(); p.active];
-    kinematics::<2, CubicSpline, F, false, false>(p, search.list(), 0.0, &Monaghan::default(), &mut k);
-    accelerations::<2, CubicSpline, F, false>(p, search.list(), &Monaghan::default(), &mut a);
-    (k, a)
+    scheme.forces(p, search.list(), 0.0, &mut a);
+    (scheme.kinematics().to_vec(), a)
 }
 
 /// Particles at least two kernel radii from the edge of the set.

@@ -29,10 +29,10 @@ fn uniform_translation_shifts_the_solution() {
         let (a, b) = (&rest.state, &translated.state);
         let mut worst = [0.0f64; 4];
         for i in 0..a.active {
-            worst[0] = worst[0].max((b.position[i] - t - a.position[i]).abs());
-            worst[1] = worst[1].max((b.velocity[i] - 1.0 - a.velocity[i]).abs());
-            worst[2] = worst[2].max((b.density[i] - a.density[i]).abs() / a.density[i]);
-            worst[3] = worst[3].max((b.pressure[i] - a.pressure[i]).abs() / a.pressure[i]);
+            worst[0] = worst[0].max((b.position()[i] - t - a.position()[i]).abs());
+            worst[1] = worst[1].max((b.velocity()[i] - 1.0 - a.velocity()[i]).abs());
+            worst[2] = worst[2].max((b.density()[i] - a.density()[i]).abs() / a.density()[i]);
+            worst[3] = worst[3].max((b.pressure()[i] - a.pressure()[i]).abs() / a.pressure()[i]);
         }
         println!(
             "{f}: max |dx| {:.1e}, |du| {:.1e}, relative drho {:.1e}, dp {:.1e}",

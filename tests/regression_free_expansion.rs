@@ -61,10 +61,10 @@ fn adaptive_smoothing_lengths_stay_capped_in_a_1d_expansion_into_vacuum() {
     let mut s = scene::build(&case).expect("build");
     s.advance_to(0.4).expect("stable");
     let st = s.state();
-    let h_max = st.smoothing_length.iter().cloned().fold(0.0, f64::max);
+    let h_max = st.smoothing_length().iter().cloned().fold(0.0, f64::max);
     assert!(h_max <= 3.0 * 2.0 * 0.01 * (1.0 + 1e-12), "h grew to {h_max}");
     // The surface particles did rarefy past the cap, so the cap is what held.
-    let uncapped = (0..st.active).map(|i| 2.0 * st.mass[i] / st.density[i]).fold(0.0, f64::max);
+    let uncapped = (0..st.active).map(|i| 2.0 * st.mass()[i] / st.density()[i]).fold(0.0, f64::max);
     assert!(uncapped > 3.0 * 2.0 * 0.01, "the expansion never reached the cap ({uncapped})");
     assert!(s.pairs() < 50 * st.active, "{} pairs for {} particles", s.pairs(), st.active);
 }

@@ -22,14 +22,14 @@ fn jitter_is_bounded_deterministic_and_seeded() {
     let even = scene::build(&case("stability_box", &[])).expect("builds").state();
     let a = build(0.3, 7);
     assert_eq!(a, build(0.3, 7), "the same seed gives the same particles");
-    assert_ne!(a.position, build(0.3, 8).position, "another seed, other particles");
+    assert_ne!(a.position(), build(0.3, 8).position(), "another seed, other particles");
     assert_eq!(build(0.0, 7), even, "no jitter, the even lattice");
     let dx = 0.025;
     let mut largest: f64 = 0.0;
-    for i in 0..a.position.len() / 2 {
+    for i in 0..a.position().len() / 2 {
         for k in 0..2 {
-            let d = (a.position[2 * i + k] - even.position[2 * i + k]).abs();
-            if a.body[i] == 0 {
+            let d = (a.position()[2 * i + k] - even.position()[2 * i + k]).abs();
+            if a.body()[i] == 0 {
                 largest = largest.max(d);
             } else {
                 assert_eq!(d, 0.0, "only the jittered body moves");
@@ -40,7 +40,7 @@ fn jitter_is_bounded_deterministic_and_seeded() {
     // Uniform in [-0.3 dx, 0.3 dx]: mean near 0, rms near 0.3 dx / sqrt(3).
     let gas: Vec<f64> = (0..a.active)
         .flat_map(|i| (0..2).map(move |k| (i, k)))
-        .map(|(i, k)| (a.position[2 * i + k] - even.position[2 * i + k]) / dx)
+        .map(|(i, k)| (a.position()[2 * i + k] - even.position()[2 * i + k]) / dx)
         .collect();
     let mean = gas.iter().sum::<f64>() / gas.len() as f64;
     let rms = (gas.iter().map(|v| v * v).sum::<f64>() / gas.len() as f64).sqrt();

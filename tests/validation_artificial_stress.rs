@@ -54,7 +54,7 @@ boundary = true
 
 /// The smallest distance between two evolving particles, over dx.
 fn closest_pair(s: &State, dx: f64) -> f64 {
-    let p = |i: usize| (s.position[2 * i], s.position[2 * i + 1]);
+    let p = |i: usize| (s.position()[2 * i], s.position()[2 * i + 1]);
     let mut best = f64::INFINITY;
     for i in 0..s.active {
         for j in i + 1..s.active {
@@ -78,7 +78,7 @@ fn pull(formulation: &str, artificial: bool, end: f64, samples: usize) -> (Vec<f
         history.push(closest_pair(&s.state(), 0.02));
     }
     let st = s.state();
-    let stress = st.stress.as_ref().expect("solid");
+    let stress = st.stress().expect("solid");
     let sxx = (0..st.active).map(|i| stress[4 * i]).sum::<f64>() / st.active as f64;
     (history, sxx)
 }

@@ -38,13 +38,13 @@ fn run(formulation: &str) -> Run {
         s.advance_to(t).expect("stable");
         let st = s.state();
         let d = s.diagnostics();
-        let upper: Vec<usize> = (0..st.body.len()).filter(|&i| st.body[i] == 0).collect();
-        let lower: Vec<usize> = (0..st.body.len()).filter(|&i| st.body[i] == 1).collect();
-        let y = |i: usize| st.position[2 * i + 1];
+        let upper: Vec<usize> = (0..st.body().len()).filter(|&i| st.body()[i] == 0).collect();
+        let lower: Vec<usize> = (0..st.body().len()).filter(|&i| st.body()[i] == 1).collect();
+        let y = |i: usize| st.position()[2 * i + 1];
         r.times.push(t);
         r.kinetic.push(d.kinetic_energy);
         r.momentum_y.push(d.momentum[1]);
-        r.upper_vy.push(upper.iter().map(|&i| st.velocity[2 * i + 1]).sum::<f64>() / upper.len() as f64);
+        r.upper_vy.push(upper.iter().map(|&i| st.velocity()[2 * i + 1]).sum::<f64>() / upper.len() as f64);
         let low = upper.iter().map(|&i| y(i)).fold(f64::INFINITY, f64::min);
         let high = lower.iter().map(|&i| y(i)).fold(f64::NEG_INFINITY, f64::max);
         r.gap.push(low - high);
@@ -57,22 +57,22 @@ fn run(formulation: &str) -> Run {
 /// state of the particle of the lower block that started at (x, -y) and the mirror image of the
 /// upper one that started at (x, y) (positions, and velocities over 0.01 cm/us).
 fn mirror_asymmetry(initial: &State, st: &State) -> f64 {
-    let n = st.body.len();
+    let n = st.body().len();
     let mut worst: f64 = 0.0;
-    for i in (0..n).filter(|&i| st.body[i] == 0) {
-        let (x0, y0) = (initial.position[2 * i], initial.position[2 * i + 1]);
+    for i in (0..n).filter(|&i| st.body()[i] == 0) {
+        let (x0, y0) = (initial.position()[2 * i], initial.position()[2 * i + 1]);
         let j = (0..n)
             .find(|&j| {
-                st.body[j] == 1
-                    && (initial.position[2 * j] - x0).abs() < 1e-12
-                    && (initial.position[2 * j + 1] + y0).abs() < 1e-12
+                st.body()[j] == 1
+                    && (initial.position()[2 * j] - x0).abs() < 1e-12
+                    && (initial.position()[2 * j + 1] + y0).abs() < 1e-12
             })
             .expect("a mirror particle");
         worst = worst
-            .max((st.position[2 * i] - st.position[2 * j]).abs())
-            .max((st.position[2 * i + 1] + st.position[2 * j + 1]).abs())
-            .max((st.velocity[2 * i] - st.velocity[2 * j]).abs() / 0.01)
-            .max((st.velocity[2 * i + 1] + st.velocity[2 * j + 1]).abs() / 0.01);
+            .max((st.position()[2 * i] - st.position()[2 * j]).abs())
+            .max((st.position()[2 * i + 1] + st.position()[2 * j + 1]).abs())
+            .max((st.velocity()[2 * i] - st.velocity()[2 * j]).abs() / 0.01)
+            .max((st.velocity()[2 * i + 1] + st.velocity()[2 * j + 1]).abs() / 0.01);
     }
     worst
 }
@@ -83,7 +83,7 @@ fn block_impact_per_formulation() {
     let ke0 = 0.5 * 6.24 * 0.01 * 0.01;
     for (f, r) in &runs {
         let st = &r.last;
-        let n = st.body.len();
+        let n = st.body().len();
         let worst = mirror_asymmetry(&r.initial, st);
         println!("{f}: mirror asymmetry {worst:.2e}");
         assert!(worst < 1e-10, "{f}: the impact is not mirror-symmetric ({worst:e})");
@@ -102,16 +102,16 @@ fn block_impact_per_formulation() {
         assert!(r.times[k] < 2.5);
         assert!(r.gap.last().unwrap() > &(r.gap[0] + 0.002), "{f}: the blocks do not separate");
         // Plastic strain: at the impact face, more than twice that at the far (free) ends.
-        let eps = st.plastic_strain.as_ref().expect("a solid scene reports plastic strain");
+        let eps = st.plastic_strain().expect("a solid scene reports plastic strain");
         let mean = |pick: &dyn Fn(f64) -> bool| {
             let v: Vec<f64> =
-                (0..n).filter(|&i| pick(st.position[2 * i + 1].abs())).map(|i| eps[i]).collect();
+                (0..n).filter(|&i| pick(st.position()[2 * i + 1].abs())).map(|i| eps[i]).collect();
             v.iter().sum::<f64>() / v.len() as f64
         };
         let (face, far) = (mean(&|y| y < 0.05), mean(&|y| y > 0.3));
         println!("{f}: plastic strain at the face {face:.4}, at the free ends {far:.4}");
         assert!(face > 0.01 && face > 2.0 * far, "{f}: face {face}, far ends {far}");
-        assert!(st.von_mises.as_ref().unwrap().iter().all(|v| v.is_finite()));
+        assert!(st.von_mises().unwrap().iter().all(|v| v.is_finite()));
     }
     let conventional = &runs[0].1;
     for (f, r) in &runs[1..] {
@@ -180,8 +180,8 @@ fn the_gradient_correction_keeps_momentum_and_symmetry_in_the_block_impact() {
             s.advance_to(t).expect("stable");
             worst_p = worst_p.max(s.diagnostics().momentum[1].abs());
             let st = s.state();
-            let upper: Vec<usize> = (0..st.body.len()).filter(|&i| st.body[i] == 0).collect();
-            let vy = upper.iter().map(|&i| st.velocity[2 * i + 1]).sum::<f64>() / upper.len() as f64;
+            let upper: Vec<usize> = (0..st.body().len()).filter(|&i| st.body()[i] == 0).collect();
+            let vy = upper.iter().map(|&i| st.velocity()[2 * i + 1]).sum::<f64>() / upper.len() as f64;
             rebound |= vy > 0.0;
         }
         let d = s.diagnostics();

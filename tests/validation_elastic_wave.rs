@@ -48,10 +48,10 @@ fn wave_speed_and_stress_amplitude_match_elasticity() {
     let t = 2.0;
     for f in ["conventional", "moving-frame-form1", "moving-frame-form2"] {
         let mut s = scene::build(&bar(f)).expect("build");
-        let x0: Vec<f64> = s.state().position.clone();
+        let x0: Vec<f64> = s.state().position().to_vec();
         s.advance_to(t).expect("stable");
         let st = s.state();
-        let stress = st.stress.as_ref().expect("solid");
+        let stress = st.stress().expect("solid");
         // The plateau between the two fronts (away from them by 0.3 cm).
         let plateau: Vec<usize> = (0..st.active).filter(|&i| (x0[i] - 2.0).abs() < c * t - 0.3).collect();
         let mean = plateau.iter().map(|&i| stress[i]).sum::<f64>() / plateau.len() as f64;
@@ -117,11 +117,11 @@ velocity = [-{v}, 0.0]
         let mut s = scene::build(&case).expect("build");
         s.advance_to(t).expect("stable");
         let st = s.state();
-        let stress = st.stress.as_ref().expect("solid");
+        let stress = st.stress().expect("solid");
         // The upper half of the column x = 1, from the top down: (y, sigma_xy).
         let mut column: Vec<(f64, f64)> = (0..st.active)
-            .filter(|&i| (st.position[2 * i] - 1.0).abs() < 0.03 && st.position[2 * i + 1] > 0.5)
-            .map(|i| (st.position[2 * i + 1], stress[4 * i + 1]))
+            .filter(|&i| (st.position()[2 * i] - 1.0).abs() < 0.03 && st.position()[2 * i + 1] > 0.5)
+            .map(|i| (st.position()[2 * i + 1], stress[4 * i + 1]))
             .collect();
         column.sort_by(|a, b| b.0.total_cmp(&a.0));
         let k = column.iter().position(|p| p.1 < 0.5 * amplitude).expect("a shear front");

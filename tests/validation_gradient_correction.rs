@@ -47,14 +47,14 @@ fn a_linear_velocity_field_is_differentiated_exactly_to_the_corners() {
         let tr = l(0, 0) + l(1, 1);
         let shear = 0.5 * (l(0, 1) + l(1, 0));
         let d = [[l(0, 0), shear], [shear, l(1, 1)]];
-        let stress = s1.stress.as_ref().expect("a solid");
+        let stress = s1.stress().expect("a solid");
         let (mut stress_error, mut density_error): (f64, f64) = (0.0, 0.0);
         let scale = 2.0 * g * dt * 1e-3;
         for i in 0..s1.active {
-            let rho0 = s0.density[i];
+            let rho0 = s0.density()[i];
             let rho = rho0 * (1.0 - tr * dt);
-            density_error = density_error.max((s1.density[i] - rho).abs() / (rho0 * tr.abs() * dt));
-            let p = s1.pressure[i];
+            density_error = density_error.max((s1.density()[i] - rho).abs() / (rho0 * tr.abs() * dt));
+            let p = s1.pressure()[i];
             for r in 0..2 {
                 for c in 0..2 {
                     let deviator = 2.0 * g * (d[r][c] - if r == c { tr / 3.0 } else { 0.0 }) * dt;
@@ -95,7 +95,7 @@ fn stretching_period(correction: &str) -> (f64, f64) {
         .states
         .iter()
         .map(|st| {
-            let x = (0..st.active).map(|i| st.position[2 * i]);
+            let x = (0..st.active).map(|i| st.position()[2 * i]);
             x.clone().fold(f64::NEG_INFINITY, f64::max) - x.fold(f64::INFINITY, f64::min)
         })
         .collect();

@@ -133,10 +133,11 @@ fn plateau_between_contact_and_shock_within_3_percent() {
         // Stay a few smoothing lengths clear of both discontinuities.
         let (a, b) = (contact + 0.03, shock - 0.03);
         let s = &run.state;
-        let inside: Vec<usize> = (0..s.active).filter(|&i| s.position[i] > a && s.position[i] < b).collect();
+        let inside: Vec<usize> =
+            (0..s.active).filter(|&i| s.position()[i] > a && s.position()[i] < b).collect();
         assert!(inside.len() > 10, "{formulation}: only {} particles on the plateau", inside.len());
         let mean = |v: &[f64]| inside.iter().map(|&i| v[i]).sum::<f64>() / inside.len() as f64;
-        let (p, u) = (mean(&s.pressure), mean(&s.velocity));
+        let (p, u) = (mean(&s.pressure()), mean(&s.velocity()));
         println!(
             "{formulation}: plateau p {p:.5} (p* {:.5}), u {u:.5} (u* {:.5})",
             star.pressure, star.velocity

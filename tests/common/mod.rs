@@ -70,12 +70,12 @@ pub fn l1_errors(s: &State, exact: &Solution, t: f64, a: f64, b: f64) -> [f64; 3
     let mut e = [0.0; 3];
     let mut n = 0usize;
     for i in 0..s.active {
-        let x = s.position[i];
+        let x = s.position()[i];
         if x > a && x < b {
             let w = exact.sample(x, t);
-            e[0] += (s.density[i] - w.density).abs();
-            e[1] += (s.velocity[i] - w.velocity).abs();
-            e[2] += (s.pressure[i] - w.pressure).abs();
+            e[0] += (s.density()[i] - w.density).abs();
+            e[1] += (s.velocity()[i] - w.velocity).abs();
+            e[2] += (s.pressure()[i] - w.pressure).abs();
             n += 1;
         }
     }

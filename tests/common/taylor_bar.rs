@@ -26,17 +26,17 @@ pub fn case(overrides: &[String]) -> Case {
 
 /// Length [mm] of the bar in `s`, particle spacing `dx` [cm].
 pub fn length_mm(s: &State, dx: f64) -> f64 {
-    let top = (0..s.active).map(|i| s.position[3 * i + 2]).fold(f64::NEG_INFINITY, f64::max);
+    let top = (0..s.active).map(|i| s.position()[3 * i + 2]).fold(f64::NEG_INFINITY, f64::max);
     10.0 * (top + 0.5 * dx)
 }
 
 /// The largest distance from the axis of a particle in the face layer [cm].
 pub fn face_reach(s: &State, dx: f64) -> f64 {
-    let z = |i: usize| s.position[3 * i + 2];
+    let z = |i: usize| s.position()[3 * i + 2];
     let bottom = (0..s.active).map(z).fold(f64::INFINITY, f64::min);
     (0..s.active)
         .filter(|&i| z(i) < bottom + 0.5 * dx)
-        .map(|i| s.position[3 * i].hypot(s.position[3 * i + 1]))
+        .map(|i| s.position()[3 * i].hypot(s.position()[3 * i + 1]))
         .fold(0.0, f64::max)
 }
 
@@ -90,13 +90,13 @@ pub fn run(overrides: &[String], every: f64) -> Result<TaylorRun, String> {
         history.push((t, l, r));
     }
     let st = s.state();
-    let vz = (0..st.active).map(|i| st.velocity[3 * i + 2]).sum::<f64>() / st.active as f64;
+    let vz = (0..st.active).map(|i| st.velocity()[3 * i + 2]).sum::<f64>() / st.active as f64;
     Ok(TaylorRun {
         particles: st.active,
         steps: s.steps(),
         wall_seconds: t0.elapsed().as_secs_f64(),
         history,
-        max_plastic_strain: st.plastic_strain.as_ref().map_or(0.0, |p| p.iter().cloned().fold(0.0, f64::max)),
+        max_plastic_strain: st.plastic_strain().map_or(0.0, |p| p.iter().cloned().fold(0.0, f64::max)),
         energy: (e0, s.diagnostics().total_energy()),
         final_axial_velocity: vz,
         last: st,

@@ -233,17 +233,17 @@ fn describe(case: &Case, solver: &dyn Solver) -> String {
     let s = solver.state();
     let mut out = format!("# resolved case\n{}\n# particles\n", case.to_toml());
     for (k, body) in case.bodies.iter().enumerate() {
-        let members: Vec<usize> = (0..s.body.len()).filter(|&i| s.body[i] == k as i32).collect();
-        let mass: f64 = members.iter().map(|&i| s.mass[i]).sum();
+        let members: Vec<usize> = (0..s.body().len()).filter(|&i| s.body()[i] == k as i32).collect();
+        let mass: f64 = members.iter().map(|&i| s.mass()[i]).sum();
         let role = if body.boundary { "boundary" } else { "evolving" };
         out += &format!("{:>16}: {:>9} particles ({role}), mass {mass:.6e}\n", body.name, members.len());
     }
-    let total: f64 = s.mass.iter().sum();
+    let total: f64 = s.mass().iter().sum();
     let dt = solver.next_dt();
     out += &format!(
         "{:>16}: {:>9} particles, mass {total:.6e}\n# time step\nfirst stable step {dt:.3e}; about {:.0} steps to end_time = {}\n",
         "total",
-        s.mass.len(),
+        s.mass().len(),
         (case.simulation.end_time / dt).ceil(),
         case.simulation.end_time
     );

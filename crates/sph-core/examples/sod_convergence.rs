@@ -45,12 +45,12 @@ fn main() {
             let d1 = s.diagnostics();
             let (mut er, mut eu, mut ep, mut n) = (0.0, 0.0, 0.0, 0);
             for i in 0..st.active {
-                let x = st.position[i];
+                let x = st.position()[i];
                 if x > 0.1 && x < 0.9 {
                     let e = exact.sample(x, 0.2);
-                    er += (st.density[i] - e.density).abs();
-                    eu += (st.velocity[i] - e.velocity).abs();
-                    ep += (st.pressure[i] - e.pressure).abs();
+                    er += (st.density()[i] - e.density).abs();
+                    eu += (st.velocity()[i] - e.velocity).abs();
+                    ep += (st.pressure()[i] - e.pressure).abs();
                     n += 1;
                 }
             }

@@ -16,11 +16,16 @@ fn main() {
     }
     let st = s.state();
     for i in 0..st.active {
-        let x = st.position[i];
+        let x = st.position()[i];
         let e = exact.sample(x, t);
         println!(
             "{x:.4} rho {:.4} ({:.4}) u {:.4} ({:.4}) p {:.4} ({:.4})",
-            st.density[i], e.density, st.velocity[i], e.velocity, st.pressure[i], e.pressure
+            st.density()[i],
+            e.density,
+            st.velocity()[i],
+            e.velocity,
+            st.pressure()[i],
+            e.pressure
         );
     }
 }

@@ -39,6 +39,7 @@ impl<const D: usize> PairTerm<D> for Conductivity {
         let rho = 0.5 * (ti.density + tj.density);
         let signal = ((ti.pressure - tj.pressure).abs() / rho).sqrt();
         let dw_dr = pair.g.dot(&pair.x_ij) / pair.r;
-        sum.energy += input.m[j] / rho * self.alpha * signal * (ti.internal_energy - tj.internal_energy) * dw_dr;
+        sum.energy +=
+            input.m[j] / rho * self.alpha * signal * (ti.internal_energy - tj.internal_energy) * dw_dr;
     }
 }

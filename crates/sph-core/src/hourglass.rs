@@ -88,14 +88,19 @@ impl Hourglass {
         let mu = -h * e.dot(x_ij) / (x_ij.norm_squared() + self.epsilon * h * h);
         self.alpha * c * mu / rho
     }
-
 }
 
 impl Hourglass {
     /// `Pi_ij` of a pair whose rate is taken at the separation `x_ij`, from the scheme's
     /// velocity gradients ([`Input::gradient`]).
     #[inline(always)]
-    fn pair_pi<const D: usize>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, x_ij: &Vector<D>) -> Real {
+    fn pair_pi<const D: usize>(
+        &self,
+        input: &Input<'_, D>,
+        own: &Own<D>,
+        pair: &Pair<D>,
+        x_ij: &Vector<D>,
+    ) -> Real {
         let (ti, tj) = (own.thermo, input.thermo[pair.j]);
         let c = 0.5 * (ti.sound_speed + tj.sound_speed);
         let rho = 0.5 * (ti.density + tj.density);

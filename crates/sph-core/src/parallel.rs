@@ -4,6 +4,14 @@
 //! values of particle `i`, reading whatever it likes. The result therefore does not depend on
 //! how many threads run the loop, or in which order; a test pins that 1 and N threads give
 //! bit-identical runs. The only reductions are `min` and `max`, which are exact in any order.
+//!
+//! All loops go through one driver, [`run`], which hands disjoint index ranges to rayon through
+//! a trait object. A loop is then compiled as its own body over a range, and rayon's machinery
+//! once for the whole solver instead of once per loop, which matters because the schemes are
+//! compiled for every combination of dimension, kernel, formulation and pair terms. The cost is
+//! one indirect call per range of [`MIN_ITEMS_PER_TASK`] items.
+
+use std::ops::Range;
 
 use rayon::prelude::*;
 
@@ -12,6 +20,15 @@ use crate::types::Real;
 /// Below this many items per task, splitting a loop costs more than it saves.
 const MIN_ITEMS_PER_TASK: usize = 512;
 
+/// Calls `body(range)` for disjoint ranges covering `0..n`, in parallel.
+fn run(n: usize, body: &(dyn Fn(Range<usize>) + Sync)) {
+    let tasks = n.div_ceil(MIN_ITEMS_PER_TASK);
+    (0..tasks).into_par_iter().for_each(|t| {
+        let start = t * MIN_ITEMS_PER_TASK;
+        body(start..(start + MIN_ITEMS_PER_TASK).min(n));
+    });
+}
+
 /// Calls `f(i, &mut out[i])` for every `i`, in parallel.
 #[inline]
 pub fn for_each_mut<T, F>(out: &mut [T], f: F)
@@ -19,10 +36,17 @@ where
     T: Send,
     F: Fn(usize, &mut T) + Sync + Send,
 {
-    out.par_iter_mut().with_min_len(MIN_ITEMS_PER_TASK).enumerate().for_each(|(i, o)| f(i, o));
+    let out = SharedMut(out.as_mut_ptr(), out.len());
+    run(out.1, &|range| {
+        for i in range {
+            // SAFETY: `run` hands out disjoint ranges within `0..len`, so each element is
+            // borrowed by one iteration only, while the slice is mutably borrowed by this call.
+            f(i, unsafe { out.at(i) });
+        }
+    });
 }
 
-/// Calls `f(i, &mut a[i], &mut b[i])` for every `i`, in parallel; `a` and `b` have equal length.
+/// Calls `f(i, &mut a[i], &mut b[i])` for every `i`, in parallel; `a` and `b` have one length.
 #[inline]
 pub fn for_each_mut2<A, B, F>(a: &mut [A], b: &mut [B], f: F)
 where
@@ -30,15 +54,18 @@ where
     B: Send,
     F: Fn(usize, &mut A, &mut B) + Sync + Send,
 {
-    debug_assert_eq!(a.len(), b.len());
-    a.par_iter_mut()
-        .zip(b.par_iter_mut())
-        .with_min_len(MIN_ITEMS_PER_TASK)
-        .enumerate()
-        .for_each(|(i, (x, y))| f(i, x, y));
+    assert_eq!(a.len(), b.len());
+    let (a, b) = (SharedMut(a.as_mut_ptr(), a.len()), SharedMut(b.as_mut_ptr(), b.len()));
+    run(a.1, &|range| {
+        for i in range {
+            // SAFETY: as in `for_each_mut`, for each of the two slices.
+            unsafe { f(i, a.at(i), b.at(i)) };
+        }
+    });
 }
 
-/// Calls `f(i, &mut a[i], &mut b[i], &mut c[i])` for every `i`, in parallel; equal lengths.
+/// Calls `f(i, &mut a[i], &mut b[i], &mut c[i])` for every `i`, in parallel; the slices have
+/// one length.
 #[inline]
 pub fn for_each_mut3<A, B, C, F>(a: &mut [A], b: &mut [B], c: &mut [C], f: F)
 where
@@ -47,13 +74,18 @@ where
     C: Send,
     F: Fn(usize, &mut A, &mut B, &mut C) + Sync + Send,
 {
-    debug_assert!(a.len() == b.len() && b.len() == c.len());
-    a.par_iter_mut()
-        .zip(b.par_iter_mut())
-        .zip(c.par_iter_mut())
-        .with_min_len(MIN_ITEMS_PER_TASK)
-        .enumerate()
-        .for_each(|(i, ((x, y), z))| f(i, x, y, z));
+    assert!(a.len() == b.len() && b.len() == c.len());
+    let (a, b, c) = (
+        SharedMut(a.as_mut_ptr(), a.len()),
+        SharedMut(b.as_mut_ptr(), b.len()),
+        SharedMut(c.as_mut_ptr(), c.len()),
+    );
+    run(a.1, &|range| {
+        for i in range {
+            // SAFETY: as in `for_each_mut`, for each of the three slices.
+            unsafe { f(i, a.at(i), b.at(i), c.at(i)) };
+        }
+    });
 }
 
 /// The output rows of a gather loop: one slice, or two or three slices of one length zipped,
@@ -69,7 +101,13 @@ impl<'a, A: Send> Rows for &'a mut [A] {
     type Row = &'a mut A;
     #[inline]
     fn for_each(self, f: impl Fn(usize, Self::Row) + Sync + Send) {
-        self.par_iter_mut().with_min_len(MIN_ITEMS_PER_TASK).enumerate().for_each(|(i, a)| f(i, a));
+        let a = SharedMut(self.as_mut_ptr(), self.len());
+        run(a.1, &|range| {
+            for i in range {
+                // SAFETY: as in `for_each_mut`; the rows live as long as the slice, `'a`.
+                f(i, unsafe { a.at(i) });
+            }
+        });
     }
 }
 
@@ -77,13 +115,15 @@ impl<'a, A: Send, B: Send> Rows for (&'a mut [A], &'a mut [B]) {
     type Row = (&'a mut A, &'a mut B);
     #[inline]
     fn for_each(self, f: impl Fn(usize, Self::Row) + Sync + Send) {
-        debug_assert_eq!(self.0.len(), self.1.len());
-        self.0
-            .par_iter_mut()
-            .zip(self.1.par_iter_mut())
-            .with_min_len(MIN_ITEMS_PER_TASK)
-            .enumerate()
-            .for_each(|(i, row)| f(i, row));
+        assert_eq!(self.0.len(), self.1.len());
+        let (a, b) =
+            (SharedMut(self.0.as_mut_ptr(), self.0.len()), SharedMut(self.1.as_mut_ptr(), self.1.len()));
+        run(a.1, &|range| {
+            for i in range {
+                // SAFETY: as in `for_each_mut`, for each slice.
+                f(i, unsafe { (a.at(i), b.at(i)) });
+            }
+        });
     }
 }
 
@@ -91,14 +131,16 @@ impl<'a, A: Send, B: Send, C: Send> Rows for (&'a mut [A], &'a mut [B], &'a mut 
     type Row = (&'a mut A, &'a mut B, &'a mut C);
     #[inline]
     fn for_each(self, f: impl Fn(usize, Self::Row) + Sync + Send) {
-        debug_assert!(self.0.len() == self.1.len() && self.1.len() == self.2.len());
-        self.0
-            .par_iter_mut()
-            .zip(self.1.par_iter_mut())
-            .zip(self.2.par_iter_mut())
-            .with_min_len(MIN_ITEMS_PER_TASK)
-            .enumerate()
-            .for_each(|(i, ((a, b), c))| f(i, (a, b, c)));
+        assert!(self.0.len() == self.1.len() && self.1.len() == self.2.len());
+        let a = SharedMut(self.0.as_mut_ptr(), self.0.len());
+        let (b, c) =
+            (SharedMut(self.1.as_mut_ptr(), self.1.len()), SharedMut(self.2.as_mut_ptr(), self.2.len()));
+        run(a.1, &|range| {
+            for i in range {
+                // SAFETY: as in `for_each_mut`, for each slice.
+                f(i, unsafe { (a.at(i), b.at(i), c.at(i)) });
+            }
+        });
     }
 }
 
@@ -108,22 +150,32 @@ pub fn for_each_row<R: Rows>(rows: R, f: impl Fn(usize, R::Row) + Sync + Send) {
     rows.for_each(f);
 }
 
-/// The minimum of `f(i)` over `0..n` (`+inf` for `n = 0`).
+/// The smallest of `f(i)` over `0..n` (infinity for `n = 0`), in parallel.
 #[inline]
 pub fn min_of<F>(n: usize, f: F) -> Real
 where
     F: Fn(usize) -> Real + Sync + Send,
 {
-    (0..n).into_par_iter().with_min_len(MIN_ITEMS_PER_TASK).map(f).reduce(|| Real::INFINITY, Real::min)
+    let mut partial = vec![Real::INFINITY; n.div_ceil(MIN_ITEMS_PER_TASK)];
+    for_each_mut(&mut partial, |t, m| {
+        let start = t * MIN_ITEMS_PER_TASK;
+        *m = (start..(start + MIN_ITEMS_PER_TASK).min(n)).map(&f).fold(Real::INFINITY, Real::min);
+    });
+    partial.into_iter().fold(Real::INFINITY, Real::min)
 }
 
-/// The maximum of `f(i)` over `0..n` (`0` for `n = 0`; `f` must be non-negative).
+/// The largest of `f(i)` over `0..n` (zero for `n = 0`), in parallel.
 #[inline]
 pub fn max_of<F>(n: usize, f: F) -> Real
 where
     F: Fn(usize) -> Real + Sync + Send,
 {
-    (0..n).into_par_iter().with_min_len(MIN_ITEMS_PER_TASK).map(f).reduce(|| 0.0, Real::max)
+    let mut partial = vec![0.0; n.div_ceil(MIN_ITEMS_PER_TASK)];
+    for_each_mut(&mut partial, |t, m| {
+        let start = t * MIN_ITEMS_PER_TASK;
+        *m = (start..(start + MIN_ITEMS_PER_TASK).min(n)).map(&f).fold(0.0, Real::max);
+    });
+    partial.into_iter().fold(0.0, Real::max)
 }
 
 /// Fills the rows of a compressed-sparse-row array in parallel: row `i` occupies
@@ -135,19 +187,22 @@ where
 {
     let rows = offsets.len().saturating_sub(1);
     assert!(offsets.windows(2).all(|w| w[0] <= w[1]) && offsets.last().is_none_or(|&e| e <= values.len()));
-    let base = SharedMut(values.as_mut_ptr());
-    (0..rows).into_par_iter().with_min_len(MIN_ITEMS_PER_TASK).for_each(|i| {
-        let (start, end) = (offsets[i], offsets[i + 1]);
-        // SAFETY: the offsets are non-decreasing and bounded by `values.len()` (asserted
-        // above), so the rows are disjoint, in-bounds ranges and each is handed to exactly
-        // one iteration; `values` is mutably borrowed for the whole call.
-        let row = unsafe { std::slice::from_raw_parts_mut(base.get().add(start), end - start) };
-        fill(i, row);
+    let base = SharedMut(values.as_mut_ptr(), values.len());
+    run(rows, &|range| {
+        for i in range {
+            let (start, end) = (offsets[i], offsets[i + 1]);
+            // SAFETY: the offsets are non-decreasing and bounded by `values.len()` (asserted
+            // above), so the rows are disjoint, in-bounds ranges and each is handed to exactly
+            // one iteration; `values` is mutably borrowed for the whole call.
+            let row = unsafe { std::slice::from_raw_parts_mut(base.ptr().add(start), end - start) };
+            fill(i, row);
+        }
     });
 }
 
-/// A raw pointer that may cross threads; used only by [`fill_rows`] for disjoint rows.
-struct SharedMut<T>(*mut T);
+/// A slice's pointer and length that may cross threads, for loops whose iterations touch
+/// disjoint elements.
+struct SharedMut<T>(*mut T, usize);
 
 impl<T> Clone for SharedMut<T> {
     fn clone(&self) -> Self {
@@ -158,13 +213,25 @@ impl<T> Clone for SharedMut<T> {
 impl<T> Copy for SharedMut<T> {}
 
 impl<T> SharedMut<T> {
+    /// The pointer (a method, so that closures capture the whole, `Sync` value).
     #[inline(always)]
-    fn get(self) -> *mut T {
+    fn ptr(self) -> *mut T {
         self.0
+    }
+
+    /// Element `i`.
+    ///
+    /// # Safety
+    /// `i` is in bounds (checked in debug builds), and no other reference to element `i` is
+    /// alive while the returned one is.
+    #[inline(always)]
+    unsafe fn at<'a>(self, i: usize) -> &'a mut T {
+        debug_assert!(i < self.1);
+        &mut *self.0.add(i)
     }
 }
 
-// SAFETY: `fill_rows` hands each thread a disjoint range behind this pointer.
+// SAFETY: the loops of this module hand each thread disjoint elements behind this pointer.
 unsafe impl<T: Send> Send for SharedMut<T> {}
 // SAFETY: as above; no two threads touch the same element.
 unsafe impl<T: Send> Sync for SharedMut<T> {}
@@ -187,5 +254,19 @@ mod tests {
         assert_eq!(max_of(0, |_| 1.0), 0.0);
         assert_eq!(min_of(5000, |i| i as Real), 0.0);
         assert_eq!(max_of(5000, |i| i as Real), 4999.0);
+    }
+
+    #[test]
+    fn every_index_is_visited_once_whatever_the_length() {
+        for n in [0, 1, 511, 512, 513, 5000] {
+            let mut v = vec![0u32; n];
+            let mut w = vec![0usize; n];
+            for_each_mut2(&mut v, &mut w, |i, a, b| {
+                *a += 1;
+                *b = i;
+            });
+            assert!(v.iter().all(|&c| c == 1), "{n}");
+            assert!(w.iter().enumerate().all(|(i, &j)| i == j), "{n}");
+        }
     }
 }

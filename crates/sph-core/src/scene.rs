@@ -566,7 +566,10 @@ impl Restart {
     fn checkpoint<const D: usize>(&self, materials: usize) -> Result<Checkpoint<D>, String> {
         let n = self.particles;
         if self.dimension != D {
-            return Err(format!("the restart state is {}-dimensional, the case {D}-dimensional", self.dimension));
+            return Err(format!(
+                "the restart state is {}-dimensional, the case {D}-dimensional",
+                self.dimension
+            ));
         }
         if self.active > n {
             return Err(format!("the restart state has {} active particles of {n}", self.active));

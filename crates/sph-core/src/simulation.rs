@@ -206,9 +206,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let h_cap = (particles.smoothing_length.iter().enumerate())
             .map(|(i, &h)| if i < active { MAX_SMOOTHING_GROWTH * h } else { h })
             .collect();
-        let state = solid.then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] });
+        let state =
+            solid.then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] });
         let reference = if solid { particles.position.clone() } else { vec![] };
-        let scheme = build_scheme::<D, K, F>(&particles, materials, strength, contact, state, reference, &settings);
+        let scheme =
+            build_scheme::<D, K, F>(&particles, materials, strength, contact, state, reference, &settings);
         let mut sim = Self::around(particles, scheme, walls, settings, h_cap);
         // The rates first: they find the gradient correction the forces use.
         sim.scheme.rates(&sim.particles, sim.search.list(), 0.0);
@@ -230,7 +232,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     ) -> Self {
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         // The skin only decides when the list is rebuilt, never what the sums add.
-        let mut search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        let mut search =
+            NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
         search.build(&particles.position, scheme.evolving());
         Self {
             particles,
@@ -282,11 +285,19 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             Some(_) => particles.position.clone(),
             None => vec![],
         };
-        let scheme =
-            build_scheme::<D, K, F>(&particles, materials, strength, contact, checkpoint.solid, reference, &settings);
+        let scheme = build_scheme::<D, K, F>(
+            &particles,
+            materials,
+            strength,
+            contact,
+            checkpoint.solid,
+            reference,
+            &settings,
+        );
         let mut sim = Self::around(particles, scheme, walls, settings, checkpoint.smoothing_length_cap);
         (sim.time, sim.steps) = (checkpoint.time, checkpoint.steps);
-        (sim.last_dt, sim.next_dt, sim.initial_dt) = (checkpoint.last_dt, checkpoint.next_dt, checkpoint.initial_dt);
+        (sim.last_dt, sim.next_dt, sim.initial_dt) =
+            (checkpoint.last_dt, checkpoint.next_dt, checkpoint.initial_dt);
         sim.scheme.resumed(&sim.particles, sim.search.list());
         sim.energy_guard = sim.new_energy_guard();
         sim
@@ -569,9 +580,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
         if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
             let stable = self.scheme.stable_steps();
-            let particle = (0..stable.len())
-                .min_by(|&a, &b| stable[a].total_cmp(&stable[b]))
-                .unwrap_or(0);
+            let particle = (0..stable.len()).min_by(|&a, &b| stable[a].total_cmp(&stable[b])).unwrap_or(0);
             return Err(Instability {
                 step,
                 time: self.time,

@@ -44,14 +44,14 @@ fn a_cylinder_fills_its_volume_symmetrically_about_its_axis() {
     let area = per_layer as f64 * 0.04 * 0.04;
     assert!((area / (std::f64::consts::PI * 0.32 * 0.32) - 1.0).abs() < 0.04, "{per_layer} per layer");
     for i in 0..n {
-        let (x, y, z) = (st.position[3 * i], st.position[3 * i + 1], st.position[3 * i + 2]);
+        let (x, y, z) = (st.position()[3 * i], st.position()[3 * i + 1], st.position()[3 * i + 2]);
         assert!(x.hypot(y) <= 0.32 + 1e-12 && z > 0.0 && z < 0.4);
         // Mirror images about both cross axes are particles too.
         for (mx, my) in [(-x, y), (x, -y), (y, x)] {
             let found = (0..n).any(|j| {
-                (st.position[3 * j] - mx).abs() < 1e-12
-                    && (st.position[3 * j + 1] - my).abs() < 1e-12
-                    && (st.position[3 * j + 2] - z).abs() < 1e-12
+                (st.position()[3 * j] - mx).abs() < 1e-12
+                    && (st.position()[3 * j + 1] - my).abs() < 1e-12
+                    && (st.position()[3 * j + 2] - z).abs() < 1e-12
             });
             assert!(found, "no mirror of particle {i}");
         }
@@ -97,7 +97,7 @@ fn a_wall_stops_a_body_and_sends_it_back() {
     s.advance_to(4.0).expect("stable");
     let d = s.diagnostics();
     let st = s.state();
-    let lowest = (0..st.active).map(|i| st.position[3 * i + 2]).fold(f64::INFINITY, f64::min);
+    let lowest = (0..st.active).map(|i| st.position()[3 * i + 2]).fold(f64::INFINITY, f64::min);
     println!(
         "momentum {p0:.4e} -> {:.4e}, energy {e0:.4e} -> {:.4e}, lowest {lowest:.4}",
         d.momentum[2],

@@ -1,15 +1,17 @@
 //! The restart folder of a run: the complete state at the last output time, as `state.h5` (the
-//! snapshot layout of [`crate::snapshot`], with the integrator's fields) and `clock.toml` (the
-//! step, the active count and the step sizes). `sph restart` continues a run from it bit for bit.
+//! snapshot layout of [`crate::snapshot`], with every field the field table marks for restarts,
+//! [`sph_core::fields::Field::restart`]) and `clock.toml` (the step, the active count and the step
+//! sizes). `sph restart` continues a run from it bit for bit.
 
-use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use sph_core::scene::{RestartState, Solver};
+use sph_core::fields::{Field as Column, FieldData as Values};
+use sph_core::scene::{Restart, Solver};
 
-use crate::snapshot::{read_snapshot, write_snapshot, Field, FieldData, Header, OwnedData, SnapshotError};
+use crate::contents::{datasets, header};
+use crate::snapshot::{read_snapshot, write_snapshot, Header, OwnedData, SnapshotError};
 
 /// The restart folder in an output directory. It is a folder so that the directory's `*.h5`
 /// files stay the snapshots, one per output time.
@@ -85,42 +87,9 @@ pub fn write_restart(dir: &Path, solver: &dyn Solver) -> Result<(), SnapshotErro
         error,
     })?;
     let path = &dir.join("state.h5");
-    let s = solver.restart_state();
-    let (n, d) = (s.mass.len(), s.dimension);
-    let header = Header {
-        time: s.time,
-        step: s.steps,
-        dimension: d,
-        formulation: solver.formulation().to_string(),
-        kernel: solver.kernel().to_string(),
-    };
-    let real = |name, shape, data| Field { name, shape, data: FieldData::Real(data) };
-    // The caps exist for the active particles; boundary rows repeat their fixed h.
-    let mut cap = s.smoothing_length.clone();
-    cap[..s.active].copy_from_slice(&s.smoothing_length_cap);
-    let fields = [
-        real("position", vec![n, d], &s.position),
-        real("velocity_half_step", vec![n, d], &s.velocity_half_step),
-        real("acceleration", vec![n, d], &s.acceleration),
-        real("density", vec![n], &s.density),
-        real("internal_energy", vec![n], &s.internal_energy),
-        real("pressure", vec![n], &s.pressure),
-        real("sound_speed", vec![n], &s.sound_speed),
-        real("viscous_pressure", vec![n], &s.viscous_pressure),
-        real("smoothing_length", vec![n], &s.smoothing_length),
-        real("smoothing_length_cap", vec![n], &cap),
-        real("mass", vec![n], &s.mass),
-        Field { name: "body", shape: vec![n], data: FieldData::Integer(&s.body) },
-        Field { name: "material", shape: vec![n], data: FieldData::Integer(&s.material) },
-    ];
-    let mut fields = fields.to_vec();
-    if !s.deviatoric.is_empty() {
-        fields.push(real("deviatoric", vec![n, 3, 3], &s.deviatoric));
-        fields.push(real("plastic_strain", vec![n], &s.plastic_strain));
-    }
-    if !s.reference_position.is_empty() {
-        fields.push(real("reference_position", vec![n, s.dimension], &s.reference_position));
-    }
+    let s = solver.restart();
+    let header = Header { time: s.time, step: s.steps, ..header(solver) };
+    let fields = datasets(s.particles, s.dimension, s.fields.iter().map(|(c, v)| (*c, v)));
     write_snapshot(path, &header, &fields, false)?;
     let [last_dt, next_dt, first_dt] = s.step_sizes;
     let clock = Clock { step: s.steps, active: s.active, last_dt, next_dt, first_dt };
@@ -137,26 +106,15 @@ pub fn write_restart(dir: &Path, solver: &dyn Solver) -> Result<(), SnapshotErro
     })
 }
 
-/// Reads a restart folder written by [`write_restart`].
-pub fn read_restart(dir: &Path) -> Result<RestartState, RestartError> {
+/// Reads a restart folder written by [`write_restart`]: every dataset the field table knows,
+/// with the clock. Whether the fields fit a run is checked when the run resumes from them
+/// ([`sph_core::scene::resume`]).
+pub fn read_restart(dir: &Path) -> Result<Restart, RestartError> {
     let path = &dir.join("state.h5");
     if !path.exists() {
         return Err(RestartError::Missing { path: path.clone() });
     }
     let (header, fields) = read_snapshot(path)?;
-    let mut real: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-    let mut int: BTreeMap<String, Vec<i32>> = BTreeMap::new();
-    for f in fields {
-        match f.data {
-            OwnedData::Real(v) => {
-                real.insert(f.name, v);
-            }
-            OwnedData::Integer(v) => {
-                int.insert(f.name, v);
-            }
-        }
-    }
-    let bad = |what: &str| RestartError::Lacks { path: path.clone(), what: what.to_string() };
     let clock_path = dir.join(CLOCK_FILE);
     let clock_error = |reason: String| RestartError::Clock { path: clock_path.clone(), reason };
     let text = fs::read_to_string(&clock_path).map_err(|e| clock_error(e.to_string()))?;
@@ -164,37 +122,31 @@ pub fn read_restart(dir: &Path) -> Result<RestartState, RestartError> {
     if clock.step != header.step {
         return Err(RestartError::Mismatch { state: path.clone(), clock: clock_path });
     }
-    let active = clock.active;
-    let step_sizes = [clock.last_dt, clock.next_dt, clock.first_dt];
-    let mut take = |k: &str| real.remove(k).ok_or_else(|| bad(k));
-    let state = RestartState {
+    let particles = fields.first().and_then(|f| f.shape.first().copied()).unwrap_or(0);
+    let mut columns = Vec::new();
+    for f in fields {
+        let Some(column) = Column::named(&f.name).filter(|c| c.spec().restart) else { continue };
+        let values = match f.data {
+            OwnedData::Real(v) => Values::Real(v),
+            OwnedData::Integer(v) => Values::Integer(v),
+        };
+        columns.push((column, values));
+    }
+    columns.sort_by_key(|(c, _)| *c);
+    if let Some(missing) = Column::restart()
+        .find(|c| c.spec().scope == sph_core::fields::Scope::All && !columns.iter().any(|(d, _)| d == c))
+    {
+        return Err(RestartError::Lacks { path: path.clone(), what: missing.spec().name.to_string() });
+    }
+    Ok(Restart {
         dimension: header.dimension,
-        active,
+        particles,
+        active: clock.active,
         time: header.time,
         steps: header.step,
-        step_sizes,
-        position: take("position")?,
-        velocity_half_step: take("velocity_half_step")?,
-        acceleration: take("acceleration")?,
-        density: take("density")?,
-        internal_energy: take("internal_energy")?,
-        pressure: take("pressure")?,
-        sound_speed: take("sound_speed")?,
-        viscous_pressure: take("viscous_pressure")?,
-        smoothing_length: take("smoothing_length")?,
-        smoothing_length_cap: {
-            let mut cap = take("smoothing_length_cap")?;
-            cap.truncate(active);
-            cap
-        },
-        mass: take("mass")?,
-        body: int.remove("body").ok_or_else(|| bad("body"))?,
-        material: int.remove("material").ok_or_else(|| bad("material"))?,
-        deviatoric: real.remove("deviatoric").unwrap_or_default(),
-        plastic_strain: real.remove("plastic_strain").unwrap_or_default(),
-        reference_position: real.remove("reference_position").unwrap_or_default(),
-    };
-    Ok(state)
+        step_sizes: [clock.last_dt, clock.next_dt, clock.first_dt],
+        fields: columns,
+    })
 }
 
 #[cfg(test)]

@@ -5,12 +5,13 @@ use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{IntoPyArray, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sph_core::case::Case;
-use sph_core::scene::{self, Solver, State};
+use sph_core::fields::{Field, FieldData};
+use sph_core::scene::{self, Solver};
 use sph_core::Instability;
 
 use crate::case::PyCase;
@@ -65,8 +66,17 @@ impl PySimulation {
     }
 
     /// A copy of the state.
-    fn copy_state(&self, py: Python<'_>) -> PyResult<State> {
-        self.with_solver(py, |s| s.state())
+    /// A copy of one field as a numpy array of shape `N` plus the field's own (`N x D`,
+    /// `N x D x D`); `None` where the scene has no such field.
+    fn field<'py>(&self, py: Python<'py>, field: Field) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let (values, n, d) = self.with_solver(py, |s| (s.field(field), s.len(), s.dimension()))?;
+        values.map(|v| array(py, field, v, n, d)).transpose()
+    }
+
+    /// A copy of a field every scene has.
+    fn field_of_all<'py>(&self, py: Python<'py>, field: Field) -> PyResult<Bound<'py, PyAny>> {
+        self.field(py, field)?
+            .ok_or_else(|| SphError::new_err(format!("internal error: no field `{}`", field.spec().name)))
     }
 
     /// Steps towards `target` until it is reached, `max_steps` is reached or it is time to check
@@ -90,26 +100,31 @@ impl PySimulation {
     }
 }
 
-/// A numpy array of shape `N x D` from a flat row-major vector.
-fn vectors<'py>(py: Python<'py>, values: Vec<f64>, dimension: usize) -> PyResult<Bound<'py, PyAny>> {
-    let n = values.len().checked_div(dimension).unwrap_or(0);
-    let array = Array2::from_shape_vec((n, dimension), values)
-        .map_err(|e| SphError::new_err(format!("internal error: a state array has the wrong length: {e}")))?;
-    Ok(array.into_pyarray(py).into_any())
-}
-
-/// A numpy array of shape `N x D x D` from a flat row-major vector.
-fn tensors<'py>(py: Python<'py>, values: Vec<f64>, dimension: usize) -> PyResult<Bound<'py, PyAny>> {
-    let n = values.len().checked_div(dimension * dimension).unwrap_or(0);
-    let array = Array3::from_shape_vec((n, dimension, dimension), values).map_err(|e| {
-        SphError::new_err(format!("internal error: a stress array has the wrong length: {e}"))
-    })?;
-    Ok(array.into_pyarray(py).into_any())
-}
-
-/// A numpy array of shape `N`.
-fn scalars<'py, T: numpy::Element>(py: Python<'py>, values: Vec<T>) -> Bound<'py, PyAny> {
-    Array1::from_vec(values).into_pyarray(py).into_any()
+/// The numpy array of `field`'s values for `n` particles in `d` dimensions: shape `N` plus the
+/// field's per-particle shape from the field table.
+fn array<'py>(
+    py: Python<'py>,
+    field: Field,
+    values: FieldData,
+    n: usize,
+    d: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut shape = vec![n];
+    shape.extend(field.spec().layout.shape(d));
+    let wrong = |e: numpy::ndarray::ShapeError| {
+        SphError::new_err(format!(
+            "internal error: the field `{}` has the wrong length: {e}",
+            field.spec().name
+        ))
+    };
+    Ok(match values {
+        FieldData::Real(v) => {
+            ArrayD::from_shape_vec(IxDyn(&shape), v).map_err(wrong)?.into_pyarray(py).into_any()
+        }
+        FieldData::Integer(v) => {
+            ArrayD::from_shape_vec(IxDyn(&shape), v).map_err(wrong)?.into_pyarray(py).into_any()
+        }
+    })
 }
 
 #[pymethods]
@@ -264,8 +279,7 @@ impl PySimulation {
     /// Positions, float64 array N x D (a copy).
     #[getter]
     fn position<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let s = self.copy_state(py)?;
-        vectors(py, s.position, s.dimension)
+        self.field_of_all(py, Field::Position)
     }
 
     /// Velocities at the current time, float64 array N x D (a copy).
@@ -274,8 +288,7 @@ impl PySimulation {
     /// `v = sim.velocity; v[:, 0] += 1.0; sim.velocity = v`.
     #[getter]
     fn velocity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let s = self.copy_state(py)?;
-        vectors(py, s.velocity, s.dimension)
+        self.field_of_all(py, Field::Velocity)
     }
 
     /// Sets the velocities at the current time from an N x D array-like (float64 after
@@ -306,59 +319,58 @@ impl PySimulation {
     /// Densities, float64 array N (a copy).
     #[getter]
     fn density<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(scalars(py, self.copy_state(py)?.density))
+        self.field_of_all(py, Field::Density)
     }
 
     /// Pressures (thermodynamic, without the artificial viscosity), float64 array N (a copy).
     #[getter]
     fn pressure<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(scalars(py, self.copy_state(py)?.pressure))
+        self.field_of_all(py, Field::Pressure)
     }
 
     /// Masses, float64 array N (a copy).
     #[getter]
     fn mass<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(scalars(py, self.copy_state(py)?.mass))
+        self.field_of_all(py, Field::Mass)
     }
 
     /// Specific internal energies, float64 array N (a copy).
     #[getter]
     fn internal_energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(scalars(py, self.copy_state(py)?.internal_energy))
+        self.field_of_all(py, Field::InternalEnergy)
     }
 
     /// Smoothing lengths, float64 array N (a copy).
     #[getter]
     fn smoothing_length<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(scalars(py, self.copy_state(py)?.smoothing_length))
+        self.field_of_all(py, Field::SmoothingLength)
     }
 
     /// Body index of each particle (the case's `bodies`, in order), int32 array N (a copy).
     #[getter]
     fn body<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(scalars(py, self.copy_state(py)?.body))
+        self.field_of_all(py, Field::Body)
     }
 
     /// Cauchy stress `-p I + S`, float64 array N x D x D (a copy), in scenes with a material
     /// that has strength; None in gas scenes, which carry no stress.
     #[getter]
     fn stress<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let s = self.copy_state(py)?;
-        s.stress.map(|values| tensors(py, values, s.dimension)).transpose()
+        self.field(py, Field::Stress)
     }
 
     /// Equivalent plastic strain, float64 array N (a copy), in scenes with strength; None in gas
     /// scenes.
     #[getter]
     fn plastic_strain<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        Ok(self.copy_state(py)?.plastic_strain.map(|values| scalars(py, values)))
+        self.field(py, Field::PlasticStrain)
     }
 
     /// Von Mises equivalent stress, float64 array N (a copy), in scenes with strength; None in
     /// gas scenes.
     #[getter]
     fn von_mises<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        Ok(self.copy_state(py)?.von_mises.map(|values| scalars(py, values)))
+        self.field(py, Field::VonMises)
     }
 
     /// The whole state at once: a dict with the arrays of a snapshot (`position`, `velocity`,
@@ -366,26 +378,12 @@ impl PySimulation {
     /// scenes with strength `stress`, `von_mises`, `plastic_strain`) and `time`, `step`,
     /// `dimension`, `formulation`, `kernel`; the same keys as `sph.read_snapshot`.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (s, time, step, formulation, kernel) =
-            self.with_solver(py, |s| (s.state(), s.time(), s.steps(), s.formulation(), s.kernel()))?;
+        let (s, n, time, step, formulation, kernel) =
+            self.with_solver(py, |s| (s.state(), s.len(), s.time(), s.steps(), s.formulation(), s.kernel()))?;
         let d = s.dimension;
         let out = PyDict::new(py);
-        out.set_item("position", vectors(py, s.position, d)?)?;
-        out.set_item("velocity", vectors(py, s.velocity, d)?)?;
-        out.set_item("density", scalars(py, s.density))?;
-        out.set_item("pressure", scalars(py, s.pressure))?;
-        out.set_item("internal_energy", scalars(py, s.internal_energy))?;
-        out.set_item("mass", scalars(py, s.mass))?;
-        out.set_item("smoothing_length", scalars(py, s.smoothing_length))?;
-        out.set_item("body", scalars(py, s.body))?;
-        if let Some(stress) = s.stress {
-            out.set_item("stress", tensors(py, stress, d)?)?;
-        }
-        if let Some(von_mises) = s.von_mises {
-            out.set_item("von_mises", scalars(py, von_mises))?;
-        }
-        if let Some(plastic_strain) = s.plastic_strain {
-            out.set_item("plastic_strain", scalars(py, plastic_strain))?;
+        for (field, values) in s.fields() {
+            out.set_item(field.spec().name, array(py, field, values.clone(), n, d)?)?;
         }
         out.set_item("time", time)?;
         out.set_item("step", step)?;
@@ -403,7 +401,8 @@ impl PySimulation {
             self.with_solver(py, |s| (s.diagnostics(), s.dimension(), s.time(), s.steps()))?;
         let out = PyDict::new(py);
         out.set_item("mass", d.mass)?;
-        out.set_item("momentum", scalars(py, d.momentum[..dimension.min(3)].to_vec()))?;
+        let momentum = d.momentum[..dimension.min(3)].to_vec();
+        out.set_item("momentum", numpy::ndarray::Array1::from_vec(momentum).into_pyarray(py))?;
         out.set_item("kinetic_energy", d.kinetic_energy)?;
         out.set_item("internal_energy", d.internal_energy)?;
         out.set_item("total_energy", d.total_energy())?;

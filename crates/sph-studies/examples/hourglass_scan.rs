@@ -32,14 +32,16 @@ fn main() {
             let out =
                 run(&case, plain(&case).expect("builds"), &Plan::every(t_end, (t_end / 2.0) as usize).keep());
             let (tip, y0) = tip_of(&out.initial, 0.1);
-            let ys: Vec<f64> = out.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
+            let ys: Vec<f64> = out.states.iter().map(|st| st.position()[2 * tip + 1] - y0).collect();
             let k = (0..ys.len()).max_by(|&a, &b| ys[a].total_cmp(&ys[b])).unwrap_or(0);
             let (s0, st) = (&out.initial, &out.states[k]);
             println!("alpha {a}: tip max {:.4e} at {} us", ys[k], out.samples[k].time);
             // The mid-line: particles nearest y = 0.1, as (x0, deflection / tip deflection).
-            let mut line: Vec<(f64, f64)> = (0..s0.position.len() / 2)
-                .filter(|&i| (s0.position[2 * i + 1] - 0.1).abs() < 0.51 * dx + 1e-9)
-                .map(|i| (s0.position[2 * i], (st.position[2 * i + 1] - s0.position[2 * i + 1]) / ys[k]))
+            let mut line: Vec<(f64, f64)> = (0..s0.position().len() / 2)
+                .filter(|&i| (s0.position()[2 * i + 1] - 0.1).abs() < 0.51 * dx + 1e-9)
+                .map(|i| {
+                    (s0.position()[2 * i], (st.position()[2 * i + 1] - s0.position()[2 * i + 1]) / ys[k])
+                })
                 .collect();
             line.sort_by(|p, q| p.0.total_cmp(&q.0));
             for (x, y) in line.iter().filter(|(x, _)| *x < 0.3 || (x * 10.0).fract() < dx * 5.0) {

@@ -540,12 +540,12 @@ fn l1_errors(exact: &Solution, window: (Real, Real), t: Real, state: &scene::Sta
     let mut sum = Errors { density: 0.0, velocity: 0.0, pressure: 0.0 };
     let mut n = 0usize;
     for i in 0..state.active {
-        let x = state.position[i];
+        let x = state.position()[i];
         if x > window.0 && x < window.1 {
             let e = exact.sample(x, t);
-            sum.density += (state.density[i] - e.density).abs();
-            sum.velocity += (state.velocity[i] - e.velocity).abs();
-            sum.pressure += (state.pressure[i] - e.pressure).abs();
+            sum.density += (state.density()[i] - e.density).abs();
+            sum.velocity += (state.velocity()[i] - e.velocity).abs();
+            sum.pressure += (state.pressure()[i] - e.pressure).abs();
             n += 1;
         }
     }

@@ -481,24 +481,24 @@ fn min_pair_in<const D: usize>(
     spacing: &[Real],
     separates: &dyn Fn(i32, i32) -> bool,
 ) -> [Real; 3] {
-    let x: Vec<Vector<D>> = state.position.chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
+    let x: Vec<Vector<D>> = state.position().chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
     let dx_max = spacing.iter().cloned().fold(0.0, Real::max);
     let mut search = NeighbourSearch::<D>::new(2.0 * dx_max, 0.0);
     search.build(&x, state.active);
     let list = search.list();
-    let volume = |i: usize| state.mass[i] / state.density[i];
+    let volume = |i: usize| state.mass()[i] / state.density()[i];
     let (mut by_dx, mut by_local, mut in_tension) = (Real::INFINITY, Real::INFINITY, Real::INFINITY);
     for i in 0..state.active {
         for &j in list.of(i) {
             let j = j as usize;
-            if separates(state.body[i], state.body[j]) {
+            if separates(state.body()[i], state.body()[j]) {
                 continue;
             }
             let r = (x[i] - x[j]).norm();
-            by_dx = by_dx.min(r / spacing[state.body[i] as usize]);
+            by_dx = by_dx.min(r / spacing[state.body()[i] as usize]);
             let local = r / (0.5 * (volume(i) + volume(j))).abs().powf(1.0 / D as Real);
             by_local = by_local.min(local);
-            if state.pressure[i] < 0.0 && state.pressure[j] < 0.0 {
+            if state.pressure()[i] < 0.0 && state.pressure()[j] < 0.0 {
                 in_tension = in_tension.min(local);
             }
         }
@@ -621,12 +621,12 @@ fn riemann_row(
     let mut l1 = [0.0; 3];
     let (mut n, mut rho_sum) = (0usize, 0.0);
     for i in 0..st.active {
-        let x = st.position[i];
+        let x = st.position()[i];
         if x > a && x < b {
             let w = exact.sample(x, t);
-            l1[0] += (st.density[i] - w.density).abs();
-            l1[1] += (st.velocity[i] - w.velocity).abs();
-            l1[2] += (st.pressure[i] - w.pressure).abs();
+            l1[0] += (st.density()[i] - w.density).abs();
+            l1[1] += (st.velocity()[i] - w.velocity).abs();
+            l1[2] += (st.pressure()[i] - w.pressure).abs();
             rho_sum += w.density;
             n += 1;
         }
@@ -641,7 +641,7 @@ fn riemann_row(
     let energy_exact =
         s0.total() + t * (p.left.pressure * p.left.velocity - p.right.pressure * p.right.velocity);
     let scale = (0..outcome.initial.active)
-        .map(|i| outcome.initial.mass[i] * outcome.initial.velocity[i].abs())
+        .map(|i| outcome.initial.mass()[i] * outcome.initial.velocity()[i].abs())
         .sum::<Real>()
         + t * (p.left.pressure - p.right.pressure).abs();
     let _ = case;
@@ -753,7 +753,7 @@ pub fn rigid_square_with(
     let s1 = solver.state();
     let h = case.simulation.smoothing_length_factor * case.simulation.spacing;
     let interior: Vec<bool> = (0..s0.active)
-        .map(|i| (0..2).all(|a| s0.position[2 * i + a].abs() < SQUARE_HALF - 2.0 * h))
+        .map(|i| (0..2).all(|a| s0.position()[2 * i + a].abs() < SQUARE_HALF - 2.0 * h))
         .collect();
     let split_max = |values: &[Real]| {
         let mut m = (0.0f64, 0.0f64);
@@ -771,9 +771,9 @@ pub fn rigid_square_with(
         _ => 0.0,
     };
     let first_scale = if omega != 0.0 { 2.0 * STEEL_SHEAR * omega.abs() * dt } else { 1.0 };
-    let vm1 = split_max(s1.von_mises.as_ref().expect("solid"));
+    let vm1 = split_max(s1.von_mises().expect("solid"));
     let density_first_step =
-        (0..s0.active).map(|i| (s1.density[i] / s0.density[i] - 1.0).abs()).fold(0.0, Real::max);
+        (0..s0.active).map(|i| (s1.density()[i] / s0.density()[i] - 1.0).abs()).fold(0.0, Real::max);
     // The whole run.
     let outcome = run(&case, plain(&case).expect("builds"), &Plan::every(t_end, samples).keep());
     let mut density_change: Real = 0.0;
@@ -781,19 +781,19 @@ pub fn rigid_square_with(
     let mut velocity_error: Real = 0.0;
     for st in &outcome.states {
         for i in 0..st.active {
-            density_change = density_change.max((st.density[i] / s0.density[i] - 1.0).abs());
+            density_change = density_change.max((st.density()[i] / s0.density()[i] - 1.0).abs());
         }
-        let vm = split_max(st.von_mises.as_ref().expect("solid"));
+        let vm = split_max(st.von_mises().expect("solid"));
         stress = (stress.0.max(vm.0), stress.1.max(vm.1));
         let (cx, cy) = centroid(st);
         for i in 0..st.active {
-            let (x, y) = (st.position[2 * i] - cx, st.position[2 * i + 1] - cy);
+            let (x, y) = (st.position()[2 * i] - cx, st.position()[2 * i + 1] - cy);
             let expected = match motion {
                 Motion::Rest => [0.0, 0.0],
                 Motion::Translation(v) => v,
                 Motion::Rotation(w) => [-w * y, w * x],
             };
-            let e = (st.velocity[2 * i] - expected[0]).hypot(st.velocity[2 * i + 1] - expected[1]);
+            let e = (st.velocity()[2 * i] - expected[0]).hypot(st.velocity()[2 * i + 1] - expected[1]);
             velocity_error = velocity_error.max(e);
         }
     }
@@ -830,9 +830,9 @@ pub fn rigid_square_with(
 pub fn centroid(st: &State) -> (Real, Real) {
     let (mut m, mut x, mut y) = (0.0, 0.0, 0.0);
     for i in 0..st.active {
-        m += st.mass[i];
-        x += st.mass[i] * st.position[2 * i];
-        y += st.mass[i] * st.position[2 * i + 1];
+        m += st.mass()[i];
+        x += st.mass()[i] * st.position()[2 * i];
+        y += st.mass()[i] * st.position()[2 * i + 1];
     }
     (x / m, y / m)
 }
@@ -842,8 +842,8 @@ pub fn angular_momentum(st: &State) -> Real {
     let (cx, cy) = centroid(st);
     (0..st.active)
         .map(|i| {
-            let (x, y) = (st.position[2 * i] - cx, st.position[2 * i + 1] - cy);
-            st.mass[i] * (x * st.velocity[2 * i + 1] - y * st.velocity[2 * i])
+            let (x, y) = (st.position()[2 * i] - cx, st.position()[2 * i + 1] - cy);
+            st.mass()[i] * (x * st.velocity()[2 * i + 1] - y * st.velocity()[2 * i])
         })
         .sum()
 }
@@ -867,14 +867,14 @@ pub fn box_translation(formulation: &str, velocity: [Real; 2], t_end: Real) -> (
     let mut worst = [0.0f64; 4];
     for i in 0..a.active {
         for (k, v) in velocity.iter().enumerate() {
-            worst[0] = worst[0].max((b.position[2 * i + k] - v * t - a.position[2 * i + k]).abs());
-            worst[1] = worst[1].max((b.velocity[2 * i + k] - v - a.velocity[2 * i + k]).abs());
+            worst[0] = worst[0].max((b.position()[2 * i + k] - v * t - a.position()[2 * i + k]).abs());
+            worst[1] = worst[1].max((b.velocity()[2 * i + k] - v - a.velocity()[2 * i + k]).abs());
         }
-        worst[2] = worst[2].max((b.density[i] / a.density[i] - 1.0).abs());
-        worst[3] = worst[3].max((b.pressure[i] / a.pressure[i] - 1.0).abs());
+        worst[2] = worst[2].max((b.density()[i] / a.density()[i] - 1.0).abs());
+        worst[3] = worst[3].max((b.pressure()[i] / a.pressure()[i] - 1.0).abs());
     }
     let rest_speed =
-        (0..a.active).map(|i| a.velocity[2 * i].hypot(a.velocity[2 * i + 1])).fold(0.0, Real::max);
+        (0..a.active).map(|i| a.velocity()[2 * i].hypot(a.velocity()[2 * i + 1])).fold(0.0, Real::max);
     assert!(rest.ok() && translated.ok(), "the gas box went unstable");
     (worst, rest_speed)
 }
@@ -948,15 +948,15 @@ pub fn impact_built(formulation: &str, speed: Real, dx: Real, t_end: Real, how: 
     let outcome = run(&case, build(&case, how), &Plan::every(t_end, n).pairs());
     let ke0 = outcome.first().kinetic;
     let block_mass: Real = (0..outcome.initial.active)
-        .filter(|&i| outcome.initial.body[i] == 0)
-        .map(|i| outcome.initial.mass[i])
+        .filter(|&i| outcome.initial.body()[i] == 0)
+        .map(|i| outcome.initial.mass()[i])
         .sum();
     let p0 = block_mass * speed;
     let st = &outcome.last;
     let asymmetry = mirror_asymmetry(&outcome.initial, st, speed);
-    let max_density = (0..st.active).map(|i| st.density[i] / 7.8).fold(0.0, Real::max);
+    let max_density = (0..st.active).map(|i| st.density()[i] / 7.8).fold(0.0, Real::max);
     let max_plastic_strain =
-        st.plastic_strain.as_ref().map_or(0.0, |e| e[..st.active].iter().cloned().fold(0.0, Real::max));
+        st.plastic_strain().map_or(0.0, |e| e[..st.active].iter().cloned().fold(0.0, Real::max));
     ImpactRow {
         formulation: formulation.to_string(),
         speed,
@@ -978,22 +978,22 @@ pub fn mirror_asymmetry(initial: &State, st: &State, speed: Real) -> Real {
     let n = st.active;
     let key = |i: usize| {
         (
-            (initial.position[2 * i] * 1e6).round() as i64,
-            (initial.position[2 * i + 1].abs() * 1e6).round() as i64,
+            (initial.position()[2 * i] * 1e6).round() as i64,
+            (initial.position()[2 * i + 1].abs() * 1e6).round() as i64,
         )
     };
     let mut lower = std::collections::HashMap::new();
-    for i in (0..n).filter(|&i| initial.body[i] == 1) {
+    for i in (0..n).filter(|&i| initial.body()[i] == 1) {
         lower.insert(key(i), i);
     }
     let mut worst: Real = 0.0;
-    for i in (0..n).filter(|&i| initial.body[i] == 0) {
+    for i in (0..n).filter(|&i| initial.body()[i] == 0) {
         let Some(&j) = lower.get(&key(i)) else { continue };
         worst = worst
-            .max((st.position[2 * i] - st.position[2 * j]).abs())
-            .max((st.position[2 * i + 1] + st.position[2 * j + 1]).abs())
-            .max((st.velocity[2 * i] - st.velocity[2 * j]).abs() / speed)
-            .max((st.velocity[2 * i + 1] + st.velocity[2 * j + 1]).abs() / speed);
+            .max((st.position()[2 * i] - st.position()[2 * j]).abs())
+            .max((st.position()[2 * i + 1] + st.position()[2 * j + 1]).abs())
+            .max((st.velocity()[2 * i] - st.velocity()[2 * j]).abs() / speed)
+            .max((st.velocity()[2 * i + 1] + st.velocity()[2 * j + 1]).abs() / speed);
     }
     worst
 }
@@ -1141,9 +1141,9 @@ pub fn spread(values: &[Real]) -> Real {
 /// The summation density of the evolving particles of a state, against all particles.
 pub fn summation_of(st: &State) -> Vec<Real> {
     fn go<const D: usize>(st: &State) -> Vec<Real> {
-        let x: Vec<Vector<D>> = st.position.chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
+        let x: Vec<Vector<D>> = st.position().chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
         let mut rho = vec![0.0; st.active];
-        summation_density::<D, CubicSpline>(&x, &st.mass, &st.smoothing_length, &mut rho);
+        summation_density::<D, CubicSpline>(&x, &st.mass(), &st.smoothing_length(), &mut rho);
         rho
     }
     match st.dimension {
@@ -1183,8 +1183,8 @@ pub fn perturbed_box_with(
         .map(|(st, s)| {
             let n = st.active;
             let v2 =
-                (0..n).map(|i| st.velocity[2 * i].powi(2) + st.velocity[2 * i + 1].powi(2)).sum::<Real>();
-            [s.time, (v2 / n as Real).sqrt() / c0, spread(&st.density[..n]), spread(&summation_of(st))]
+                (0..n).map(|i| st.velocity()[2 * i].powi(2) + st.velocity()[2 * i + 1].powi(2)).sum::<Real>();
+            [s.time, (v2 / n as Real).sqrt() / c0, spread(&st.density()[..n]), spread(&summation_of(st))]
         })
         .collect();
     NoiseRow { formulation: formulation.to_string(), jitter, outcome, noise }
@@ -1197,7 +1197,7 @@ pub fn perturbed_box_with(
 /// does. (The median, not the mean: a few particles at the walls or in a wave's wake should not
 /// stand for the lattice.)
 pub fn disorder_1d(st: &State, a: Real, b: Real, jumps: &[Real], gap: Real) -> Real {
-    let mut x: Vec<Real> = (0..st.active).map(|i| st.position[i]).filter(|&x| x > a && x < b).collect();
+    let mut x: Vec<Real> = (0..st.active).map(|i| st.position()[i]).filter(|&x| x > a && x < b).collect();
     x.sort_by(|p, q| p.total_cmp(q));
     let mut d: Vec<Real> = x
         .windows(4)
@@ -1341,12 +1341,12 @@ pub fn plate_swing(
     let s0 = &outcome.initial;
     let tip = (0..s0.active)
         .max_by(|&a, &b| {
-            let score = |i: usize| s0.position[2 * i] - (s0.position[2 * i + 1] - 0.1).abs();
+            let score = |i: usize| s0.position()[2 * i] - (s0.position()[2 * i + 1] - 0.1).abs();
             score(a).total_cmp(&score(b))
         })
         .unwrap_or(0);
-    let y0 = s0.position[2 * tip + 1];
-    let tip_y: Vec<Real> = outcome.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
+    let y0 = s0.position()[2 * tip + 1];
+    let tip_y: Vec<Real> = outcome.states.iter().map(|st| st.position()[2 * tip + 1] - y0).collect();
     let period = clamped_plate_theory();
     let label = format!("clamped plate, tip {} cm/us", 2.0 * w);
     let long = long_row(formulation, label.clone(), period, outcome.clone());
@@ -1392,10 +1392,16 @@ pub struct CourantRow {
 
 /// Whether every field of a state is finite.
 pub fn all_finite(st: &State) -> bool {
-    let fields =
-        [&st.position, &st.velocity, &st.density, &st.pressure, &st.internal_energy, &st.smoothing_length];
+    let fields = [
+        &st.position(),
+        &st.velocity(),
+        &st.density(),
+        &st.pressure(),
+        &st.internal_energy(),
+        &st.smoothing_length(),
+    ];
     fields.iter().all(|f| f.iter().all(|v| v.is_finite()))
-        && st.stress.as_ref().is_none_or(|s| s.iter().all(|v| v.is_finite()))
+        && st.stress().is_none_or(|s| s.iter().all(|v| v.is_finite()))
 }
 
 /// Sod (the paper's case, `density` particles, right density `rho_right`) at Courant `courant`.
@@ -1512,8 +1518,8 @@ pub fn noh_2d(formulation: &str, dx: Real, t_end: Real) -> Noh2dRow {
     let (mut err, mut sum) = (0.0, 0.0);
     let (mut plateau, mut np, mut centre, mut nc) = (0.0, 0usize, 0.0, 0usize);
     for i in 0..st.active {
-        let r = st.position[2 * i].hypot(st.position[2 * i + 1]);
-        let rho = st.density[i];
+        let r = st.position()[2 * i].hypot(st.position()[2 * i + 1]);
+        let rho = st.density()[i];
         if r < 0.6 {
             profile.push((r, rho));
         }
@@ -1621,10 +1627,10 @@ pub fn form2_on_sod() -> Form2Failure {
             if only.is_some_and(|k| k != i) {
                 continue;
             }
-            for j in 0..st.density.len() {
-                let h = 0.5 * (st.smoothing_length[i] + st.smoothing_length[j]);
-                if j != i && (st.position[i] - st.position[j]).abs() < CubicSpline::SUPPORT * h {
-                    w = w.min((2.0 * st.density[j] - st.density[i]) / st.density[j]);
+            for j in 0..st.density().len() {
+                let h = 0.5 * (st.smoothing_length()[i] + st.smoothing_length()[j]);
+                if j != i && (st.position()[i] - st.position()[j]).abs() < CubicSpline::SUPPORT * h {
+                    w = w.min((2.0 * st.density()[j] - st.density()[i]) / st.density()[j]);
                 }
             }
         }
@@ -1643,38 +1649,38 @@ pub fn form2_on_sod() -> Form2Failure {
                     let before = history.last().expect("a state");
                     let i = failure.particle;
                     let mut densities: Vec<Real> =
-                        history.iter().rev().take(4).rev().map(|s| s.density[i]).collect();
-                    densities.push(last.density[i]);
+                        history.iter().rev().take(4).rev().map(|s| s.density()[i]).collect();
+                    densities.push(last.density()[i]);
                     let (mut form1, mut form2) = (0.0, 0.0);
-                    for j in 0..before.density.len() {
-                        let x_ij = before.position[i] - before.position[j];
-                        let h = 0.5 * (before.smoothing_length[i] + before.smoothing_length[j]);
+                    for j in 0..before.density().len() {
+                        let x_ij = before.position()[i] - before.position()[j];
+                        let h = 0.5 * (before.smoothing_length()[i] + before.smoothing_length()[j]);
                         if j == i || x_ij.abs() >= CubicSpline::SUPPORT * h {
                             continue;
                         }
                         let g = CubicSpline::gradient::<1>(&Vector::<1>::new(x_ij), x_ij.abs(), h)[0];
-                        let vg = (before.velocity[i] - before.velocity[j]) * g;
-                        form1 += before.mass[j] * vg;
-                        let (ri, rj) = (before.density[i], before.density[j]);
-                        form2 += (2.0 * rj - ri) / rj * before.mass[j] * vg;
+                        let vg = (before.velocity()[i] - before.velocity()[j]) * g;
+                        form1 += before.mass()[j] * vg;
+                        let (ri, rj) = (before.density()[i], before.density()[j]);
+                        form2 += (2.0 * rj - ri) / rj * before.mass()[j] * vg;
                     }
                     let dense = (0..before.active)
-                        .filter(|&j| before.body[j] == 0)
+                        .filter(|&j| before.body()[j] == 0)
                         .min_by(|&a, &b| {
-                            (before.position[a] - before.position[i])
+                            (before.position()[a] - before.position()[i])
                                 .abs()
-                                .total_cmp(&(before.position[b] - before.position[i]).abs())
+                                .total_cmp(&(before.position()[b] - before.position()[i]).abs())
                         })
                         .unwrap_or(0);
                     return Form2Failure {
-                        position: before.position[i],
-                        dense_side: before.body[i] == 0,
+                        position: before.position()[i],
+                        dense_side: before.body()[i] == 0,
                         densities,
                         weight_before: weights(before, Some(i)),
                         weight_start,
                         weight_before_all: weights(before, None),
                         rate_ratio: form2 / form1,
-                        dense_neighbour: (history[0].density[dense], before.density[dense]),
+                        dense_neighbour: (history[0].density()[dense], before.density()[dense]),
                         failure,
                     };
                 }
@@ -1701,11 +1707,11 @@ pub fn correction(corrected: bool) -> String {
 pub fn tip_of(s0: &State, y_mid: Real) -> (usize, Real) {
     let tip = (0..s0.active)
         .max_by(|&a, &b| {
-            let score = |i: usize| s0.position[2 * i] - (s0.position[2 * i + 1] - y_mid).abs();
+            let score = |i: usize| s0.position()[2 * i] - (s0.position()[2 * i + 1] - y_mid).abs();
             score(a).total_cmp(&score(b))
         })
         .unwrap_or(0);
-    (tip, s0.position[2 * tip + 1])
+    (tip, s0.position()[2 * tip + 1])
 }
 
 /// Four times the time at which the clamped plate's tip (swinging at tip speed 0.002 cm/us,
@@ -1717,7 +1723,7 @@ pub fn clamped_quarter_period(dx: Real, extra: &[String]) -> Real {
     let case = case("stability_plate", &o);
     let out = run(&case, plain(&case).expect("builds"), &Plan::every(250.0, 100).keep());
     let (tip, y0) = tip_of(&out.initial, 0.1);
-    let ys: Vec<Real> = out.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
+    let ys: Vec<Real> = out.states.iter().map(|st| st.position()[2 * tip + 1] - y0).collect();
     let k = (0..ys.len()).max_by(|&a, &b| ys[a].total_cmp(&ys[b])).unwrap_or(0);
     4.0 * out.samples[k].time
 }
@@ -1767,7 +1773,7 @@ pub fn clamped_plate(dx: Real, extra: &[String], t_end: Real) -> ClampedPlate {
     let case = case("stability_plate", &o);
     let out = run(&case, plain(&case).expect("builds"), &Plan::every(t_end, (t_end / 2.0) as usize).keep());
     let (tip, y0) = tip_of(&out.initial, 0.1);
-    let ys: Vec<Real> = out.states.iter().map(|st| st.position[2 * tip + 1] - y0).collect();
+    let ys: Vec<Real> = out.states.iter().map(|st| st.position()[2 * tip + 1] - y0).collect();
     let ts: Vec<Real> = out.samples.iter().map(|s| s.time).collect();
     let e0 = out.first().total();
     ClampedPlate {
@@ -1813,15 +1819,16 @@ pub fn free_plate(dx: Real, extra: &[String], t_end: Real) -> FreePlate {
     let (tip, tip0) = tip_of(s0, 0.1);
     let mid = (0..s0.active)
         .min_by(|&a, &b| {
-            let score = |i: usize| (s0.position[2 * i] - 1.0).abs() + (s0.position[2 * i + 1] - 0.1).abs();
+            let score =
+                |i: usize| (s0.position()[2 * i] - 1.0).abs() + (s0.position()[2 * i + 1] - 0.1).abs();
             score(a).total_cmp(&score(b))
         })
         .unwrap_or(0);
-    let mid0 = s0.position[2 * mid + 1];
+    let mid0 = s0.position()[2 * mid + 1];
     let signal: Vec<Real> = out
         .states
         .iter()
-        .map(|st| (st.position[2 * tip + 1] - tip0) - (st.position[2 * mid + 1] - mid0))
+        .map(|st| (st.position()[2 * tip + 1] - tip0) - (st.position()[2 * mid + 1] - mid0))
         .collect();
     let times: Vec<Real> = out.samples.iter().map(|s| s.time).collect();
     let period = measured_period(&times, &signal);

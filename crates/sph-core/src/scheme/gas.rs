@@ -12,7 +12,7 @@
 
 use std::marker::PhantomData;
 
-use super::{stable_step, Finish, Kinematics, Scheme, SolidState, Then};
+use super::{stable_step, AddBoth, AddRates, Finish, Kinematics, Scheme, SolidState};
 use crate::eos::{Eos, EquationOfState};
 use crate::formulation::Discretisation;
 use crate::kernel::Kernel;
@@ -23,7 +23,7 @@ use crate::particles::{Particles, Thermo};
 use crate::simulation::{EnergyForm, Settings};
 use crate::terms::{Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
 use crate::types::{Real, Vector};
-use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
+use crate::viscosity::{Viscosity, VonNeumannRichtmyer};
 
 /// The fluid scheme with the rates loop's terms `R` and the force loop's terms `A`.
 #[derive(Clone)]
@@ -64,41 +64,26 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         Viscosity::Monaghan(m) => Some(m),
         _ => None,
     };
-    // The rates loop's options; its end builds the force loop's list (`Forces`).
-    let forces = Forces::<D, K, F> { core, monaghan, _scheme: PhantomData };
-    let rates = Then {
-        term: (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy),
-        next: Then { term: monaghan, next: Then { term: settings.conductivity, next: forces } },
+    let done = Done::<D, K, F> { core, _scheme: PhantomData };
+    let symmetric = (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy);
+    let chain = AddRates {
+        term: symmetric,
+        next: AddBoth { term: monaghan, next: AddRates { term: settings.conductivity, next: done } },
     };
-    rates.finish((Divergence::<F>::default(), MaxSpeed))
+    chain.finish((Divergence::<F>::default(), MaxSpeed), PressureForce::<F>::default())
 }
 
-/// The rates list is done: build the force list, with the force loop's options.
-struct Forces<const D: usize, K, F> {
+/// The end of the fluid builder's chain.
+struct Done<const D: usize, K, F> {
     core: Core<D>,
-    monaghan: Option<Monaghan>,
     _scheme: PhantomData<(K, F)>,
 }
 
-impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Forces<D, K, F> {
-    fn finish<R: PairTerm<D>>(self, rates: R) -> Box<dyn Scheme<D>> {
-        let done = Done::<D, K, F, R> { core: self.core, rates, _scheme: PhantomData };
-        Then { term: self.monaghan, next: done }.finish(PressureForce::<F>::default())
-    }
-}
-
-/// Both lists are done: the scheme.
-struct Done<const D: usize, K, F, R> {
-    core: Core<D>,
-    rates: R,
-    _scheme: PhantomData<(K, F)>,
-}
-
-impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>> Finish<D> for Done<D, K, F, R> {
-    fn finish<A: PairTerm<D>>(self, forces: A) -> Box<dyn Scheme<D>> {
+impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Done<D, K, F> {
+    fn finish<R: PairTerm<D>, A: PairTerm<D>>(self, rates: R, forces: A) -> Box<dyn Scheme<D>> {
         Box::new(Gas::<D, K, F, R, _> {
             core: self.core,
-            rates: self.rates,
+            rates,
             forces: (forces, MovingFrame::<F>::default()),
             _scheme: PhantomData,
         })
@@ -114,8 +99,7 @@ impl<const D: usize> Core<D> {
     }
 
     /// Writes particle `i`'s kinematics from its rates sums.
-    fn collect(i: usize, s: &Rates<D>, o: &mut Kinematics) {
-        let _ = i;
+    fn collect(_i: usize, s: &Rates<D>, o: &mut Kinematics) {
         *o = Kinematics {
             density_rate: s.density_rate,
             max_relative_speed: s.max_speed2.sqrt(),
@@ -173,7 +157,9 @@ impl<const D: usize> Core<D> {
     }
 }
 
-impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for Gas<D, K, F, R, A> {
+impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>> Scheme<D>
+    for Gas<D, K, F, R, A>
+{
     fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
         Box::new(self.clone())
     }
@@ -197,7 +183,13 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         self.core.update(particles, dt, factor)
     }
 
-    fn forces(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, out: &mut [Vector<D>]) {
+    fn forces(
+        &mut self,
+        particles: &Particles<D>,
+        list: &NeighbourList,
+        half_dt: Real,
+        out: &mut [Vector<D>],
+    ) {
         let input = Input::of(particles, half_dt);
         pair::forces::<D, K, _, _>(&input, list, &Continuum, &self.forces, out);
     }

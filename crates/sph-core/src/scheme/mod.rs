@@ -72,7 +72,13 @@ pub trait Scheme<const D: usize>: Send + Sync {
 
     /// The accelerations of the active particles (`out`) at the current positions; `half_dt`
     /// places the half step at which the rates were taken.
-    fn forces(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, out: &mut [Vector<D>]);
+    fn forces(
+        &mut self,
+        particles: &Particles<D>,
+        list: &NeighbourList,
+        half_dt: Real,
+        out: &mut [Vector<D>],
+    );
 
     /// The stable step of every evolving particle from the current state and the last rates
     /// (before the first step); returns the smallest.
@@ -105,28 +111,67 @@ impl<const D: usize> Clone for Box<dyn Scheme<D>> {
     }
 }
 
-/// The end of a builder chain: receives the finished term list and builds the scheme.
+/// The end of a builder chain: receives the finished term lists of the rates loop and of the
+/// force loop, and builds the scheme.
 pub trait Finish<const D: usize> {
-    /// Builds the scheme with the term list `terms`.
-    fn finish<T: PairTerm<D>>(self, terms: T) -> Box<dyn Scheme<D>>;
+    /// Builds the scheme with the lists `rates` and `forces`.
+    fn finish<R: PairTerm<D>, A: PairTerm<D>>(self, rates: R, forces: A) -> Box<dyn Scheme<D>>;
 }
 
-/// One link of a builder chain: appends `term` to the list when it is `Some` and hands the list
-/// on to `next`, so that the loops are compiled for exactly the terms a scene has. A scheme's
-/// builder is a chain of these, one per optional term.
+/// A link of a builder chain: appends `term` to the rates loop's list when it is `Some`, and
+/// hands both lists on to `next`. A scheme's builder is a chain of these links, one per optional
+/// term, so the loops are compiled for exactly the terms a scene has, and each option doubles
+/// the number of compiled schemes once.
 #[derive(Debug)]
-pub struct Then<T, N> {
+pub struct AddRates<T, N> {
     /// The optional term.
     pub term: Option<T>,
     /// The rest of the chain.
     pub next: N,
 }
 
-impl<const D: usize, T: PairTerm<D>, N: Finish<D>> Finish<D> for Then<T, N> {
-    fn finish<L: PairTerm<D>>(self, list: L) -> Box<dyn Scheme<D>> {
+/// A link that appends its term to the force loop's list (see [`AddRates`]).
+#[derive(Debug)]
+pub struct AddForces<T, N> {
+    /// The optional term.
+    pub term: Option<T>,
+    /// The rest of the chain.
+    pub next: N,
+}
+
+/// A link that appends its term to both lists, for a term with a part in each loop (see
+/// [`AddRates`]).
+#[derive(Debug)]
+pub struct AddBoth<T, N> {
+    /// The optional term.
+    pub term: Option<T>,
+    /// The rest of the chain.
+    pub next: N,
+}
+
+impl<const D: usize, T: PairTerm<D>, N: Finish<D>> Finish<D> for AddRates<T, N> {
+    fn finish<R: PairTerm<D>, A: PairTerm<D>>(self, rates: R, forces: A) -> Box<dyn Scheme<D>> {
         match self.term {
-            Some(term) => self.next.finish((list, term)),
-            None => self.next.finish(list),
+            Some(term) => self.next.finish((rates, term), forces),
+            None => self.next.finish(rates, forces),
+        }
+    }
+}
+
+impl<const D: usize, T: PairTerm<D>, N: Finish<D>> Finish<D> for AddForces<T, N> {
+    fn finish<R: PairTerm<D>, A: PairTerm<D>>(self, rates: R, forces: A) -> Box<dyn Scheme<D>> {
+        match self.term {
+            Some(term) => self.next.finish(rates, (forces, term)),
+            None => self.next.finish(rates, forces),
+        }
+    }
+}
+
+impl<const D: usize, T: PairTerm<D>, N: Finish<D>> Finish<D> for AddBoth<T, N> {
+    fn finish<R: PairTerm<D>, A: PairTerm<D>>(self, rates: R, forces: A) -> Box<dyn Scheme<D>> {
+        match self.term {
+            Some(term) => self.next.finish((rates, term), (forces, term)),
+            None => self.next.finish(rates, forces),
         }
     }
 }

@@ -18,7 +18,7 @@
 
 use std::marker::PhantomData;
 
-use super::{stable_step, with_shear, Finish, Kinematics, Scheme, Then};
+use super::{stable_step, with_shear, AddBoth, AddForces, AddRates, Finish, Kinematics, Scheme};
 use crate::contact::{ContactForce, ContactPairs};
 use crate::eos::{Eos, EquationOfState};
 use crate::formulation::Discretisation;
@@ -33,7 +33,7 @@ use crate::simulation::Settings;
 use crate::strength::{Strength, Tensor};
 use crate::terms::{MaxSpeed, MovingFrame, StressForce, VelocityGradient};
 use crate::types::{Matrix, Real, Vector};
-use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
+use crate::viscosity::{Viscosity, VonNeumannRichtmyer};
 
 /// The state only a solid scene carries: per particle, the 3 x 3 deviatoric stress (plane or
 /// uniaxial strain) and the equivalent plastic strain.
@@ -139,47 +139,29 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         kinematics: vec![Kinematics::default(); n],
         stable_dt: vec![Real::INFINITY; n],
     };
-    // The rates loop's options; its end builds the force loop's list (`Forces`).
-    let forces = Forces::<D, K, F> { core, monaghan, _scheme: PhantomData };
-    let rates = Then {
+    let contact = ContactForce { distance: core.setup.contact.distance };
+    let done = Done::<D, K, F> { core, _scheme: PhantomData };
+    let chain = AddRates {
         term: settings.gradient_correction.then(BonetLok::<F>::default),
-        next: Then { term: monaghan, next: forces },
-    };
-    rates.finish((MaxSpeed, VelocityGradient::<F>::default()))
-}
-
-/// The rates list is done: build the force list, with the force loop's options.
-struct Forces<const D: usize, K, F> {
-    core: Core<D>,
-    monaghan: Option<Monaghan>,
-    _scheme: PhantomData<(K, F)>,
-}
-
-impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Forces<D, K, F> {
-    fn finish<R: PairTerm<D>>(self, rates: R) -> Box<dyn Scheme<D>> {
-        let settings = self.core.settings;
-        let contact = ContactForce { distance: self.core.setup.contact.distance };
-        let done = Done::<D, K, F, R> { core: self.core, rates, _scheme: PhantomData };
-        let forces = Then {
+        next: AddForces {
             term: settings.artificial_stress,
-            next: Then { term: self.monaghan, next: Then { term: settings.hourglass, next: done } },
-        };
-        forces.finish((contact, StressForce::<F>::default()))
-    }
+            next: AddBoth { term: monaghan, next: AddForces { term: settings.hourglass, next: done } },
+        },
+    };
+    chain.finish((MaxSpeed, VelocityGradient::<F>::default()), (contact, StressForce::<F>::default()))
 }
 
-/// Both lists are done: the scheme.
-struct Done<const D: usize, K, F, R> {
+/// The end of the solid builder's chain.
+struct Done<const D: usize, K, F> {
     core: Core<D>,
-    rates: R,
     _scheme: PhantomData<(K, F)>,
 }
 
-impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>> Finish<D> for Done<D, K, F, R> {
-    fn finish<A: PairTerm<D>>(self, forces: A) -> Box<dyn Scheme<D>> {
+impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Done<D, K, F> {
+    fn finish<R: PairTerm<D>, A: PairTerm<D>>(self, rates: R, forces: A) -> Box<dyn Scheme<D>> {
         Box::new(Solid::<D, K, F, R, _> {
             core: self.core,
-            rates: self.rates,
+            rates,
             forces: (forces, MovingFrame::<F>::default()),
             _scheme: PhantomData,
         })
@@ -211,12 +193,19 @@ impl<const D: usize> Core<D> {
         reference::hourglass_stiffness::<D, K>(p, reference, f, list, contact, &model, out);
     }
 
+    /// Adds the hourglass stiffness's accelerations to `out`.
+    fn add_hourglass_stiffness(&self, out: &mut [Vector<D>]) {
+        let a_hg = &self.scratch.hourglass_acceleration;
+        parallel::for_each_mut(out, |i, a| *a += a_hg[i]);
+    }
+
     fn before_kick(&mut self, particles: &Particles<D>, kick: Real) {
         if self.settings.hourglass_stiffness.is_none() {
             return;
         }
         // The hourglass stiffness's work over this kick goes into the internal energy.
-        let (v, a, a_hg) = (&particles.velocity, &particles.acceleration, &self.scratch.hourglass_acceleration);
+        let (v, a, a_hg) =
+            (&particles.velocity, &particles.acceleration, &self.scratch.hourglass_acceleration);
         parallel::for_each_mut(&mut self.scratch.kick_heating[..particles.active], |i, heat| {
             *heat = -a_hg[i].dot(&(v[i] + a[i] * (0.5 * kick))) * kick;
         });
@@ -337,7 +326,9 @@ impl<const D: usize> Core<D> {
     }
 }
 
-impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for Solid<D, K, F, R, A> {
+impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>> Scheme<D>
+    for Solid<D, K, F, R, A>
+{
     fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
         Box::new(self.clone())
     }
@@ -376,7 +367,13 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         self.core.update(particles, dt, factor)
     }
 
-    fn forces(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, out: &mut [Vector<D>]) {
+    fn forces(
+        &mut self,
+        particles: &Particles<D>,
+        list: &NeighbourList,
+        half_dt: Real,
+        out: &mut [Vector<D>],
+    ) {
         self.core.pair_stresses(particles);
         let core = &mut self.core;
         let input = Input {
@@ -388,8 +385,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         pair::forces::<D, K, _, _>(&input, list, &core.setup.contact, &self.forces, out);
         if core.settings.hourglass_stiffness.is_some() {
             core.hourglass_stiffness::<K>(particles, list);
-            let a_hg = &core.scratch.hourglass_acceleration;
-            parallel::for_each_mut(out, |i, a| *a += a_hg[i]);
+            core.add_hourglass_stiffness(out);
         }
     }
 

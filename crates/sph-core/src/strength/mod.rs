@@ -171,6 +171,10 @@ mod deformation_tests {
         let f = Tensor::from_diagonal(&nalgebra::Vector3::new(2.0, 1.0, 1.0));
         let sigma = Tensor::from_diagonal(&nalgebra::Vector3::new(3.0, 5.0, 7.0));
         let p = first_piola(&sigma, &f).unwrap();
-        assert!((p[(0, 0)] - 3.0).abs() < 1e-15 && (p[(1, 1)] - 10.0).abs() < 1e-15 && (p[(2, 2)] - 14.0).abs() < 1e-15);
+        assert!(
+            (p[(0, 0)] - 3.0).abs() < 1e-15
+                && (p[(1, 1)] - 10.0).abs() < 1e-15
+                && (p[(2, 2)] - 14.0).abs() < 1e-15
+        );
     }
 }

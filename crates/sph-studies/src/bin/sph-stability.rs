@@ -222,10 +222,10 @@ fn rigid_motions(r: &mut Report, head: &mut Headline) {
                 let h = 1.3 * 0.02;
                 let s0 = &row.outcome.initial;
                 let interior: Vec<bool> = (0..s0.active)
-                    .map(|i| (0..2).all(|a| s0.position[2 * i + a].abs() < 0.2 - 2.0 * h))
+                    .map(|i| (0..2).all(|a| s0.position()[2 * i + a].abs() < 0.2 - 2.0 * h))
                     .collect();
                 for (st, s) in row.outcome.states.iter().zip(&row.outcome.samples) {
-                    let vm = st.von_mises.as_ref().expect("solid");
+                    let vm = st.von_mises().expect("solid");
                     let (mut vi, mut vs) = (0.0f64, 0.0f64);
                     for i in 0..st.active {
                         if interior[i] {
@@ -379,9 +379,9 @@ fn profile_rows<'a>(problem: &'a str, f: &'a str, kind: &'a str, row: &RiemannRo
     let t = row.outcome.end().time;
     (0..st.active)
         .map(|i| {
-            let x = st.position[i];
+            let x = st.position()[i];
             let w = row.exact.sample(x, t);
-            let (rho, u, p) = (st.density[i], st.velocity[i], st.pressure[i]);
+            let (rho, u, p) = (st.density()[i], st.velocity()[i], st.pressure()[i]);
             (problem, f, kind, t, x, rho, u, p, w.density, w.velocity, w.pressure)
         })
         .collect()
@@ -840,10 +840,10 @@ fn impact_section(r: &mut Report, head: &mut Headline) {
                         states.push((
                             f,
                             v,
-                            st.position[2 * i],
-                            st.position[2 * i + 1],
-                            st.plastic_strain.as_ref().map_or(0.0, |e| e[i]),
-                            st.body[i],
+                            st.position()[2 * i],
+                            st.position()[2 * i + 1],
+                            st.plastic_strain().map_or(0.0, |e| e[i]),
+                            st.body()[i],
                         ));
                     }
                 }
@@ -986,9 +986,9 @@ fn tension(r: &mut Report, head: &mut Headline) {
                     for i in 0..st.active {
                         pairing.push((
                             artificial,
-                            st.position[2 * i],
-                            st.position[2 * i + 1],
-                            st.pressure[i],
+                            st.position()[2 * i],
+                            st.position()[2 * i + 1],
+                            st.pressure()[i],
                         ));
                     }
                 }
