@@ -73,9 +73,8 @@ pub struct Settings {
     pub viscosity: Viscosity,
     /// Verlet skin of the neighbour list as a fraction of the largest initial kernel radius. It
     /// decides only how often the list is rebuilt, never what the sums add (pairs in the skin
-    /// contribute nothing). The default 0.2 rebuilds half as often as 0.1 where a step moves the
-    /// fastest particle by a few percent of the support (Sod, the Taylor bar), and costs about as
-    /// much as it saves in the 2D block impact (docs/performance.md).
+    /// contribute nothing); a thicker skin trades list builds for longer rows (the measured
+    /// choice of the default is in docs/performance.md).
     pub skin_fraction: Real,
     /// `Some(eta)`: adapt each active particle's smoothing length to its density,
     /// `h = eta (m / rho)^(1/D)`, capped at [`MAX_SMOOTHING_GROWTH`] times its initial value;
@@ -97,10 +96,9 @@ pub struct Settings {
     pub conductivity: Option<Conductivity>,
 }
 
-/// The default of [`Settings::energy_growth_limit`]. Conservative runs stay within a few percent
-/// (the block impact at Courant 1.1: 2%, at 1.2: 4 to 15%); a step past the stability limit
-/// gains 40% of the initial energy within a microsecond and thousands of percent soon after
-/// (docs/stability.md).
+/// The default of [`Settings::energy_growth_limit`]: well above the few percent a conservative
+/// run drifts, well below what a step past the stability limit gains within a microsecond (the
+/// measurements are in docs/stability.md, section 6).
 pub const DEFAULT_ENERGY_GROWTH_LIMIT: Real = 0.25;
 
 /// The energy half of the instability detector. A run whose total energy `E` (kinetic plus
