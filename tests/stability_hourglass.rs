@@ -8,7 +8,7 @@
 //!   dx = 0.02 cm: thin-plate theory gives 35.8 us, and shear and rotary inertia (Timoshenko,
 //!   L/H = 10) lengthen it by about 4%, to about 37.3 us. Without hourglass control the period
 //!   over the first two swings is 42.3 us (1.18 times thin-plate); with `hourglass = 0.5`, 38.6 us (1.08), with the swing's
-//!   amplitude kept (0.998 of the first period's in the second) and the total energy to 1e-4 of
+//!   amplitude kept (0.998 of the first period's in the second) and the total energy to 4e-5 of
 //!   the kinetic energy (the viscosity's work is heat).
 //! - Rigid rotation with the correction: `e_ij = 0`, so the viscosity must leave the rotation as
 //!   unstressed as without it, and the angular momentum as well kept.
@@ -26,7 +26,7 @@ fn the_hourglass_viscosity_gives_the_free_plate_its_bending_period() {
     for (name, f) in [("without", &without), ("with", &with)] {
         println!(
             "{name} hourglass viscosity: period {:?} us (thin plate {theory:.1}), amplitude {:.3}, \
-             energy {:.1e} of KE0, {} steps, momentum {:?}",
+             energy {:.3e} of KE0, {} steps, momentum {:?}",
             f.period,
             f.amplitude_ratio,
             f.energy_change,
@@ -38,9 +38,12 @@ fn the_hourglass_viscosity_gives_the_free_plate_its_bending_period() {
     let ratio = |f: &FreePlate| f.period.expect("the plate swings") / theory;
     assert!(ratio(&without) > 1.15, "without: {}", ratio(&without));
     assert!(ratio(&with) > 1.0 && ratio(&with) < 1.10, "with: {}", ratio(&with));
-    // The swing the gradients explain is not damped, and the energy balance closes.
+    // The swing the gradients explain is not damped, and the energy balance closes: the largest
+    // change of the total energy is 4.1e-5 of the kinetic energy (without the viscosity 1.0e-3),
+    // held to 25% above that (the headroom of tests/validation_sod.rs), so that a viscosity
+    // whose heat is not its work fails.
     assert!(with.amplitude_ratio > 0.98, "amplitude {}", with.amplitude_ratio);
-    assert!(with.energy_change < 1e-3, "energy {}", with.energy_change);
+    assert!(with.energy_change < 1.25 * 4.15e-5, "energy {:.3e}", with.energy_change);
     // Pairwise antisymmetric forces: the momentum the lattice starts with (-2.1e-7 g cm/us, from
     // sampling the mode on particles) is kept to round-off.
     let (p0, scale) = (with.outcome.first().momentum, with.outcome.first().mass * 0.002);
@@ -96,13 +99,14 @@ fn the_hourglass_stiffness_gives_the_clamped_plate_its_bending_period() {
     let swing = clamped_plate(0.02, &o, 520.0);
     println!(
         "clamped plate with the hourglass stiffness: period {:?} us (theory {theory:.1}), energy \
-         {:.1e} of KE0, {} steps",
+         {:.3e} of KE0, {} steps",
         swing.period, swing.energy_change, swing.outcome.steps
     );
     assert!(swing.outcome.ok(), "{}", swing.outcome.status());
     let ratio = swing.period.expect("the plate swings") / theory;
     assert!(ratio > 1.0 && ratio < 1.08, "period ratio {ratio}");
-    assert!(swing.energy_change < 1e-4, "energy {}", swing.energy_change);
+    // Measured 6.9e-6 of the kinetic energy: held to 25% above, as the viscosity's above.
+    assert!(swing.energy_change < 1.25 * 6.95e-6, "energy {:.3e}", swing.energy_change);
 }
 
 /// The stiffness acts on the non-affine part of the motion only: a rigid rotation (`F = R`)

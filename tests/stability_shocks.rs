@@ -79,14 +79,23 @@ fn strong_shock_riemann_problems_against_the_exact_solution() {
     // Toro 3 (pressure ratio 1e5), Toro 5 (colliding strong shocks), Noh (cold streams at
     // u = +-1) at half the report's resolution. Form 2 fails wherever the shock makes a
     // neighbour more than twice as dense (Toro 3 and 5); on Noh it is the most accurate.
-    let cases: [(Riemann, [Option<f64>; 3]); 3] = [
-        // The relative L1 density error each formulation stays below (None: it goes unstable).
-        (TORO_3, [Some(0.33), Some(0.45), None]),
-        (TORO_5, [Some(0.16), Some(0.22), None]),
-        (NOH_1D, [Some(0.20), Some(0.24), Some(0.075)]),
+    //
+    // The energy error against the exact energy (the walls' work included), measured, each held
+    // within a margin of its value: 10% where a change of the time step by 1e-10 of itself moves
+    // it by less than 1% (all the moving-frame runs move by 1e-6 or less, conventional's Toro 3
+    // by 0.1% and Noh by 2.3%), 50% for conventional's Toro 5, which that perturbation moves by
+    // 10%. The moving-frame forms lose energy (up to 5.2%, form 1 on Noh) where conventional
+    // gains it.
+    type Row = (Option<f64>, f64, f64);
+    let cases: [(Riemann, [Row; 3]); 3] = [
+        // Per formulation: the relative L1 density error it stays below (None: it goes
+        // unstable), the measured energy error, and the margin.
+        (TORO_3, [(Some(0.33), 1.63e-5, 0.1), (Some(0.45), -7.773e-3, 0.1), (None, 0.0, 0.0)]),
+        (TORO_5, [(Some(0.16), 1.006e-3, 0.5), (Some(0.22), -2.350e-2, 0.1), (None, 0.0, 0.0)]),
+        (NOH_1D, [(Some(0.20), 2.479e-2, 0.1), (Some(0.24), -5.246e-2, 0.1), (Some(0.075), -4.394e-2, 0.1)]),
     ];
-    for (problem, bounds) in cases {
-        for (f, bound) in FORMULATIONS.iter().zip(bounds) {
+    for (problem, rows) in cases {
+        for (f, (bound, energy, margin)) in FORMULATIONS.iter().zip(rows) {
             let r = riemann(&problem, f, problem.density / 2, &[], *f != "conventional", false);
             println!(
                 "{}, {f}: {}, L1 density {:.4} ({:.3} relative), momentum {:+.2e} (term {:+.2e}), energy {:+.2e}",
@@ -102,9 +111,12 @@ fn strong_shock_riemann_problems_against_the_exact_solution() {
                 Some(b) => {
                     assert!(r.outcome.ok(), "{}, {f}: {}", problem.title, r.outcome.status());
                     assert!(r.l1_relative < b, "{}, {f}: L1 {} above {b}", problem.title, r.l1_relative);
-                    // Energy within 6% of the exact (the walls' work included); the moving-frame
-                    // forms lose up to 5.3% (form 1 on Noh).
-                    assert!(r.energy_error.abs() < 0.06, "{}, {f}: energy {}", problem.title, r.energy_error);
+                    assert!(
+                        (r.energy_error / energy - 1.0).abs() < margin,
+                        "{}, {f}: energy {:+.4e}, measured {energy:+.4e} (+-{margin})",
+                        problem.title,
+                        r.energy_error
+                    );
                     if *f == "conventional" {
                         // Conservative to round-off, but for Toro 3, whose rarefaction head
                         // touches the left wall's support at the end time.

@@ -11,7 +11,9 @@ import ast
 import json
 import os
 import pathlib
+import re
 import signal
+import struct
 import subprocess
 import sys
 import textwrap
@@ -229,15 +231,48 @@ def test_state_arrays_are_copies():
 
 
 def test_diagnostics_are_the_conserved_totals():
+    # The totals of the state arrays, summed here: in a gas scene over the evolving particles
+    # (they come first; the walls are held and left out), with `velocity` the velocity at the
+    # current time (the leapfrog's half-step velocity synchronised), as the solver sums them.
     sim = sph.Simulation(sph.Case.from_toml(SOD))
+    initial = sim.diagnostics()["total_energy"]
     sim.run()
     d = sim.diagnostics()
-    assert d["mass"] == pytest.approx(0.5625, rel=1e-12)  # the gas, walls left out
-    assert d["total_energy"] == d["kinetic_energy"] + d["internal_energy"]
-    assert d["momentum"][0] == pytest.approx(0.18, rel=0.02)
-    assert d["time"] == 0.2 and d["step"] == sim.step_count
     active = sim.active_count
-    assert d["kinetic_energy"] == pytest.approx(0.5 * np.sum(sim.mass[:active] * sim.velocity[:active, 0] ** 2))
+    m, v, e = sim.mass[:active], sim.velocity[:active], sim.internal_energy[:active]
+    assert d["mass"] == pytest.approx(np.sum(m), rel=1e-14)
+    assert d["momentum"] == pytest.approx(np.sum(m[:, None] * v, axis=0), rel=1e-12, abs=1e-15)
+    assert d["kinetic_energy"] == pytest.approx(0.5 * np.sum(m * np.sum(v * v, axis=1)), rel=1e-12)
+    assert d["internal_energy"] == pytest.approx(np.sum(m * e), rel=1e-12)
+    assert d["total_energy"] == pytest.approx(np.sum(m * (0.5 * np.sum(v * v, axis=1) + e)), rel=1e-12)
+    assert d["time"] == 0.2 and d["step"] == sim.step_count
+    # And what they must be: the gas's mass (DESIGN.md section 5); the walls' impulse
+    # t (p_L - p_R), which conventional SPH keeps to round-off while no wave has reached the
+    # walls' neighbours (at 100 particles the smoothed waves touch them by t = 0.2: 1.3e-8
+    # measured, against 3e-15 at 400); and the total energy, which drifts by +1.10e-3 (measured;
+    # within 10%, the margin of tests/conservation.rs).
+    assert d["mass"] == pytest.approx(0.5625, rel=1e-12)
+    assert d["momentum"][0] == pytest.approx(0.18, rel=1e-7)
+    assert d["total_energy"] / initial - 1.0 == pytest.approx(1.10e-3, rel=0.1)
+
+
+def test_diagnostics_count_a_clamps_internal_energy():
+    # In a solid scene the boundary particles of a clamp evolve stress (only their motion is
+    # prescribed), so their strain energy is part of the internal energy; their mass and motion
+    # are not part of the totals.
+    case = sph.Case.from_toml(ROOT / "cases" / "stability_plate.toml", ["simulation.end_time=20.0"])
+    sim = sph.Simulation(case)
+    sim.run()
+    d = sim.diagnostics()
+    active = sim.active_count
+    assert 0 < active < len(sim)
+    m, v, e = sim.mass, sim.velocity, sim.internal_energy
+    assert d["mass"] == pytest.approx(np.sum(m[:active]), rel=1e-14)
+    assert d["momentum"] == pytest.approx(np.sum(m[:active, None] * v[:active], axis=0), rel=1e-12, abs=1e-18)
+    assert d["kinetic_energy"] == pytest.approx(0.5 * np.sum(m[:active] * np.sum(v[:active] ** 2, axis=1)), rel=1e-12)
+    assert d["internal_energy"] == pytest.approx(np.sum(m * e), rel=1e-12)
+    clamp = np.sum(m[active:] * e[active:])
+    assert clamp > 1e-3 * d["internal_energy"], f"the clamp holds {clamp:e} of {d['internal_energy']:e}"
 
 
 def test_setting_velocities_changes_the_run():
@@ -571,6 +606,18 @@ def test_the_formulation_example_writes_its_png(tmp_path):
         timeout=300,
     )
     assert result.returncode == 0, result.stderr
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    for name in sph.formulations():
-        assert name in result.stdout
+    data = png.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
+    # The image header: one 5 x 4 inch panel per formulation at 120 dpi.
+    width, height = struct.unpack(">II", data[16:24])
+    assert (width, height) == (5 * 120 * len(sph.formulations()), 4 * 120)
+    lines = {line.split()[0]: line for line in result.stdout.splitlines() if line.split()}
+    l1 = {name: float(re.search(r"L1 = ([0-9.]+)", lines[name]).group(1)) for name in sph.formulations()}
+    # The example's L1 density errors are those of tests/validation_sod.rs at 100 particles:
+    # below its bounds (0.026, 0.022), and not far below what it measured (0.0207, 0.0171), which
+    # would mean the example compares the wrong arrays.
+    assert 0.8 * 0.0207 < l1["conventional"] < 0.026, lines["conventional"]
+    assert 0.8 * 0.0171 < l1["moving-frame-form1"] < 0.022, lines["moving-frame-form1"]
+    assert "t = 0.2000" in lines["conventional"] and "t = 0.2000" in lines["moving-frame-form1"]
+    # Form 2 stops at the paper's 8:1 contact (tests/stability_shocks.rs: step 51).
+    assert "unstable at step 51" in lines["moving-frame-form2"], lines["moving-frame-form2"]

@@ -227,42 +227,51 @@ fn restart_reproduces_the_uninterrupted_run() {
 }
 
 /// Ctrl-C stops between steps with exit code 130 after a snapshot and a restart file, and the
-/// restarted run ends where the uninterrupted one does.
+/// restarted run ends in the uninterrupted one's state, bit for bit. The run (Sod at 5,000
+/// particles, capped at 1,500 steps: about 3 s of computing) is interrupted as soon as its first
+/// snapshot exists, so it is still going: the test asserts that it had not finished.
 #[test]
 fn ctrl_c_writes_a_restart_file_and_exits_130() {
+    const STEPS: u64 = 1500;
     let dir = tempfile::tempdir().expect("tempdir");
-    let out = dir.path().join("interrupted");
-    let fine = "simulation.spacing=0.0002";
+    let (whole, out) = (dir.path().join("whole"), dir.path().join("interrupted"));
+    let cap = format!("simulation.max_steps={STEPS}");
+    let settings = ["--set", "simulation.spacing=0.0002", "--set", &cap];
+    let mut args = vec!["cases/sod.toml", "-q", "-o"];
+    let o = sph(&[&args[..], &[whole.to_str().unwrap()], &settings[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    args.push(out.to_str().unwrap());
+    args.extend(settings);
     let child = Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(["cases/sod.toml", "-o", out.to_str().unwrap(), "-q", "--set", fine])
+        .args(&args)
         .current_dir(repo())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("spawn");
-    // Wait until the run is under way (its first snapshot exists), then interrupt it.
+    // The first snapshot is written after the Ctrl-C handler is installed and before the first
+    // step: interrupt the run then.
     let started = std::time::Instant::now();
     while !out.join("snapshot_0000.h5").exists() && started.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(20));
+        std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    std::thread::sleep(std::time::Duration::from_millis(300));
     let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill");
     assert!(kill.success());
     let o = child.wait_with_output().expect("wait");
-    if o.status.code() == Some(0) {
-        // The machine was fast enough to finish first: nothing to test.
-        return;
-    }
-    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(130), "the run was not interrupted: {}", stderr(&o));
     assert!(stderr(&o).contains("sph restart"), "{}", stderr(&o));
     assert!(out.join("restart/state.h5").exists());
+    let (stop, _) = read_snapshot(&out.join("snapshot_0001.h5")).expect("the snapshot at the interruption");
+    assert!(stop.step < STEPS, "the run had finished ({} steps) before the interruption", stop.step);
     let o = sph(&["restart", out.to_str().unwrap(), "-q"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let last = std::fs::read_dir(&out)
-        .unwrap()
-        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("snapshot_"))
-        .count();
-    let (header, _) = read_snapshot(&out.join(format!("snapshot_{:04}.h5", last - 1))).expect("read");
-    assert_eq!(header.time, 0.2);
+    // Both end at the step cap; the interrupted run has one snapshot more, at the interruption.
+    let (end, _) = read_snapshot(&whole.join("snapshot_0001.h5")).expect("read");
+    assert_eq!(end.step, STEPS);
+    snapshot_bytes_equal(&whole.join("snapshot_0001.h5"), &out.join("snapshot_0002.h5"));
+    let last_row = |d: &Path| {
+        std::fs::read_to_string(d.join("history.csv")).unwrap().lines().last().unwrap().to_string()
+    };
+    assert_eq!(last_row(&whole), last_row(&out), "history.csv ends differently");
 }
 
 #[test]
@@ -287,22 +296,53 @@ fn rerunning_replaces_its_own_output_but_not_another_cases() {
     assert!(!out.join("sod.xdmf").exists() && out.join("shock_tube_2d.xdmf").exists());
 }
 
+/// Every case of the repository checks and takes its first five steps (the long validations
+/// run them to the end in their own tests), with the conserved quantities of `history.csv`
+/// finite, the mass exactly unchanged, and the total energy within 1% of its initial scale
+/// (kinetic plus absolute internal energy). Over these five steps the largest change is 0.53%,
+/// in the block impact, whose contact penalty stores energy that the diagnostics do not count;
+/// the other cases stay below 0.2%. 1% is twice that and 25 times below the energy guard's
+/// instability threshold.
 #[test]
-fn every_case_in_the_repository_checks_and_runs() {
+fn every_case_in_the_repository_checks_and_takes_its_first_steps() {
     let cases: Vec<PathBuf> = std::fs::read_dir(repo().join("cases"))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
-    assert!(cases.len() >= 2);
+    assert!(cases.len() >= 12, "{cases:?}");
     for case in cases {
+        let name = case.display();
         let o = sph(&["check", case.to_str().unwrap()]);
-        assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(text.contains("particles") && text.contains("steps to end_time"), "{text}");
         let dir = tempfile::tempdir().expect("tempdir");
-        let o = sph(&[case.to_str().unwrap(), "-o", dir.path().to_str().unwrap(), "-q"]);
-        assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
+        let o = sph(&[
+            case.to_str().unwrap(),
+            "-o",
+            dir.path().to_str().unwrap(),
+            "-q",
+            "--set",
+            "simulation.max_steps=5",
+        ]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let history = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
+        let mut lines = history.lines();
+        let columns: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let rows: Vec<Vec<f64>> =
+            lines.map(|l| l.split(',').map(|v| v.parse::<f64>().expect("a number")).collect()).collect();
+        let column =
+            |c: &str| columns.iter().position(|k| *k == c).unwrap_or_else(|| panic!("{name}: no {c}"));
+        let (first, last) = (&rows[0], rows.last().unwrap());
+        assert_eq!(last[column("step")], 5.0, "{name}: the run did not take its five steps");
+        assert!(rows.iter().all(|r| r.iter().all(|v| v.is_finite())), "{name}: {history}");
+        assert!(rows.iter().all(|r| r[column("mass")] == first[column("mass")]), "{name}: the mass changed");
+        let (ke, ie, total) = (column("kinetic_energy"), column("internal_energy"), column("total_energy"));
+        let scale = first[ke] + first[ie].abs();
+        let change = (last[total] - first[total]).abs();
+        println!("{name}: the total energy changed by {change:.2e} over 5 steps, its scale is {scale:.3e}");
+        assert!(change <= 0.01 * scale, "{name}: the energy changed by {change:e} of {scale:e}");
     }
 }
 

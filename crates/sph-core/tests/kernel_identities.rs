@@ -1,7 +1,8 @@
 //! Identities every smoothing kernel must satisfy, pinned for the four kernels of
 //! `sph_core::kernel` in 1, 2 and 3 dimensions: unit integral, compact support and sign,
 //! antisymmetric gradient, vanishing gradient at the origin, continuity of the derivative across
-//! the polynomial pieces, and agreement of `shape_derivative` with a finite difference of `shape`.
+//! the polynomial pieces, and agreement of `shape_derivative` with a finite difference of `shape`
+//! and of the dimensional `derivative` with a finite difference of `value` in `r`.
 
 use sph_core::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use sph_core::{Real, Vector};
@@ -247,6 +248,28 @@ fn assert_derivative_matches_finite_difference<K: Kernel>() {
     }
 }
 
+/// `dW/dr` (`derivative`) is the derivative of `W` (`value`) in `r`, at the smoothing lengths of
+/// [`SMOOTHING_LENGTHS`]: this pins the power of `h` in each (the shape's own derivative is
+/// checked in `q` above). Central differences with a step of 1e-6 h, whose truncation and
+/// round-off errors are about 1e-11 and 1e-10 of `W(0) / h`; held to 1e-6 of it (a wrong power of
+/// `h` is off by a factor of `h`).
+fn assert_derivative_is_the_derivative_of_the_value<K: Kernel, const D: usize>() {
+    for h in SMOOTHING_LENGTHS {
+        let scale = K::value::<D>(0.0, h) / h;
+        let delta = 1e-6 * h;
+        for i in 1..200 {
+            let r = (K::SUPPORT - 0.01) * h * i as Real / 200.0;
+            let fd = (K::value::<D>(r + delta, h) - K::value::<D>(r - delta, h)) / (2.0 * delta);
+            let exact = K::derivative::<D>(r, h);
+            assert!(
+                (fd - exact).abs() < 1e-6 * scale,
+                "{} in {D}D, h = {h}: at r = {r} derivative = {exact}, finite difference = {fd}",
+                K::NAME
+            );
+        }
+    }
+}
+
 macro_rules! kernel_identities {
     ($($module:ident => $kernel:ty),* $(,)?) => {$(
         mod $module {
@@ -294,6 +317,13 @@ macro_rules! kernel_identities {
                 assert_zero_gradient_at_origin::<K, 1>();
                 assert_zero_gradient_at_origin::<K, 2>();
                 assert_zero_gradient_at_origin::<K, 3>();
+            }
+
+            #[test]
+            fn derivative_is_the_derivative_of_the_value_in_1d_2d_3d() {
+                assert_derivative_is_the_derivative_of_the_value::<K, 1>();
+                assert_derivative_is_the_derivative_of_the_value::<K, 2>();
+                assert_derivative_is_the_derivative_of_the_value::<K, 3>();
             }
 
             #[test]
