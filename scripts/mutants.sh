@@ -141,8 +141,10 @@ LOGS=$SCRATCH/logs
 mkdir -p "$PRISTINE" "$WORK" "$LOGS"
 echo "scratch: $SCRATCH"
 # The working tree as it is (tracked and new files, not the ignored ones: no target/, .venv/).
+rm -rf "$PRISTINE" "$WORK"
+mkdir -p "$PRISTINE" "$WORK"
 (cd "$ROOT" && git ls-files -z --cached --others --exclude-standard | tar --null -T - -cf -) | tar -xf - -C "$PRISTINE"
-rsync -a --delete --exclude target "$PRISTINE/" "$WORK/"
+cp -a "$PRISTINE/." "$WORK/"
 export CARGO_TARGET_DIR=$SCRATCH/target
 if [[ ! -d $CARGO_TARGET_DIR/release && -d $ROOT/target/release ]]; then
     echo "seeding $CARGO_TARGET_DIR from $ROOT/target/release"
@@ -150,7 +152,7 @@ if [[ ! -d $CARGO_TARGET_DIR/release && -d $ROOT/target/release ]]; then
     cp -a "$ROOT/target/release" "$CARGO_TARGET_DIR/release"
 fi
 
-# All the targets' binaries at once (one build per mutant).
+# All the targets' binaries at once (for the baseline).
 build_targets() {
     local args=()
     for t in "${TARGETS[@]}"; do
@@ -173,6 +175,7 @@ run_targets() {
         if [[ $status != 0 ]]; then
             tests=$(sed -n 's/^test \(.*\) \.\.\. FAILED$/\1/p' "$log" | head -3 | paste -sd, -)
             [[ $status == 124 ]] && tests="(timed out after $MUTANTS_TIMEOUT s) $tests"
+            grep -q "^error: could not compile" "$log" && tests="(does not compile) $tests"
             failed+="${failed:+; }$t: ${tests:-(see $log)}"
             if [[ ${MUTANTS_ALL:-0} != 1 ]]; then
                 break
@@ -201,19 +204,17 @@ fi
 RESULTS=()
 for name in "${NAMES[@]}"; do
     t0=$(date +%s)
-    rsync -a --delete --exclude target "$PRISTINE/" "$WORK/"
     file=$(mutant_tool apply "$WORK" "$name")
     echo "[$name] $(mutant_tool describe "$name") ($file)"
-    if ! build_targets "$LOGS/$name.build.log"; then
-        result="build failed${US}see $LOGS/$name.build.log"
-    else
-        result=$(run_targets "$name")
-    fi
+    # Each target builds what it needs: a mutant that the first targets kill costs only their
+    # build.
+    result=$(run_targets "$name")
     seconds=$(( $(date +%s) - t0 ))
     echo "  ${result%%"$US"*}: ${result#*"$US"} (${seconds} s)"
     RESULTS+=("$name$US$result$US$seconds")
+    # Back to the original (a fresh modification time, so that the next build sees the change).
+    cp "$PRISTINE/$file" "$WORK/$file"
 done
-rsync -a --delete --exclude target "$PRISTINE/" "$WORK/"
 
 echo
 printf '| %-36s | %-8s | %s |\n' "mutant" "result" "first failing test(s)"
