@@ -152,14 +152,9 @@ if [[ ! -d $CARGO_TARGET_DIR/release && -d $ROOT/target/release ]]; then
     cp -a "$ROOT/target/release" "$CARGO_TARGET_DIR/release"
 fi
 
-# All the targets' binaries at once (for the baseline).
+# Every test binary of the workspace at once (for the baseline).
 build_targets() {
-    local args=()
-    for t in "${TARGETS[@]}"; do
-        read -r -a words <<<"$t"
-        args+=("${words[@]}")
-    done
-    (cd "$WORK" && cargo test --release --no-run "${args[@]}") >"$1" 2>&1
+    (cd "$WORK" && cargo test --release --workspace --no-run) >"$1" 2>&1
 }
 
 # Runs the targets in order; prints "killed|survived", the unit separator US, and the first
