@@ -299,10 +299,10 @@ fn rerunning_replaces_its_own_output_but_not_another_cases() {
 /// Every case of the repository checks and takes its first five steps (the long validations
 /// run them to the end in their own tests), with the conserved quantities of `history.csv`
 /// finite, the mass exactly unchanged, and the total energy within 1% of its initial scale
-/// (kinetic plus absolute internal energy). Over these five steps the largest change is 0.53%,
-/// in the block impact, whose contact penalty stores energy that the diagnostics do not count;
-/// the other cases stay below 0.2%. 1% is twice that and 25 times below the energy guard's
-/// instability threshold.
+/// (kinetic plus absolute internal energy). Over these five steps the largest change is +0.53%,
+/// in the block impact as the contact takes hold (docs/stability.md counts an impact as sound
+/// while its energy stays within 5%); the other cases stay below 0.2%. 1% is twice that and 25
+/// times below the energy guard's instability threshold.
 #[test]
 fn every_case_in_the_repository_checks_and_takes_its_first_steps() {
     let cases: Vec<PathBuf> = std::fs::read_dir(repo().join("cases"))
