@@ -145,6 +145,9 @@ rm -rf "$PRISTINE" "$WORK"
 mkdir -p "$PRISTINE" "$WORK"
 (cd "$ROOT" && git ls-files -z --cached --others --exclude-standard | tar --null -T - -cf -) | tar -xf - -C "$PRISTINE"
 cp -a "$PRISTINE/." "$WORK/"
+# Newer than anything built in the scratch target before (by an earlier run, with a mutant in
+# it), so that cargo rebuilds the workspace's crates from these sources.
+find "$WORK" -type f -exec touch {} +
 export CARGO_TARGET_DIR=$SCRATCH/target
 if [[ ! -d $CARGO_TARGET_DIR/release && -d $ROOT/target/release ]]; then
     echo "seeding $CARGO_TARGET_DIR from $ROOT/target/release"
