@@ -9,8 +9,11 @@
 #
 # Settings (environment):
 #   MUTANTS_FILE     the mutant list (default scripts/mutants.txt)
-#   MUTANTS_TARGETS  the test targets, `;`-separated cargo test arguments, run in this order; a
-#                    mutant's run stops at its first failing target (default: below)
+#   MUTANTS_TARGETS  the test targets, `;`-separated target selections of `cargo test --release
+#                    --workspace` (`--test NAME`, `--lib`, `--bins`), run in this order; a mutant's
+#                    run stops at its first failing target (default: below). With --workspace the
+#                    dependencies' features are those of CI, so all targets share one build of
+#                    each crate (`-p NAME` would build sph-core again with other features)
 #   MUTANTS_ALL=1    run every target for every mutant instead (to see all the tests that fail)
 #   MUTANTS_SCRATCH  the scratch directory (default: a new one under /tmp; kept afterwards, with
 #                    its target directory, so that a second run rebuilds little)
@@ -32,16 +35,14 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 MUTANTS_FILE=${MUTANTS_FILE:-$ROOT/scripts/mutants.txt}
 DEFAULT_TARGETS="--test validation_moving_frame_term;--test conservation_pair_terms;\
---test validation_strength;-p sph-core --lib;-p sph-core --test kernel_identities;\
---test formulation_identities;--test conservation;--test validation_sod;\
---test validation_moving_frame_3d;--test validation_elastic_wave;--test validation_block;\
---test galilean_invariance;--test parallel_determinism;--test regression_free_expansion;\
+--test validation_strength;--lib;--test kernel_identities;--test formulation_identities;\
+--test conservation;--test validation_sod;--test validation_moving_frame_3d;\
+--test validation_elastic_wave;--test validation_block;--test galilean_invariance;\
+--test parallel_determinism;--test regression_free_expansion;\
 --test validation_gradient_correction;--test validation_artificial_stress;\
 --test stability_rigid_motion;--test stability_hourglass;--test stability_tension;\
---test stability_lattice;--test stability_shocks;--test docs_cases;\
--p sph-core --test case_shapes_and_walls;-p sph-cli --lib;-p sph-cli --bins;\
--p sph-cli --test cli;-p sph-cli --test snapshot_format;-p sph-cli --test convergence;\
--p sph-cli --test scaling;-p sph-cli --test stability_cli;-p sph-py --lib"
+--test stability_lattice;--test stability_shocks;--test docs_cases;--test case_shapes_and_walls;\
+--bins;--test cli;--test snapshot_format;--test convergence;--test scaling;--test stability_cli"
 MUTANTS_TARGETS=${MUTANTS_TARGETS:-$DEFAULT_TARGETS}
 MUTANTS_TIMEOUT=${MUTANTS_TIMEOUT:-1800}
 IFS=';' read -r -a TARGETS <<<"$MUTANTS_TARGETS"
@@ -169,7 +170,8 @@ run_targets() {
         read -r -a words <<<"$t"
         log=$LOGS/$label.${t//[^A-Za-z0-9_]/_}.log
         status=0
-        (cd "$WORK" && timeout "$MUTANTS_TIMEOUT" cargo test --release "${words[@]}") >"$log" 2>&1 || status=$?
+        (cd "$WORK" && timeout "$MUTANTS_TIMEOUT" cargo test --release --workspace "${words[@]}") >"$log" 2>&1 ||
+            status=$?
         if [[ $status != 0 ]]; then
             tests=$(sed -n 's/^test \(.*\) \.\.\. FAILED$/\1/p' "$log" | head -3 | paste -sd, -)
             [[ $status == 124 ]] && tests="(timed out after $MUTANTS_TIMEOUT s) $tests"
