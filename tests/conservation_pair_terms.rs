@@ -3,11 +3,10 @@
 //! `sum_i m_i de_i/dt = -sum_i m_i v_i . a_i`, to round-off, for
 //!
 //! - the symmetric energy equation `1/2 sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) v_ij . gW` with the
-//!   conventional momentum equation (`rates::kinematics` and `rates::accelerations`);
+//!   conventional momentum equation, in the fluid scheme;
 //! - Monaghan's viscous heating `1/2 sum_j m_j Pi_ij v_ij . gW` with its force
-//!   `-sum_j m_j Pi_ij gW`, in the gas loops (every formulation) and the solid ones
-//!   (`rates::solid_kinematics`, `rates::solid_accelerations`);
-//! - the hourglass viscosity's heating (`rates::hourglass_heating`) with its force.
+//!   `-sum_j m_j Pi_ij gW`, in the fluid scheme's loops and the solid scheme's (every formulation);
+//! - the hourglass viscosity's heating (its heating loop) with its force in the solid scheme.
 //!
 //! Each identity follows from the pair's weight being symmetric and `gW` antisymmetric, with the
 //! factor 1/2 of the energy terms splitting each pair's work between its two particles. So these
@@ -16,16 +15,24 @@
 //! random densities and masses, in compression with shear, all particles evolving (every pair is
 //! seen from both sides).
 
+//!
+//! The heating and the forces are taken from the schemes the solver builds (`scheme::gas`,
+//! `scheme::solid`), so that these pin the terms in the lists a run uses.
+
+#[path = "common/schemes.rs"]
+mod schemes;
+
 use sph_core::contact::ContactPairs;
 use sph_core::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
 use sph_core::hourglass::Hourglass;
 use sph_core::kernel::CubicSpline;
-use sph_core::neighbours::{NeighbourList, NeighbourSearch};
-use sph_core::rates::{
-    accelerations, hourglass_heating, kinematics, solid_accelerations, solid_kinematics, Kinematics,
-};
-use sph_core::viscosity::Monaghan;
-use sph_core::{Matrix, Particles, Real, Vector};
+use sph_core::neighbours::NeighbourSearch;
+use sph_core::pair::{self, Input, Rates};
+use sph_core::terms::VelocityGradient;
+use sph_core::viscosity::{Monaghan, Viscosity};
+use sph_core::{EnergyForm, Matrix, Particles, Real, Settings, Vector};
+
+use schemes::{bare, heating, minus};
 
 const N: usize = 16;
 const DX: Real = 0.1;
@@ -68,32 +75,12 @@ fn balance(p: &Particles<2>, heat: &[Real], a: &[Vector<2>]) -> (Real, Real) {
     (heating + work, scale)
 }
 
-fn gas_accelerations<F: Discretisation, const MONAGHAN: bool>(
-    p: &Particles<2>,
-    list: &NeighbourList,
-    m: &Monaghan,
-) -> Vec<Vector<2>> {
-    let mut a = vec![Vector::<2>::zeros(); p.active];
-    accelerations::<2, CubicSpline, F, MONAGHAN>(p, list, m, &mut a);
-    a
-}
-
-fn gas_heating<F: Discretisation, const SYMMETRIC: bool, const MONAGHAN: bool>(
-    p: &Particles<2>,
-    list: &NeighbourList,
-    m: &Monaghan,
-) -> Vec<Real> {
-    let mut k = vec![Kinematics::default(); p.active];
-    kinematics::<2, CubicSpline, F, SYMMETRIC, MONAGHAN>(p, list, 0.0, m, &mut k);
-    k.iter().map(|k| k.pair_energy_rate).collect()
-}
-
 #[test]
 fn the_symmetric_energy_equation_is_the_work_of_the_conventional_pressure_force() {
     let (p, search) = scene();
-    let m = Monaghan::default();
-    let heat = gas_heating::<Conventional, true, false>(&p, search.list(), &m);
-    let a = gas_accelerations::<Conventional, false>(&p, search.list(), &m);
+    let settings = Settings { energy: EnergyForm::Symmetric, ..bare() };
+    let (k, a) = schemes::gas::<2, Conventional>(&p, search.list(), &settings);
+    let heat = heating(&k);
     let (imbalance, scale) = balance(&p, &heat, &a);
     println!("symmetric energy: heat + work = {imbalance:.2e} of {scale:.2e}");
     assert!(scale > 0.0 && imbalance.abs() < 1e-12 * scale, "heat + work = {imbalance:e} of {scale:e}");
@@ -101,11 +88,11 @@ fn the_symmetric_energy_equation_is_the_work_of_the_conventional_pressure_force(
 
 fn monaghan_in_the_gas_loops<F: Discretisation>() {
     let (p, search) = scene();
-    let m = Monaghan::default();
-    let heat = gas_heating::<F, false, true>(&p, search.list(), &m);
-    let with = gas_accelerations::<F, true>(&p, search.list(), &m);
-    let without = gas_accelerations::<F, false>(&p, search.list(), &m);
-    let viscous: Vec<Vector<2>> = with.iter().zip(&without).map(|(a, b)| a - b).collect();
+    let monaghan = Settings { viscosity: Viscosity::Monaghan(Monaghan::default()), ..bare() };
+    let (k, with) = schemes::gas::<2, F>(&p, search.list(), &monaghan);
+    let (_, without) = schemes::gas::<2, F>(&p, search.list(), &bare());
+    let heat = heating(&k);
+    let viscous = minus(&with, &without);
     let (imbalance, scale) = balance(&p, &heat, &viscous);
     let total: Real = (0..p.active).map(|i| p.mass[i] * heat[i]).sum();
     println!("{}: Monaghan heating {total:.4e}, heat + work = {imbalance:.2e}", F::NAME);
@@ -121,58 +108,13 @@ fn monaghan_heating_in_the_gas_loop_is_the_work_of_its_force() {
     monaghan_in_the_gas_loops::<MovingFrameForm2>();
 }
 
-/// The solid loops' accelerations with zero stress and the given options.
-fn solid_force<F: Discretisation>(
-    p: &Particles<2>,
-    list: &NeighbourList,
-    monaghan: Option<&Monaghan>,
-    hourglass: Option<(&Hourglass, &[Matrix<2>], Real)>,
-) -> Vec<Vector<2>> {
-    let stress = vec![Matrix::<2>::zeros(); p.len()];
-    let mut a = vec![Vector::<2>::zeros(); p.active];
-    solid_accelerations::<2, CubicSpline, F>(
-        p,
-        &stress,
-        list,
-        &ContactPairs::none(),
-        None,
-        monaghan,
-        hourglass,
-        &mut a,
-    );
-    a
-}
-
-/// `rates::solid_kinematics` of `p`: the pair energy rates and the velocity gradients.
-fn solid_rates<F: Discretisation>(
-    p: &Particles<2>,
-    list: &NeighbourList,
-    monaghan: Option<&Monaghan>,
-) -> (Vec<Real>, Vec<Matrix<2>>) {
-    let n = p.len();
-    let mut k = vec![Kinematics::default(); n];
-    let (mut l, mut c) = (vec![Matrix::<2>::zeros(); n], vec![Matrix::<2>::identity(); n]);
-    solid_kinematics::<2, CubicSpline, F>(
-        p,
-        list,
-        0.0,
-        &ContactPairs::none(),
-        monaghan,
-        false,
-        &mut k,
-        &mut l,
-        &mut c,
-    );
-    (k.iter().map(|k| k.pair_energy_rate).collect(), l)
-}
-
 fn monaghan_in_the_solid_loops<F: Discretisation>() {
     let (p, search) = scene();
-    let m = Monaghan::default();
-    let (heat, _) = solid_rates::<F>(&p, search.list(), Some(&m));
-    let with = solid_force::<F>(&p, search.list(), Some(&m), None);
-    let without = solid_force::<F>(&p, search.list(), None, None);
-    let viscous: Vec<Vector<2>> = with.iter().zip(&without).map(|(a, b)| a - b).collect();
+    let monaghan = Settings { viscosity: Viscosity::Monaghan(Monaghan::default()), ..bare() };
+    let (k, with) = schemes::solid::<2, F>(&p, search.list(), &monaghan);
+    let (_, without) = schemes::solid::<2, F>(&p, search.list(), &bare());
+    let heat = heating(&k);
+    let viscous = minus(&with, &without);
     let (imbalance, scale) = balance(&p, &heat, &viscous);
     let total: Real = (0..p.active).map(|i| p.mass[i] * heat[i]).sum();
     println!("{}, solid: Monaghan heating {total:.4e}, heat + work = {imbalance:.2e}", F::NAME);
@@ -187,28 +129,48 @@ fn monaghan_heating_in_the_solid_loop_is_the_work_of_its_force() {
     monaghan_in_the_solid_loops::<MovingFrameForm2>();
 }
 
+/// The velocity gradients `L_i = -(1/rho_i) sum_j w_ij v_ij (x) gW` of formulation `F`, as the
+/// solid scheme takes them without the gradient correction (its hourglass terms read these).
+fn velocity_gradients<F: Discretisation>(p: &Particles<2>, search: &NeighbourSearch<2>) -> Vec<Matrix<2>> {
+    let mut l = vec![Matrix::<2>::zeros(); p.len()];
+    let collect = |i: usize, s: &Rates<2>, o: &mut Matrix<2>| *o = s.gradient / p.thermo[i].density;
+    let term = VelocityGradient::<F>::default();
+    pair::rates::<2, CubicSpline, _, _, _>(
+        &Input::of(p, 0.0),
+        search.list(),
+        &ContactPairs::none(),
+        &term,
+        &mut l[..],
+        &collect,
+    );
+    l
+}
+
+/// The hourglass heating and force of formulation `F`: the term's own heating loop on the
+/// scheme's velocity gradients, and its force from the scheme with the term on and off.
+fn hourglass<F: Discretisation>(
+    p: &Particles<2>,
+    search: &NeighbourSearch<2>,
+    hg: Hourglass,
+) -> (Vec<Real>, Vec<Vector<2>>) {
+    let l = velocity_gradients::<F>(p, search);
+    let mut heat = vec![0.0; p.len()];
+    let input = Input { gradient: &l, ..Input::of(p, 0.0) };
+    pair::heating::<2, CubicSpline, _, _>(&input, search.list(), &ContactPairs::none(), &hg, &mut heat);
+    let (_, with) = schemes::solid::<2, F>(p, search.list(), &Settings { hourglass: Some(hg), ..bare() });
+    let (_, without) = schemes::solid::<2, F>(p, search.list(), &bare());
+    (heat, minus(&with, &without))
+}
+
 #[test]
 fn the_hourglass_heating_is_the_work_of_the_hourglass_viscosity() {
     let (p, search) = scene();
-    let list = search.list();
-    // The velocity gradients of the step, as the solver passes them; the identity holds for any.
-    let (_, l) = solid_rates::<Conventional>(&p, list, None);
     let hg = Hourglass::default();
-    let mut heat = vec![0.0; p.len()];
-    hourglass_heating::<2, CubicSpline>(&p, list, 0.0, &ContactPairs::none(), &hg, &l, &mut heat);
-    for f in [Conventional::NAME, MovingFrameForm1::NAME] {
-        let (with, without) = if f == Conventional::NAME {
-            (
-                solid_force::<Conventional>(&p, list, None, Some((&hg, &l, 0.0))),
-                solid_force::<Conventional>(&p, list, None, None),
-            )
-        } else {
-            (
-                solid_force::<MovingFrameForm1>(&p, list, None, Some((&hg, &l, 0.0))),
-                solid_force::<MovingFrameForm1>(&p, list, None, None),
-            )
-        };
-        let viscous: Vec<Vector<2>> = with.iter().zip(&without).map(|(a, b)| a - b).collect();
+    for (f, (heat, viscous)) in [
+        (Conventional::NAME, hourglass::<Conventional>(&p, &search, hg)),
+        (MovingFrameForm1::NAME, hourglass::<MovingFrameForm1>(&p, &search, hg)),
+        (MovingFrameForm2::NAME, hourglass::<MovingFrameForm2>(&p, &search, hg)),
+    ] {
         let (imbalance, scale) = balance(&p, &heat, &viscous);
         println!("{f}: hourglass heat + work = {imbalance:.2e} of {scale:.2e}");
         assert!(

@@ -1,6 +1,6 @@
 //! The moving-frame term of the momentum equation, `T_i = -sum_j (m_j / rho_j) v_ij (v_ij . gW)`
 //! (DESIGN.md section 3), on manufactured velocity fields: what the term itself must be, in the
-//! gas pair loop (`rates::accelerations`) and the solid one (`rates::solid_accelerations`), with
+//! fluid scheme's force loop (`scheme::gas`) and the solid scheme's (`scheme::solid`), with
 //! the pressure and the stress zero so that the term is all the loops add.
 //!
 //! 1. Against the formula, evaluated here independently (its own pair loop over all particles,
@@ -29,12 +29,11 @@
 //!    at `h = 2 dx` (3.7e-3 and 2.7e-3 of its largest value), and it converges: ten and forty
 //!    times closer at `h = 3 dx`.
 
-use sph_core::contact::ContactPairs;
+#[path = "common/schemes.rs"]
+mod schemes;
+
 use sph_core::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
-use sph_core::kernel::CubicSpline;
 use sph_core::neighbours::NeighbourSearch;
-use sph_core::rates::{accelerations, solid_accelerations};
-use sph_core::viscosity::Monaghan;
 use sph_core::{Matrix, Particles, Real, Vector};
 use std::f64::consts::PI;
 
@@ -200,20 +199,8 @@ fn pair_loops<const D: usize, F: Discretisation>(p: &Particles<D>) -> (Vec<Vecto
     let support = 2.0 * p.smoothing_length.iter().cloned().fold(0.0, Real::max);
     let mut search = NeighbourSearch::<D>::new(support, 0.1 * support);
     search.build(&p.position, p.active);
-    let mut gas = vec![Vector::<D>::zeros(); p.active];
-    accelerations::<D, CubicSpline, F, false>(p, search.list(), &Monaghan::default(), &mut gas);
-    let stress = vec![Matrix::<D>::zeros(); p.len()];
-    let mut solid = vec![Vector::<D>::zeros(); p.active];
-    solid_accelerations::<D, CubicSpline, F>(
-        p,
-        &stress,
-        search.list(),
-        &ContactPairs::none(),
-        None,
-        None,
-        None,
-        &mut solid,
-    );
+    let (_, gas) = schemes::gas::<D, F>(p, search.list(), &schemes::bare());
+    let (_, solid) = schemes::solid::<D, F>(p, search.list(), &schemes::bare());
     (gas, solid)
 }
 
