@@ -35,7 +35,8 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 MUTANTS_FILE=${MUTANTS_FILE:-$ROOT/scripts/mutants.txt}
 DEFAULT_TARGETS="--test validation_moving_frame_term;--test conservation_pair_terms;\
---test validation_strength;--lib;--test kernel_identities;--test formulation_identities;\
+--test validation_strength;--test validation_conductivity;--lib;--test kernel_identities;\
+--test formulation_identities;\
 --test conservation;--test validation_sod;--test validation_moving_frame_3d;\
 --test validation_elastic_wave;--test validation_block;--test galilean_invariance;\
 --test parallel_determinism;--test regression_free_expansion;\
