@@ -24,7 +24,7 @@ fn within_ten_percent(value: f64, measured: f64) -> bool {
 
 /// Mass in SPH is carried by particles of constant mass, so its total cannot change; what can go
 /// wrong is where the density says it is. Form 1's continuity equation is the time derivative of
-/// the summation density `sum_j m_j W_ij` (for constant h; DESIGN.md section 3), so the density
+/// the summation density `sum_j m_j W_ij` (for constant h; docs/theory.md, section 2), so the density
 /// it integrates must stay that sum, up to the time integration's error: measured 3.3e-3 at the
 /// case's Courant number 0.6 (the same at 100, 200 and 400 particles: the error is made where
 /// the shock moves particles by a fixed fraction of h per step), 1.4e-3 at 0.3 and 2.9e-4 at

@@ -1,5 +1,5 @@
 //! The moving-frame term of the momentum equation, `T_i = -sum_j (m_j / rho_j) v_ij (v_ij . gW)`
-//! (DESIGN.md section 3), on manufactured velocity fields: what the term itself must be, in the
+//! (docs/theory.md, section 2), on manufactured velocity fields: what the term itself must be, in the
 //! fluid scheme's force loop (`scheme::gas`) and the solid scheme's (`scheme::solid`), with
 //! the pressure and the stress zero so that the term is all the loops add.
 //!

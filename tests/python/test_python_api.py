@@ -246,7 +246,7 @@ def test_diagnostics_are_the_conserved_totals():
     assert d["internal_energy"] == pytest.approx(np.sum(m * e), rel=1e-12)
     assert d["total_energy"] == pytest.approx(np.sum(m * (0.5 * np.sum(v * v, axis=1) + e)), rel=1e-12)
     assert d["time"] == 0.2 and d["step"] == sim.step_count
-    # And what they must be: the gas's mass (DESIGN.md section 5); the walls' impulse
+    # And what they must be: the gas's mass (docs/theory.md, section 9.1); the walls' impulse
     # t (p_L - p_R), which conventional SPH keeps to round-off while no wave has reached the
     # walls' neighbours (at 100 particles the smoothed waves touch them by t = 0.2: 1.3e-8
     # measured, against 3e-15 at 400); and the total energy, which drifts by +1.10e-3 (measured;

@@ -9,7 +9,7 @@
 //! a trait object. A loop is then compiled as its own body over a range, and rayon's machinery
 //! once for the whole solver instead of once per loop, which matters because the schemes are
 //! compiled for every combination of dimension, kernel, formulation and pair terms. The cost is
-//! one indirect call per range of [`MIN_ITEMS_PER_TASK`] items.
+//! one indirect call per range of about [`MIN_ITEMS_PER_TASK`] items (see [`split`]).
 
 use std::ops::Range;
 
@@ -20,12 +20,28 @@ use crate::types::Real;
 /// Below this many items per task, splitting a loop costs more than it saves.
 const MIN_ITEMS_PER_TASK: usize = 512;
 
+/// How `0..n` is cut into tasks: `(tasks, size)`, ranges of `size` items (the last one shorter).
+/// The task count is a multiple of the thread count, with at least [`MIN_ITEMS_PER_TASK`] items
+/// a task where there are that many, so that every thread gets the same share: 2,132 particles
+/// on 2 threads are 6 tasks of 356, where fixed tasks of 512 would give one thread 3 of 5. The
+/// cut decides only who computes an item, never what it computes, so the results do not depend
+/// on it.
+fn split(n: usize) -> (usize, usize) {
+    if n == 0 {
+        return (0, 1);
+    }
+    let threads = rayon::current_num_threads().max(1);
+    let tasks = threads * n.div_ceil(threads * MIN_ITEMS_PER_TASK);
+    let size = n.div_ceil(tasks);
+    (n.div_ceil(size), size)
+}
+
 /// Calls `body(range)` for disjoint ranges covering `0..n`, in parallel.
 fn run(n: usize, body: &(dyn Fn(Range<usize>) + Sync)) {
-    let tasks = n.div_ceil(MIN_ITEMS_PER_TASK);
+    let (tasks, size) = split(n);
     (0..tasks).into_par_iter().for_each(|t| {
-        let start = t * MIN_ITEMS_PER_TASK;
-        body(start..(start + MIN_ITEMS_PER_TASK).min(n));
+        let start = t * size;
+        body(start..(start + size).min(n));
     });
 }
 
@@ -156,10 +172,11 @@ pub fn min_of<F>(n: usize, f: F) -> Real
 where
     F: Fn(usize) -> Real + Sync + Send,
 {
-    let mut partial = vec![Real::INFINITY; n.div_ceil(MIN_ITEMS_PER_TASK)];
+    let (tasks, size) = split(n);
+    let mut partial = vec![Real::INFINITY; tasks];
     for_each_mut(&mut partial, |t, m| {
-        let start = t * MIN_ITEMS_PER_TASK;
-        *m = (start..(start + MIN_ITEMS_PER_TASK).min(n)).map(&f).fold(Real::INFINITY, Real::min);
+        let start = t * size;
+        *m = (start..(start + size).min(n)).map(&f).fold(Real::INFINITY, Real::min);
     });
     partial.into_iter().fold(Real::INFINITY, Real::min)
 }
@@ -170,10 +187,11 @@ pub fn max_of<F>(n: usize, f: F) -> Real
 where
     F: Fn(usize) -> Real + Sync + Send,
 {
-    let mut partial = vec![0.0; n.div_ceil(MIN_ITEMS_PER_TASK)];
+    let (tasks, size) = split(n);
+    let mut partial = vec![0.0; tasks];
     for_each_mut(&mut partial, |t, m| {
-        let start = t * MIN_ITEMS_PER_TASK;
-        *m = (start..(start + MIN_ITEMS_PER_TASK).min(n)).map(&f).fold(0.0, Real::max);
+        let start = t * size;
+        *m = (start..(start + size).min(n)).map(&f).fold(0.0, Real::max);
     });
     partial.into_iter().fold(0.0, Real::max)
 }
@@ -268,5 +286,21 @@ mod tests {
             assert!(v.iter().all(|&c| c == 1), "{n}");
             assert!(w.iter().enumerate().all(|(i, &j)| i == j), "{n}");
         }
+    }
+
+    #[test]
+    fn the_split_covers_the_range_in_equal_shares_per_thread() {
+        let threads = rayon::current_num_threads();
+        for n in [1, 7, 511, 512, 513, 2132, 5000, 100_003] {
+            let (tasks, size) = split(n);
+            // Covers 0..n with no empty task.
+            assert!(tasks * size >= n && (tasks - 1) * size < n, "{n}: {tasks} x {size}");
+            // Tasks of at least MIN_ITEMS_PER_TASK where n allows, at most twice as big.
+            assert!(size <= 2 * MIN_ITEMS_PER_TASK.max(n.div_ceil(threads)), "{n}: {size}");
+            if n >= threads * MIN_ITEMS_PER_TASK {
+                assert!(size >= MIN_ITEMS_PER_TASK / 2, "{n}: {size}");
+            }
+        }
+        assert_eq!(split(0).0, 0);
     }
 }
