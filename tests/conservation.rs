@@ -38,7 +38,7 @@ fn form1_density_stays_the_summation_density_of_the_masses() {
         let s = &run.state;
         let x: Vec<Vector<1>> = s.position().iter().map(|&x| Vector::<1>::new(x)).collect();
         let mut rho = vec![0.0; s.active];
-        summation_density::<1, CubicSpline>(&x, &s.mass(), &s.smoothing_length(), &mut rho);
+        summation_density::<1, CubicSpline>(&x, s.mass(), s.smoothing_length(), &mut rho);
         let worst = (0..s.active).map(|i| (s.density()[i] / rho[i] - 1.0).abs()).fold(0.0, f64::max);
         println!("{f}, Courant {courant}: density / summation density - 1 up to {worst:.3e}");
         worst

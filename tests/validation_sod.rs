@@ -137,7 +137,7 @@ fn plateau_between_contact_and_shock_within_3_percent() {
             (0..s.active).filter(|&i| s.position()[i] > a && s.position()[i] < b).collect();
         assert!(inside.len() > 10, "{formulation}: only {} particles on the plateau", inside.len());
         let mean = |v: &[f64]| inside.iter().map(|&i| v[i]).sum::<f64>() / inside.len() as f64;
-        let (p, u) = (mean(&s.pressure()), mean(&s.velocity()));
+        let (p, u) = (mean(s.pressure()), mean(s.velocity()));
         println!(
             "{formulation}: plateau p {p:.5} (p* {:.5}), u {u:.5} (u* {:.5})",
             star.pressure, star.velocity

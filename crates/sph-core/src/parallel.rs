@@ -5,11 +5,11 @@
 //! how many threads run the loop, or in which order; a test pins that 1 and N threads give
 //! bit-identical runs. The only reductions are `min` and `max`, which are exact in any order.
 //!
-//! All loops go through one driver, [`run`], which hands disjoint index ranges to rayon through
+//! All loops go through one driver, `run`, which hands disjoint index ranges to rayon through
 //! a trait object. A loop is then compiled as its own body over a range, and rayon's machinery
 //! once for the whole solver instead of once per loop, which matters because the schemes are
 //! compiled for every combination of dimension, kernel, formulation and pair terms. The cost is
-//! one indirect call per range of about [`MIN_ITEMS_PER_TASK`] items (see [`split`]).
+//! one indirect call per range of about `MIN_ITEMS_PER_TASK` (512) items; the cut is `split`.
 
 use std::ops::Range;
 

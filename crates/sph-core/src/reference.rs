@@ -46,7 +46,7 @@ fn for_reference_pairs<const D: usize, K: Kernel>(
 /// The corrected deformation gradient `F_i = (sum_j V_j x_ji (x) g_ij) (sum_j V_j X_ji (x) g_ij)^-1`
 /// from the reference positions `reference` (`X`) to the current ones, with `g_ij` the kernel
 /// gradient at the reference separation and `V_j = m_j / rho_j`, over the pairs of
-/// [`for_reference_pairs`]; exact for every affine map. Where the reference sum is nearly
+/// `for_reference_pairs`; exact for every affine map. Where the reference sum is nearly
 /// singular the uncorrected sum is kept.
 pub fn deformation_gradient<const D: usize, K: Kernel>(
     particles: &Particles<D>,

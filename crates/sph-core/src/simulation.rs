@@ -466,7 +466,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.check(self.steps)
     }
 
-    /// 1. kick: `v^{n+1/2} = v^{n-1/2} + kick a^n`; 2. drift: `x^{n+1} = x^n + dt v^{n+1/2}`
+    /// The kick `v^{n+1/2} = v^{n-1/2} + kick a^n`, then the drift `x^{n+1} = x^n + dt v^{n+1/2}`
     /// (boundary particles drift with their own velocity).
     fn kick_and_drift(&mut self, kick: Real, dt: Real) {
         let p = &mut self.particles;

@@ -710,7 +710,7 @@ pub struct RigidRow {
     pub stress_first_step: (Real, Real),
     /// The largest `|rho - rho0| / rho0` over the run.
     pub density_change: Real,
-    /// The largest von Mises stress over the run, interior and surface [Mbar].
+    /// The largest von Mises stress over the run, interior and surface (Mbar).
     pub stress: (Real, Real),
     /// The largest velocity error against the rigid motion over the run, over the motion's
     /// largest speed (zero for rest: then in cm/us).
@@ -719,12 +719,12 @@ pub struct RigidRow {
     pub energy_change: Real,
     /// Angular momentum change over the initial one (rotation only).
     pub angular_momentum_change: Real,
-    /// The centrifugal stress scale `rho omega^2 a^2` (rotation; zero otherwise) [Mbar].
+    /// The centrifugal stress scale `rho omega^2 a^2` (rotation; zero otherwise) (Mbar).
     pub centrifugal: Real,
 }
 
 const SQUARE_HALF: Real = 0.2;
-/// The shear modulus G of the study's steel, E / (2 (1 + nu)) with E = 2.1 and nu = 0.3 [Mbar].
+/// The shear modulus G of the study's steel, E / (2 (1 + nu)) with E = 2.1 and nu = 0.3 (Mbar).
 pub const STEEL_SHEAR: Real = 0.8076923076923077;
 
 /// Runs the elastic square in `motion` to `t_end` with `formulation`, sampling `samples` times.
@@ -1143,7 +1143,7 @@ pub fn summation_of(st: &State) -> Vec<Real> {
     fn go<const D: usize>(st: &State) -> Vec<Real> {
         let x: Vec<Vector<D>> = st.position().chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
         let mut rho = vec![0.0; st.active];
-        summation_density::<D, CubicSpline>(&x, &st.mass(), &st.smoothing_length(), &mut rho);
+        summation_density::<D, CubicSpline>(&x, st.mass(), st.smoothing_length(), &mut rho);
         rho
     }
     match st.dimension {
@@ -1256,7 +1256,7 @@ pub struct LongRow {
     pub formulation: String,
     /// What was run.
     pub label: String,
-    /// The period used to normalise [s].
+    /// The period used to normalise (s).
     pub period: Real,
     /// The run.
     pub outcome: Outcome,
