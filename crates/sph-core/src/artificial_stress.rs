@@ -70,6 +70,8 @@ impl ArtificialStress {
 /// The artificial stress force `sum_j m_j (R_i + R_j) f_ij^n gW` over the pairs coupled as one
 /// continuum, from the scheme's tensors `R_i` ([`Input::artificial`]).
 impl<const D: usize> PairTerm<D> for ArtificialStress {
+    const KERNEL_VALUE: bool = true;
+
     #[inline(always)]
     fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
         if pair.coupled {

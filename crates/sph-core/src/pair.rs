@@ -40,7 +40,8 @@ pub struct Pair<const D: usize> {
     pub r: Real,
     /// The mean smoothing length `(h_i + h_j) / 2`.
     pub h_ij: Real,
-    /// `W(r, h_ij)`.
+    /// `W(r, h_ij)`, where a term of the loop reads it ([`PairTerm::KERNEL_VALUE`]; zero
+    /// otherwise).
     pub w: Real,
     /// `grad_i W_ij`.
     pub g: Vector<D>,
@@ -138,6 +139,10 @@ impl<const D: usize> Default for Rates<D> {
 /// in; the others do nothing and compile to nothing. Tuples of terms are terms, applied in
 /// order, which is how a scene's term list is built.
 pub trait PairTerm<const D: usize>: Copy + Send + Sync + std::fmt::Debug + 'static {
+    /// Whether the term reads the kernel's value [`Pair::w`]; the loops evaluate it only for a
+    /// list with such a term (the others read only the gradient).
+    const KERNEL_VALUE: bool = false;
+
     /// Adds the pair's part of `i`'s first-loop sums.
     #[inline(always)]
     fn rates<K: Kernel>(&self, _input: &Input<'_, D>, _own: &Own<D>, _pair: &Pair<D>, _sum: &mut Rates<D>) {}
@@ -163,6 +168,7 @@ impl<const D: usize> PairTerm<D> for () {}
 macro_rules! tuple_terms {
     ($($t:ident . $n:tt),+) => {
         impl<const D: usize, $($t: PairTerm<D>),+> PairTerm<D> for ($($t,)+) {
+            const KERNEL_VALUE: bool = false $(|| $t::KERNEL_VALUE)+;
             #[inline(always)]
             fn rates<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Rates<D>) {
                 $(self.$n.rates::<K>(input, own, pair, sum);)+
@@ -218,13 +224,15 @@ impl Coupling for crate::contact::ContactPairs {
 }
 
 /// Calls `f` with each pair of `i` in `row` that lies within the kernel's support. With
-/// `HALF_STEP` the pairs are placed at the half step, `x_ij - v_ij half_dt`.
+/// `HALF_STEP` the pairs are placed at the half step, `x_ij - v_ij half_dt`; with `value` the
+/// kernel's value is evaluated too (only a list with a term that reads it asks for it).
 #[inline(always)]
 pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool>(
     input: &Input<'_, D>,
     coupling: &C,
     i: usize,
     row: &[u32],
+    value: bool,
     mut f: impl FnMut(&Pair<D>),
 ) {
     let (x, v, h) = (input.x, input.v, input.h);
@@ -247,7 +255,7 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
             r2,
             r,
             h_ij,
-            w: K::value::<D>(r, h_ij),
+            w: if value { K::value::<D>(r, h_ij) } else { 0.0 },
             g: K::gradient::<D>(&x_ij, r, h_ij),
             coupled: coupling.coupled(input.body, i, j),
         });
@@ -268,7 +276,7 @@ pub fn rates<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, R: parallel
     parallel::for_each_row(out, |i, row| {
         let own = Own { i, thermo: input.thermo[i] };
         let mut sum = Rates::default();
-        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), |pair| {
+        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
             terms.rates::<K>(input, &own, pair, &mut sum)
         });
         finish(i, &sum, row);
@@ -286,7 +294,7 @@ pub fn heating<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
     parallel::for_each_mut(out, |i, o| {
         let own = Own { i, thermo: input.thermo[i] };
         let mut sum = 0.0;
-        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), |pair| {
+        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
             terms.heating::<K>(input, &own, pair, &mut sum)
         });
         *o = sum;
@@ -304,7 +312,7 @@ pub fn forces<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
     parallel::for_each_mut(out, |i, o| {
         let own = Own { i, thermo: input.thermo[i] };
         let mut sum = Vector::<D>::zeros();
-        for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), |pair| {
+        for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
             terms.force::<K>(input, &own, pair, &mut sum)
         });
         *o = sum;
