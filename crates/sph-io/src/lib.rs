@@ -6,6 +6,7 @@
 #![deny(missing_docs)]
 
 pub mod contents;
+mod global_heap;
 pub mod history;
 pub mod restart;
 pub mod snapshot;

@@ -649,9 +649,9 @@ fn reading_something_else_is_a_format_error() {
         other => panic!("expected a format error, got {other:?}"),
     }
     match read_snapshot(&directory.path().join("missing.h5")) {
-        Err(error @ SnapshotError::Hdf5 { .. }) => {
+        Err(error @ SnapshotError::Io { .. }) => {
             assert!(error.to_string().contains("missing.h5"));
         }
-        other => panic!("expected an HDF5 error, got {other:?}"),
+        other => panic!("expected an I/O error, got {other:?}"),
     }
 }
