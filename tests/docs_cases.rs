@@ -1,14 +1,14 @@
 //! `docs/cases.md` documents every key the case schema accepts: a case with every optional key
 //! set is serialised, and each key it holds must appear in the document as `key`.
 
-use sph_core::case::Case;
+use sph_core::case::{Case, RelativePath};
 
 #[test]
 fn every_case_key_is_documented() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/sod.toml")).expect("case");
     let mut case = Case::from_toml_str(&text, &[]).expect("valid");
     case.simulation.max_steps = Some(10);
-    case.output.directory = Some("out/x".into());
+    case.output.directory = Some(RelativePath::new("out/x").expect("a relative path"));
     case.output.interval = Some(0.1);
     case.bodies[0].spacing = Some(0.01);
     case.bodies[0].velocity = Some(vec![0.0]);

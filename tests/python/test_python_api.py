@@ -384,6 +384,39 @@ def test_case_errors_carry_the_cli_message(edit, tmp_path):
     assert str(error.value) == f"in {bad}: {from_text.value}"
 
 
+@pytest.mark.parametrize("name", ["../../sec-escape", "/tmp/sec-abs"])
+def test_a_case_name_that_is_a_path_is_refused_as_by_the_cli(name, tmp_path):
+    # Issue 21: a case file cannot choose where its output goes; `sph.Case` refuses the same
+    # names as the CLI, with the same message, in every way a case is made or changed.
+    bad = tmp_path / "received.toml"
+    bad.write_text(SOD.read_text().replace('name = "sod"', f"name = {json.dumps(name)}", 1))
+    line = SOD.read_text().splitlines().index('name = "sod"') + 1
+    cli = subprocess.run([str(SPH), str(bad), "--quiet"], cwd=tmp_path, capture_output=True, text=True)
+    assert cli.returncode == 2
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["received.toml"]
+    with pytest.raises(sph.CaseError) as error:
+        sph.Case.from_toml(bad)
+    assert cli.stderr.strip() == f"error: {error.value}"
+    assert error.value.key == "simulation.name" and error.value.line == line
+    with pytest.raises(sph.CaseError) as error:
+        sph.Case.from_str(bad.read_text())
+    assert error.value.key == "simulation.name"
+    case = sph.Case.from_toml(SOD)
+    with pytest.raises(sph.CaseError) as error:
+        case.set("simulation.name", name)
+    assert error.value.key == "simulation.name" and case == sph.Case.from_toml(SOD)
+    d = case.to_dict()
+    d["simulation"]["name"] = name
+    with pytest.raises(sph.CaseError) as error:
+        sph.Case.from_dict(d)
+    assert error.value.key == "simulation.name"
+    d["simulation"]["name"] = "sod"
+    d["output"]["directory"] = name
+    with pytest.raises(sph.CaseError) as error:
+        sph.Case.from_dict(d)
+    assert error.value.key == "output.directory"
+
+
 def test_set_errors_carry_the_cli_message(tmp_path):
     for assignment in ["simulation.formulation=moving-frame-form3", "simulation.courant=0", "bodies.9.density=1"]:
         cli = run_cli(SOD, "--output", tmp_path / "out", "--quiet", "--set", assignment, check=False)

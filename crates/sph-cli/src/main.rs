@@ -144,8 +144,9 @@ fn load(path: &Path, set: &[String]) -> Result<Case, ExitCode> {
         eprintln!("error: in {}: {e}", path.display());
         ExitCode::from(2)
     })?;
-    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run").to_string();
-    case.simulation.name.get_or_insert(stem);
+    // A case without a name is named after its file, made a valid name (`my case.toml` runs as
+    // `my_case`): the user's own file name never makes an unrunnable case.
+    case.name_after_file(path);
     Ok(case)
 }
 
@@ -154,8 +155,8 @@ fn run_command(path: &Path, output: Option<&Path>, force: bool, common: &Common)
         Ok(c) => c,
         Err(code) => return code,
     };
-    let name = case.simulation.name.clone().unwrap_or_default();
-    let dir = run::output_directory(&case, output, &name);
+    let name = case.name().to_string();
+    let dir = run::output_directory(&case, output);
     let mut monitor = Console::new(common.quiet);
     let result = run::run(&case, &dir, force, &mut monitor);
     monitor.finish();

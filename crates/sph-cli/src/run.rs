@@ -108,15 +108,18 @@ impl Monitor for Quiet<'_> {
     }
 }
 
-/// The output directory of a case: `--output`, else `output.directory`, else `out/<name>`.
-pub fn output_directory(case: &Case, override_dir: Option<&Path>, default_name: &str) -> PathBuf {
+/// The output directory of a case: `--output` (the user's choice, anywhere), else the case's
+/// `output.directory`, else `out/<name>`. The last two come from the case file and are relative
+/// paths below the current directory: the case schema admits no other (see
+/// [`sph_core::case::names`]).
+pub fn output_directory(case: &Case, override_dir: Option<&Path>) -> PathBuf {
     if let Some(dir) = override_dir {
         return dir.to_path_buf();
     }
     if let Some(dir) = &case.output.directory {
-        return PathBuf::from(dir);
+        return PathBuf::from(dir.as_str());
     }
-    Path::new("out").join(case.simulation.name.as_deref().unwrap_or(default_name))
+    Path::new("out").join(case.name())
 }
 
 /// Whether a file is one that a run writes (and so may replace).
@@ -166,7 +169,7 @@ pub fn prepare_directory(dir: &Path, name: &str, force: bool) -> Result<Option<S
 /// be there).
 pub fn run(case: &Case, dir: &Path, force: bool, monitor: &mut dyn Monitor) -> Result<Summary, RunError> {
     let solver = scene::build(case)?;
-    let name = case.simulation.name.clone().unwrap_or_else(|| "run".into());
+    let name = case.name().to_string();
     if let Some(line) = prepare_directory(dir, &name, force)? {
         monitor.message(&line);
     }
@@ -199,7 +202,7 @@ pub fn restart(dir: &Path, overrides: &[String], monitor: &mut dyn Monitor) -> R
         other => RunError::Directory(other.to_string()),
     })?;
     let solver = scene::resume(&case, &state)?;
-    let name = case.simulation.name.clone().unwrap_or_else(|| "run".into());
+    let name = case.name().to_string();
     let output = Output::reopen(dir, &name, solver.dimension(), state.time)?;
     monitor.message(&format!("restarting `{name}` at t = {:e}, step {}", state.time, state.steps));
     drive(&case, solver, output, monitor)

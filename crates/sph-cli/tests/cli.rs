@@ -189,6 +189,76 @@ fn an_unknown_key_in_the_file_is_reported_with_its_line() {
     assert!(!out.exists());
 }
 
+/// Every file and directory under `dir`, relative to it, sorted.
+fn tree(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(d) = pending.pop() {
+        for entry in std::fs::read_dir(&d).expect("read_dir") {
+            let path = entry.expect("an entry").path();
+            if path.is_dir() {
+                pending.push(path.clone());
+            }
+            found.push(path.strip_prefix(dir).expect("below dir").to_path_buf());
+        }
+    }
+    found.sort();
+    found
+}
+
+/// Issue 21: a case file received from someone else cannot choose where its output goes. Run
+/// from a directory two levels below a scratch root, `name = "../../sec-escape"` would have
+/// written into the root's `sec-escape`, and an absolute name anywhere on the machine (here an
+/// absolute path inside the scratch root, in place of the issue's `/tmp/sec-abs`). Both, and an
+/// `output.directory` that climbs out, exit 2 naming the key and its line, and nothing is written
+/// anywhere under the root.
+#[test]
+fn a_case_cannot_write_outside_the_output_tree() {
+    let root = tempfile::tempdir().expect("tempdir");
+    let cwd = root.path().join("a/b");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let sod = std::fs::read_to_string(repo().join("cases/sod.toml")).unwrap();
+    let absolute = root.path().join("sec-abs");
+    let absolute = absolute.to_str().unwrap();
+    let cases = [
+        (sod.replace("name = \"sod\"", "name = \"../../sec-escape\""), "simulation.name", "name = "),
+        (sod.replace("name = \"sod\"", &format!("name = {absolute:?}")), "simulation.name", "name = "),
+        (
+            sod.replace("[output]\n", "[output]\ndirectory = \"../../sec-dir\"\n"),
+            "output.directory",
+            "directory = ",
+        ),
+    ];
+    for (k, (text, key, needle)) in cases.iter().enumerate() {
+        assert_ne!(text, &sod, "case {k} was edited");
+        let case = cwd.join(format!("received_{k}.toml"));
+        std::fs::write(&case, text).unwrap();
+        let line = text.lines().position(|l| l.starts_with(needle)).unwrap() + 1;
+        let before = tree(root.path());
+        for args in [vec![case.to_str().unwrap()], vec!["run", case.to_str().unwrap(), "-q"]] {
+            let o = Command::new(env!("CARGO_BIN_EXE_sph")).args(&args).current_dir(&cwd).output().unwrap();
+            let e = stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "case {k}, {args:?}: {e}");
+            assert!(e.contains(&format!("`{key}`")) && e.contains(&format!("line {line}")), "case {k}: {e}");
+            assert_eq!(tree(root.path()), before, "case {k}, {args:?} wrote something: {e}");
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_sph"))
+            .args(["check", case.to_str().unwrap()])
+            .current_dir(&cwd)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "check, case {k}: {}", stderr(&o));
+        assert!(stderr(&o).contains(key), "check, case {k}: {}", stderr(&o));
+    }
+    // Where each would have gone: out/../../sec-escape and ../../sec-dir from a/b.
+    for escaped in
+        [root.path().join("a/sec-escape"), root.path().join("sec-abs"), root.path().join("sec-dir")]
+    {
+        assert!(!escaped.exists(), "{} was written", escaped.display());
+    }
+    assert!(!cwd.join("out").exists());
+}
+
 fn snapshot_bytes_equal(a: &Path, b: &Path) {
     let (ha, fa) = read_snapshot(a).expect("read a");
     let (hb, fb) = read_snapshot(b).expect("read b");
@@ -309,19 +379,21 @@ fn every_case_in_the_repository_checks_and_runs() {
 #[test]
 fn check_writes_nothing_and_info_prints_the_fields() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let o = sph(&[
-        "check",
-        "cases/sod.toml",
-        "--set",
-        &format!("output.directory={}", dir.path().join("x").display()),
-    ]);
+    // Run in the scratch directory, with an output directory (relative: a case's
+    // `output.directory` is resolved under the current directory) that `check` must not create.
+    let sod = repo().join("cases/sod.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["check", sod.to_str().unwrap(), "--set", "output.directory=x"])
+        .current_dir(dir.path())
+        .output()
+        .expect("run sph");
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
         text.contains("left") && text.contains("50 particles (evolving)") && text.contains("(boundary)"),
         "{text}"
     );
-    assert!(!dir.path().join("x").exists());
+    assert!(tree(dir.path()).is_empty(), "check wrote {:?}", tree(dir.path()));
     let out = dir.path().join("run");
     assert!(sph(&["cases/sod.toml", "-o", out.to_str().unwrap(), "-q"]).status.success());
     let o = sph(&["info", out.join("snapshot_0002.h5").to_str().unwrap()]);

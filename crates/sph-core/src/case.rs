@@ -26,6 +26,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::types::Real;
 
+pub mod names;
+
+pub use names::{CaseName, RelativePath};
+
 /// A whole case.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -57,9 +61,10 @@ pub struct Case {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSection {
-    /// Name of the case (default: the file's stem); names the default output directory.
+    /// Name of the case (default: the file's stem, made valid by [`CaseName::from_stem`]); names
+    /// the default output directory `out/<name>` and the XDMF index, so it is one plain file name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub name: Option<String>,
+    pub name: Option<CaseName>,
     /// Spatial dimension: 1, 2 or 3.
     pub dimension: usize,
     /// The SPH formulation.
@@ -468,9 +473,10 @@ impl Shape {
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSection {
-    /// Output directory (default `out/<case name>`).
+    /// Output directory (default `out/<case name>`): a relative path without `..`, under the
+    /// current directory; elsewhere only through the command line's `--output`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub directory: Option<String>,
+    pub directory: Option<RelativePath>,
     /// Output times (the end time is always written).
     #[serde(default)]
     pub times: Vec<Real>,
@@ -534,6 +540,20 @@ impl Case {
         case.validate()?;
         *self = case;
         Ok(())
+    }
+
+    /// The case's name: `simulation.name`, or [`CaseName::DEFAULT`] when it has none (the CLI and
+    /// `Case.from_toml` name a case after its file's stem when it has none).
+    pub fn name(&self) -> &str {
+        self.simulation.name.as_deref().unwrap_or(CaseName::DEFAULT)
+    }
+
+    /// Names the case after the stem of the file `path` (made valid by [`CaseName::from_stem`])
+    /// unless it names itself.
+    pub fn name_after_file(&mut self, path: &std::path::Path) {
+        if self.simulation.name.is_none() {
+            self.simulation.name = Some(CaseName::from_stem(path));
+        }
     }
 
     /// The case serialised back to TOML (for `run.toml` and `sph check`).
@@ -603,7 +623,7 @@ impl Case {
                 ));
             }
             match m.eos {
-                EosSection::IdealGas { gamma } if !(gamma > 1.0) => {
+                EosSection::IdealGas { gamma } if !(gamma > 1.0 && gamma.is_finite()) => {
                     return Err(CaseError::at(
                         format!("materials[{k}].eos.gamma"),
                         format!("must be greater than 1, not {gamma}"),
@@ -637,8 +657,8 @@ impl Case {
                 Some(StrengthSection::ElasticPlastic { shear_modulus, yield_stress, hardening_modulus }) => {
                     positive(&key("shear_modulus"), shear_modulus)?;
                     positive(&key("yield_stress"), yield_stress)?;
-                    if !(hardening_modulus >= 0.0) {
-                        return Err(CaseError::at(key("hardening_modulus"), "must be non-negative"));
+                    if !(hardening_modulus >= 0.0 && hardening_modulus.is_finite()) {
+                        return Err(CaseError::at(key("hardening_modulus"), "must be a non-negative number"));
                     }
                 }
                 Some(StrengthSection::Bilinear {
@@ -759,6 +779,9 @@ impl Case {
                         format!("has {} components but the case is {d}-dimensional", vel.len()),
                     ));
                 }
+                if !finite(vel) {
+                    return Err(CaseError::at(key("velocity"), "must hold finite numbers"));
+                }
             }
             validate_shape(&b.shape, d, &key)?;
             validate_velocity_field(k, b, d)?;
@@ -784,9 +807,15 @@ impl Case {
                     format!("`point` and `normal` need {d} components each"),
                 ));
             }
-            if !(w.normal.iter().map(|a| a * a).sum::<Real>() > 0.0) || w.point.iter().any(|a| !a.is_finite())
-            {
-                return Err(CaseError::at(format!("walls[{k}].normal"), "must be a non-zero vector"));
+            if !finite(&w.point) {
+                return Err(CaseError::at(format!("walls[{k}].point"), "must hold finite numbers"));
+            }
+            let norm2 = w.normal.iter().map(|a| a * a).sum::<Real>();
+            if !(norm2 > 0.0 && norm2.is_finite()) {
+                return Err(CaseError::at(
+                    format!("walls[{k}].normal"),
+                    "must be a non-zero vector of finite numbers",
+                ));
             }
         }
         if let Some(a) = &self.artificial_stress {
@@ -819,9 +848,34 @@ impl Case {
         }
         if let Some(dt) = self.output.interval {
             positive("output.interval", dt)?;
+            let count = s.end_time / dt;
+            if count > MAX_OUTPUT_TIMES as Real {
+                return Err(CaseError::at(
+                    "output.interval",
+                    format!(
+                        "would write {count:.1e} snapshots before end_time; at most {MAX_OUTPUT_TIMES} \
+                         are allowed: use a longer interval"
+                    ),
+                ));
+            }
+        }
+        if self.output.times.len() > MAX_OUTPUT_TIMES {
+            return Err(CaseError::at(
+                "output.times",
+                format!("lists {} times; at most {MAX_OUTPUT_TIMES} are allowed", self.output.times.len()),
+            ));
         }
         Ok(())
     }
+}
+
+/// The most output times a case may ask for (each writes a snapshot): a guard against an
+/// `output.interval` so small that listing its times would exhaust the memory.
+pub const MAX_OUTPUT_TIMES: usize = 100_000;
+
+/// Whether every value is a finite number.
+fn finite(values: &[Real]) -> bool {
+    values.iter().all(|v| v.is_finite())
 }
 
 /// A body's shape makes sense in `d` dimensions.
@@ -830,6 +884,9 @@ fn validate_shape(shape: &Shape, d: usize, key: &dyn Fn(&str) -> String) -> Resu
         Shape::Box { min, max } => {
             if min.len() != d || max.len() != d {
                 return Err(CaseError::at(key("shape"), format!("`min` and `max` need {d} components each")));
+            }
+            if !finite(min) || !finite(max) {
+                return Err(CaseError::at(key("shape"), "`min` and `max` must hold finite numbers"));
             }
             if min.iter().zip(max).any(|(a, b)| !(b > a)) {
                 return Err(CaseError::at(
@@ -845,8 +902,12 @@ fn validate_shape(shape: &Shape, d: usize, key: &dyn Fn(&str) -> String) -> Resu
             if base.len() != 3 || axis.len() != 3 {
                 return Err(CaseError::at(key("shape"), "`base` and `axis` need 3 components each"));
             }
-            if !(axis.iter().map(|a| a * a).sum::<Real>() > 0.0) {
-                return Err(CaseError::at(key("shape.axis"), "must be a non-zero vector"));
+            if !finite(base) {
+                return Err(CaseError::at(key("shape.base"), "must hold finite numbers"));
+            }
+            let norm2 = axis.iter().map(|a| a * a).sum::<Real>();
+            if !(norm2 > 0.0 && norm2.is_finite()) {
+                return Err(CaseError::at(key("shape.axis"), "must be a non-zero vector of finite numbers"));
             }
             positive(&key("shape.radius"), *radius)?;
             positive(&key("shape.length"), *length)?;

@@ -23,8 +23,13 @@ pub struct PyCase(pub Case);
 impl PyCase {
     /// Reads a case file. `overrides` are `key=value` strings applied as the CLI's `--set`.
     ///
-    /// As in the CLI, a case without `simulation.name` is named after the file's stem, and the
-    /// error messages start with `in PATH: `, exactly as `sph PATH` prints them after `error: `.
+    /// As in the CLI, a case without `simulation.name` is named after the file's stem (made a
+    /// valid name: `my case.toml` gives `my_case`), and the error messages start with `in PATH: `,
+    /// exactly as `sph PATH` prints them after `error: `. A `simulation.name` that is not one plain
+    /// file name (letters, digits, `-`, `_`, `.`, not starting with `.`) is a `CaseError` whose
+    /// `key` is `"simulation.name"`; an `output.directory` that is absolute or contains `..` is
+    /// one whose `key` is `"output.directory"`. The same holds for `from_str`, `from_dict` and
+    /// `set`.
     #[staticmethod]
     #[pyo3(signature = (path, overrides = Vec::new()), text_signature = "(path, overrides=())")]
     fn from_toml(py: Python<'_>, path: PathBuf, overrides: Vec<String>) -> PyResult<Self> {
@@ -34,9 +39,7 @@ impl PyCase {
         })?;
         let mut case = detached(py, || Case::from_toml_str(&text, &overrides))?
             .map_err(|e| case_error_with_message(py, &e, format!("in {}: {e}", path.display())))?;
-        if case.simulation.name.is_none() {
-            case.simulation.name = path.file_stem().and_then(|s| s.to_str()).map(str::to_string);
-        }
+        case.name_after_file(&path);
         Ok(Self(case))
     }
 
