@@ -974,7 +974,8 @@ fn deserialize_text(text: &str) -> Result<Case, CaseError> {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let line = inner.span().map(|s| line_of(text, s.start));
-        CaseError { key: (path != ".").then_some(path), line, message: inner.message().to_string() }
+        let message = parse_message(inner.message(), text, inner.span());
+        CaseError { key: (path != ".").then_some(path), line, message }
     })
 }
 
@@ -991,7 +992,23 @@ fn deserialize_value(value: toml::Value) -> Result<Case, CaseError> {
 
 fn toml_error(e: &toml::de::Error, text: &str) -> CaseError {
     let line = e.span().map(|s| line_of(text, s.start));
-    CaseError { key: None, line, message: e.message().to_string() }
+    CaseError { key: None, line, message: parse_message(e.message(), text, e.span()) }
+}
+
+/// The parser's message, or one made from the offending character where the parser gives none
+/// (toml 0.8 reports a control character in a comment with an empty message).
+fn parse_message(message: &str, text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    if !message.is_empty() {
+        return message.to_string();
+    }
+    let found = span.and_then(|s| text.get(s.start..)).and_then(|rest| rest.chars().next());
+    match found {
+        Some(c) if c.is_control() => {
+            format!("the control character U+{:04X} is not allowed here: remove it", c as u32)
+        }
+        Some(c) => format!("the TOML syntax is not valid at {:?}", c),
+        None => "the TOML syntax is not valid (the file may be cut short)".to_string(),
+    }
 }
 
 /// Sets `key=value` in a TOML table; `value` is parsed as TOML (a number, a string, an array...)

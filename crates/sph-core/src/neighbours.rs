@@ -197,13 +197,25 @@ impl<const D: usize> Grid<D> {
         let max_cells = (4 * points.len()).max(64) as Real;
         let mut size = size;
         let mut dims = [1usize; D];
+        // The cell counts stay floats until they are known to be small: with a tiny `size` (a
+        // case with `smoothing_length_factor = 1e-300`) they exceed `usize`, the cast saturated
+        // and the `+ 1` wrapped round to a grid of no cells (found by tests/fuzz_cases.rs).
         loop {
-            let mut cells = 1.0;
+            let mut per_axis = [1.0; D];
             for d in 0..D {
-                dims[d] = ((hi[d] - lo[d]) / size).floor() as usize + 1;
-                cells *= dims[d] as Real;
+                per_axis[d] = ((hi[d] - lo[d]) / size).floor() + 1.0;
+            }
+            let cells: Real = per_axis.iter().product();
+            if cells.is_nan() {
+                // A non-finite point or size: one cell holds everything.
+                size = Real::INFINITY;
+                dims = [1; D];
+                break;
             }
             if cells <= max_cells {
+                for d in 0..D {
+                    dims[d] = per_axis[d] as usize;
+                }
                 break;
             }
             size *= (cells / max_cells).powf(1.0 / D as Real).max(1.01);
@@ -277,6 +289,23 @@ mod tests {
         (0..active)
             .map(|i| (0..x.len()).filter(|&j| j != i && (x[i] - x[j]).norm() < r).map(|j| j as u32).collect())
             .collect()
+    }
+
+    /// A search radius far below the spacing (or a point that is not finite) gives a valid grid,
+    /// not a panic; the lists are still exact.
+    #[test]
+    fn a_tiny_radius_or_a_non_finite_point_still_gives_a_grid() {
+        for radius in [1e-300, 1e-20, Real::MIN_POSITIVE] {
+            check_against_brute_force::<1>(50, 2.0, radius, 7);
+            check_against_brute_force::<3>(50, 2.0, radius, 8);
+        }
+        for bad in [Real::NAN, Real::INFINITY] {
+            let mut x: Vec<Vector<2>> = (0..10).map(|i| Vector::<2>::new(i as Real * 0.1, 0.0)).collect();
+            x[3] = Vector::<2>::new(bad, 0.0);
+            let mut search = NeighbourSearch::<2>::new(0.15, 0.0);
+            search.build(&x, x.len());
+            assert_eq!(search.list().of(0), &[1], "{bad}");
+        }
     }
 
     fn check_against_brute_force<const D: usize>(n: usize, extent: Real, radius: Real, seed: u64) {

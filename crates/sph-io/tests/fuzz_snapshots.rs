@@ -188,6 +188,7 @@ fn with_watchdog(limit: Duration, progress: Arc<AtomicUsize>, f: impl FnOnce() +
 
 #[test]
 fn structurally_malformed_snapshots_are_errors_naming_the_file_and_dataset() {
+    let started = std::time::Instant::now();
     let dir = tempfile::tempdir().unwrap();
     let good = dir.path().join("good.h5");
     let snapshot = Snapshot::new(2, 12, true);
@@ -325,7 +326,13 @@ fn structurally_malformed_snapshots_are_errors_naming_the_file_and_dataset() {
     std::fs::create_dir(&directory).unwrap();
     read(&directory, None, &mut tally).expect("rejected");
     read(&next("missing"), None, &mut tally).expect("rejected");
-    eprintln!("structural mutants: {tally:?}");
+    eprintln!(
+        "structural mutants: {} tried, {} rejected, {} accepted (the valid original), 0 panics, {:.2} s",
+        tally.tried,
+        tally.rejected,
+        tally.accepted,
+        started.elapsed().as_secs_f64()
+    );
     assert_eq!(tally.accepted, 1, "only the valid snapshot reads");
 }
 
@@ -334,9 +341,10 @@ fn truncated_and_bit_flipped_snapshots_never_panic_or_hang() {
     let progress = Arc::new(AtomicUsize::new(0));
     let counter = progress.clone();
     with_watchdog(Duration::from_secs(300), progress, move || {
+        let started = std::time::Instant::now();
         let dir = tempfile::tempdir().unwrap();
         let mut tally = Tally::default();
-        let mut rng = Rng(0x5eed_0f_5a4d);
+        let mut rng = Rng(0x005e_ed0f_5a4d);
         let mut k = 0;
         for (dimension, n, solid, compress) in
             [(1, 40, false, false), (2, 30, true, false), (2, 30, true, true), (3, 8, true, false)]
@@ -374,8 +382,11 @@ fn truncated_and_bit_flipped_snapshots_never_panic_or_hang() {
         }
         eprintln!(
             "truncated and bit-flipped mutants: {} tried, {} rejected, {} accepted (4 of them the \
-             valid originals), 0 panics",
-            tally.tried, tally.rejected, tally.accepted
+             valid originals), 0 panics, {:.2} s",
+            tally.tried,
+            tally.rejected,
+            tally.accepted,
+            started.elapsed().as_secs_f64()
         );
         assert!(tally.tried >= 4 * (62 + FLIPS_PER_SNAPSHOT));
     });
