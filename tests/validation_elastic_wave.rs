@@ -42,8 +42,8 @@ density = 7.8
 
 #[test]
 fn wave_speed_and_stress_amplitude_match_elasticity() {
-    let (rho, k, g, v) = (7.8, 1.75, 0.8076923076923077, 0.002);
-    let c = ((k + 4.0 * g / 3.0) / rho as f64).sqrt();
+    let (rho, k, g, v): (f64, f64, f64, f64) = (7.8, 1.75, 0.8076923076923077, 0.002);
+    let c = ((k + 4.0 * g / 3.0) / rho).sqrt();
     let amplitude = -rho * c * v / 2.0;
     let t = 2.0;
     for f in ["conventional", "moving-frame-form1", "moving-frame-form2"] {
@@ -79,8 +79,8 @@ fn wave_speed_and_stress_amplitude_match_elasticity() {
 /// 0.98 rho c_s v. The longitudinal test above does not see G alone.
 #[test]
 fn shear_wave_speed_and_stress_match_elasticity() {
-    let (rho, g, v, t) = (7.8, 0.8076923076923077, 0.001, 1.0);
-    let c_s = (g / rho as f64).sqrt();
+    let (rho, g, v, t): (f64, f64, f64, f64) = (7.8, 0.8076923076923077, 0.001, 1.0);
+    let c_s = (g / rho).sqrt();
     let amplitude = -rho * c_s * v;
     for f in ["conventional", "moving-frame-form1", "moving-frame-form2"] {
         let text = format!(
