@@ -296,6 +296,56 @@ fn restart_reproduces_the_uninterrupted_run() {
     }
 }
 
+/// A restart folder edited by hand (or by someone else) is checked before the run goes on: a
+/// clock with a negative, zero or non-finite step, or more active particles than particles,
+/// is an exit-2 error naming the key, and nothing is run.
+#[test]
+fn an_edited_restart_clock_is_an_error_naming_the_key() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = dir.path().join("run");
+    let o = sph(&["cases/sod.toml", "-o", run.to_str().unwrap(), "-q", "--set", "simulation.max_steps=20"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let clock = run.join("restart").join("clock.toml");
+    let original = std::fs::read_to_string(&clock).expect("clock.toml");
+    let edit =
+        |key: &str, value: &str| -> String {
+            original
+                .lines()
+                .map(|l| {
+                    if l.starts_with(&format!("{key} =")) {
+                        format!("{key} = {value}")
+                    } else {
+                        l.to_string()
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+    for (key, value, named) in [
+        ("next_dt", "-5.0", "next_dt"),
+        ("first_dt", "0.0", "first_dt"),
+        ("last_dt", "nan", "last_dt"),
+        ("active", "1000", "active particles"),
+    ] {
+        let edited = edit(key, value);
+        assert_ne!(edited, original, "{key} is not a key of clock.toml");
+        std::fs::write(&clock, edited).unwrap();
+        let history = std::fs::read_to_string(run.join("history.csv")).unwrap();
+        let o = sph(&["restart", run.to_str().unwrap(), "-q"]);
+        assert_eq!(o.status.code(), Some(2), "{key} = {value}: {}", stderr(&o));
+        assert!(stderr(&o).contains(named), "{key} = {value}: {}", stderr(&o));
+        assert_eq!(
+            std::fs::read_to_string(run.join("history.csv")).unwrap(),
+            history,
+            "{key}: the run went on"
+        );
+    }
+    // The untouched clock restarts.
+    std::fs::write(&clock, &original).unwrap();
+    let o = sph(&["restart", run.to_str().unwrap(), "-q", "--set", "simulation.max_steps=25"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
 /// Ctrl-C stops between steps with exit code 130 after a snapshot and a restart file, and the
 /// restarted run ends in the uninterrupted one's state, bit for bit. The run (Sod at 5,000
 /// particles, capped at 1,500 steps: about 3 s of computing) is interrupted as soon as its first

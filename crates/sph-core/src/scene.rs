@@ -574,6 +574,19 @@ impl Restart {
         if self.active > n {
             return Err(format!("the restart state has {} active particles of {n}", self.active));
         }
+        if !(self.time.is_finite() && self.time >= 0.0) {
+            return Err(format!("the restart clock's time is {}, not a finite time >= 0", self.time));
+        }
+        // The last step is zero in a folder written before the first step.
+        for ((name, least), dt) in
+            [("last_dt", 0.0), ("next_dt", Real::MIN_POSITIVE), ("first_dt", Real::MIN_POSITIVE)]
+                .iter()
+                .zip(self.step_sizes)
+        {
+            if !(dt.is_finite() && dt >= *least) {
+                return Err(format!("the restart clock's `{name}` is {dt}, not a finite step > 0"));
+            }
+        }
         let has = |f: Field| self.fields.iter().any(|(g, _)| *g == f);
         let solid = Field::restart().any(|f| f.spec().scope == Scope::Solid && has(f));
         for field in Field::restart() {
@@ -599,6 +612,14 @@ impl Restart {
                         Kind::Integer => "integers",
                     }
                 ));
+            }
+        }
+        for (field, data) in &self.fields {
+            if let FieldData::Real(values) = data {
+                if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                    let name = field.spec().name;
+                    return Err(format!("the restart field `{name}` holds {} at index {k}", values[k]));
+                }
             }
         }
         if let Some((_, FieldData::Integer(m))) = self.fields.iter().find(|(f, _)| *f == Field::Material) {
