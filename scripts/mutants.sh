@@ -25,8 +25,9 @@
 # first. The scratch copy gets its own target directory, seeded from a copy of this worktree's
 # target/release so that HDF5 (built from source) is not rebuilt. On 2 cores a mutant costs a
 # rebuild of sph-core and of the test binaries (2 to 4 minutes) plus its tests: seconds when a
-# quick target kills it, the whole selection (about 10 minutes) when it survives. All 21 mutants
-# of scripts/mutants.txt took 75 minutes (baseline included) in December 2026.
+# quick target kills it, the whole selection (about 10 minutes) when it survives. The 21 mutants
+# of the code before the pair-term architecture took 75 minutes (baseline included) in December
+# 2026; on the 23 of today's list a mutant costs 3 to 4 minutes on a loaded machine.
 #
 # Every original text must occur exactly once in its file: the script stops before building
 # anything when one does not (after a refactor moved the code, update scripts/mutants.txt).
