@@ -277,8 +277,8 @@ fn rigid_motions(r: &mut Report, head: &mut Headline) {
          strain rate of about {:.2} omega, so within 0.7 rad the surface carries stresses {:.0} \
          times the centrifugal stress rho omega^2 a^2 = {:.1e} Mbar, and {:.0}% of the angular \
          momentum is lost. The three formulations coincide (at uniform \
-         density their sums are the same). A kernel-gradient correction (Bonet and Lok 1999) is \
-         the usual cure; none is implemented.",
+         density their sums are the same). The kernel-gradient correction (Bonet and Lok 1999, \
+         `simulation.gradient_correction = \"bonet-lok\"`) is the cure (see the defects at the end; tests/stability_rigid_motion.rs).",
         head.rotation.0,
         head.rotation_stress_ratio,
         centrifugal,
