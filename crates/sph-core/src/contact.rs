@@ -54,16 +54,6 @@ impl ContactPairs {
     pub fn separates(&self, a: i32, b: i32) -> bool {
         a != b && !self.mask.is_empty() && self.mask[a as usize * self.bodies + b as usize]
     }
-
-    /// The repulsive contact pressure at separation `r`, mean density `rho` and sound speed `c`.
-    #[inline(always)]
-    pub fn pressure(&self, r: Real, rho: Real, c: Real) -> Real {
-        if r < self.distance {
-            rho * c * c * (1.0 - r / self.distance)
-        } else {
-            0.0
-        }
-    }
 }
 
 /// The contact force between particles of bodies in contact (the pairs that are not

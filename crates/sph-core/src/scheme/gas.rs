@@ -23,7 +23,6 @@ use crate::particles::{Particles, Thermo};
 use crate::simulation::{EnergyForm, Settings};
 use crate::terms::{Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
 use crate::types::{Real, Vector};
-use crate::viscosity::{Viscosity, VonNeumannRichtmyer};
 
 /// The fluid scheme with the rates loop's terms `R` and the force loop's terms `A`.
 #[derive(Clone)]
@@ -60,10 +59,7 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         kinematics: vec![Kinematics::default(); active],
         stable_dt: vec![Real::INFINITY; active],
     };
-    let monaghan = match settings.viscosity {
-        Viscosity::Monaghan(m) => Some(m),
-        _ => None,
-    };
+    let monaghan = settings.viscosity.monaghan();
     let done = Done::<D, K, F> { core, _scheme: PhantomData };
     let symmetric = (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy);
     let chain = AddRates {
@@ -91,13 +87,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Done<D, K, F> {
 }
 
 impl<const D: usize> Core<D> {
-    fn von_neumann_richtmyer(&self) -> Option<VonNeumannRichtmyer> {
-        match self.settings.viscosity {
-            Viscosity::VonNeumannRichtmyer(q) => Some(q),
-            _ => None,
-        }
-    }
-
     /// Writes particle `i`'s kinematics from its rates sums.
     fn collect(_i: usize, s: &Rates<D>, o: &mut Kinematics) {
         *o = Kinematics {
@@ -110,7 +99,7 @@ impl<const D: usize> Core<D> {
 
     fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
         let active = self.active;
-        let vnr = self.von_neumann_richtmyer();
+        let vnr = self.settings.viscosity.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
         let symmetric = self.settings.energy == EnergyForm::Symmetric;
         let courant = self.settings.courant;

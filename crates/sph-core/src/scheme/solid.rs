@@ -33,7 +33,6 @@ use crate::simulation::Settings;
 use crate::strength::{Strength, Tensor};
 use crate::terms::{MaxSpeed, MovingFrame, StressForce, VelocityGradient};
 use crate::types::{Matrix, Real, Vector};
-use crate::viscosity::{Viscosity, VonNeumannRichtmyer};
 
 /// The state only a solid scene carries: per particle, the 3 x 3 deviatoric stress (plane or
 /// uniaxial strain) and the equivalent plastic strain.
@@ -128,10 +127,7 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
     settings: &Settings,
     n: usize,
 ) -> Box<dyn Scheme<D>> {
-    let monaghan = match settings.viscosity {
-        Viscosity::Monaghan(m) => Some(m),
-        _ => None,
-    };
+    let monaghan = settings.viscosity.monaghan();
     let core = Core {
         scratch: Scratch::new(n, settings.artificial_stress.is_some()),
         setup,
@@ -169,13 +165,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Done<D, K, F> {
 }
 
 impl<const D: usize> Core<D> {
-    fn von_neumann_richtmyer(&self) -> Option<VonNeumannRichtmyer> {
-        match self.settings.viscosity {
-            Viscosity::VonNeumannRichtmyer(q) => Some(q),
-            _ => None,
-        }
-    }
-
     /// How much the hourglass stiffness shortens the stable step, `sqrt(1 + beta)` (1 without).
     fn stiffness_factor(&self) -> Real {
         self.settings.hourglass_stiffness.map_or(1.0, |s| (1.0 + s.beta).sqrt())
@@ -241,7 +230,7 @@ impl<const D: usize> Core<D> {
 
     fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
         let evolving = self.kinematics.len();
-        let vnr = self.von_neumann_richtmyer();
+        let vnr = self.settings.viscosity.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
         let courant = self.settings.courant;
         let stiffness = self.stiffness_factor();

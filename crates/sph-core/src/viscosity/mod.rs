@@ -17,3 +17,21 @@ pub enum Viscosity {
     /// Pairwise viscosity in the momentum and energy equations.
     Monaghan(Monaghan),
 }
+
+impl Viscosity {
+    /// The von Neumann-Richtmyer model, if it is the one (the schemes' pressure update adds it).
+    pub fn von_neumann_richtmyer(&self) -> Option<VonNeumannRichtmyer> {
+        match *self {
+            Viscosity::VonNeumannRichtmyer(q) => Some(q),
+            _ => None,
+        }
+    }
+
+    /// Monaghan's model, if it is the one (the schemes add it as a pair term).
+    pub fn monaghan(&self) -> Option<Monaghan> {
+        match *self {
+            Viscosity::Monaghan(m) => Some(m),
+            _ => None,
+        }
+    }
+}
