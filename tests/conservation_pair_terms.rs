@@ -133,7 +133,7 @@ fn monaghan_heating_in_the_solid_loop_is_the_work_of_its_force() {
 /// solid scheme takes them without the gradient correction (its hourglass terms read these).
 fn velocity_gradients<F: Discretisation>(p: &Particles<2>, search: &NeighbourSearch<2>) -> Vec<Matrix<2>> {
     let mut l = vec![Matrix::<2>::zeros(); p.len()];
-    let collect = |i: usize, s: &Rates<2>, o: &mut Matrix<2>| *o = s.gradient / p.thermo[i].density;
+    let collect = |i: usize, s: Rates<2>, o: &mut Matrix<2>| *o = s.gradient / p.thermo[i].density;
     let term = VelocityGradient::<F>::default();
     pair::rates::<2, CubicSpline, _, _, _>(
         &Input::of(p, 0.0),

@@ -31,7 +31,7 @@ fn heating(p: &Particles<1>, alpha: Real) -> Vec<Real> {
     let mut search = NeighbourSearch::<1>::new(2.0 * 1.3 * DX, 0.0);
     search.build(&p.position, p.active);
     let mut out = vec![0.0; p.active];
-    let collect = |_: usize, s: &Rates<1>, o: &mut Real| *o = s.energy;
+    let collect = |_: usize, s: Rates<1>, o: &mut Real| *o = s.energy;
     let term = Conductivity { alpha };
     pair::rates::<1, CubicSpline, _, _, _>(
         &Input::of(p, 0.0),

@@ -57,6 +57,17 @@ pub struct Own<const D: usize> {
     pub i: usize,
     /// Its density, energy, pressure and sound speed.
     pub thermo: Thermo,
+    /// Its `sigma_i C_i` ([`Input::stress`]) in the force loop of a solid (zero elsewhere), read
+    /// once for its whole row.
+    pub stress: Matrix<D>,
+}
+
+impl<const D: usize> Own<D> {
+    /// Particle `i` as the rates and heating loops see it.
+    #[inline(always)]
+    fn of(input: &Input<'_, D>, i: usize) -> Self {
+        Self { i, thermo: input.thermo[i], stress: Matrix::<D>::zeros() }
+    }
 }
 
 /// The state a pair loop reads: the particles and the per-particle arrays of the scheme that
@@ -201,8 +212,9 @@ tuple_terms!(A.0, B.1, C.2, E.3, F.4, G.5, H.6, I.7);
 /// Which pairs interact as one continuum: every pair, or every pair but those of two bodies in
 /// contact. Chosen per scheme, so a fluid's loops never look at body ids.
 pub trait Coupling: Sync {
-    /// Whether particles `i` and `j` interact as one continuum.
-    fn coupled(&self, body: &[i32], i: usize, j: usize) -> bool;
+    /// Whether particle `j` and a particle of body `body_i` interact as one continuum (`body`:
+    /// the body ids; `body_i` is read once per row).
+    fn coupled(&self, body_i: i32, body: &[i32], j: usize) -> bool;
 }
 
 /// Every pair is coupled (fluid scenes).
@@ -211,15 +223,15 @@ pub struct Continuum;
 
 impl Coupling for Continuum {
     #[inline(always)]
-    fn coupled(&self, _body: &[i32], _i: usize, _j: usize) -> bool {
+    fn coupled(&self, _body_i: i32, _body: &[i32], _j: usize) -> bool {
         true
     }
 }
 
 impl Coupling for crate::contact::ContactPairs {
     #[inline(always)]
-    fn coupled(&self, body: &[i32], i: usize, j: usize) -> bool {
-        !self.separates(body[i], body[j])
+    fn coupled(&self, body_i: i32, body: &[i32], j: usize) -> bool {
+        !self.separates(body_i, body[j])
     }
 }
 
@@ -236,7 +248,7 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
     mut f: impl FnMut(&Pair<D>),
 ) {
     let (x, v, h) = (input.x, input.v, input.h);
-    let (xi, vi, hi) = (x[i], v[i], h[i]);
+    let (xi, vi, hi, body_i) = (x[i], v[i], h[i], input.body[i]);
     for &j in row {
         let j = j as usize;
         let v_ij = vi - v[j];
@@ -257,7 +269,7 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
             h_ij,
             w: if value { K::value::<D>(r, h_ij) } else { 0.0 },
             g: K::gradient::<D>(&x_ij, r, h_ij),
-            coupled: coupling.coupled(input.body, i, j),
+            coupled: coupling.coupled(body_i, input.body, j),
         });
     }
 }
@@ -271,15 +283,15 @@ pub fn rates<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, R: parallel
     coupling: &C,
     terms: &T,
     out: R,
-    finish: &(dyn Fn(usize, &Rates<D>, R::Row) + Sync),
+    finish: &(dyn Fn(usize, Rates<D>, R::Row) + Sync),
 ) {
     parallel::for_each_row(out, |i, row| {
-        let own = Own { i, thermo: input.thermo[i] };
+        let own = Own::of(input, i);
         let mut sum = Rates::default();
         for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
             terms.rates::<K>(input, &own, pair, &mut sum)
         });
-        finish(i, &sum, row);
+        finish(i, sum, row);
     });
 }
 
@@ -292,7 +304,7 @@ pub fn heating<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
     out: &mut [Real],
 ) {
     parallel::for_each_mut(out, |i, o| {
-        let own = Own { i, thermo: input.thermo[i] };
+        let own = Own::of(input, i);
         let mut sum = 0.0;
         for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
             terms.heating::<K>(input, &own, pair, &mut sum)
@@ -310,7 +322,8 @@ pub fn forces<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
     out: &mut [Vector<D>],
 ) {
     parallel::for_each_mut(out, |i, o| {
-        let own = Own { i, thermo: input.thermo[i] };
+        let stress = input.stress.get(i).copied().unwrap_or_else(Matrix::<D>::zeros);
+        let own = Own { stress, ..Own::of(input, i) };
         let mut sum = Vector::<D>::zeros();
         for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
             terms.force::<K>(input, &own, pair, &mut sum)

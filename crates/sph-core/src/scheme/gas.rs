@@ -88,7 +88,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Finish<D> for Done<D, K, F> {
 
 impl<const D: usize> Core<D> {
     /// Writes particle `i`'s kinematics from its rates sums.
-    fn collect(_i: usize, s: &Rates<D>, o: &mut Kinematics) {
+    fn collect(_i: usize, s: Rates<D>, o: &mut Kinematics) {
         *o = Kinematics {
             density_rate: s.density_rate,
             max_relative_speed: s.max_speed2.sqrt(),

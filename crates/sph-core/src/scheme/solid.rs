@@ -338,7 +338,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         let scratch = &mut core.scratch;
         let rows = (&mut core.kinematics[..], &mut scratch.gradient[..], &mut scratch.correction[..]);
         let thermo = &particles.thermo;
-        let collect = |i: usize, s: &Rates<D>, row| Core::<D>::collect(thermo, corrected, i, s, row);
+        let collect = |i: usize, s: Rates<D>, row| Core::<D>::collect(thermo, corrected, i, &s, row);
         pair::rates::<D, K, _, _, _>(&input, list, contact, &self.rates, rows, &collect);
         // The heating loop, for the one term that heats there (compiled once, not per list).
         if let Some(hourglass) = &core.settings.hourglass {
