@@ -113,6 +113,9 @@ pub struct SimulationSection {
     /// The artificial conductivity's coefficient `alpha_u` (fluid scenes; `0` turns it off).
     #[serde(default)]
     pub conductivity: Real,
+    /// The XSPH coefficient `eps` of the drift velocity correction (`0` turns it off).
+    #[serde(default)]
+    pub xsph: Real,
 }
 
 fn default_energy_growth_limit() -> Real {
@@ -716,6 +719,13 @@ impl Case {
             return Err(CaseError::at(
                 "simulation.conductivity",
                 "applies to fluids only: remove it, or set it to 0",
+            ));
+        }
+        let eps = self.simulation.xsph;
+        if !(0.0..=1.0).contains(&eps) {
+            return Err(CaseError::at(
+                "simulation.xsph",
+                format!("must be from 0 to 1 (0 turns it off; Monaghan uses 0.5), not {eps}"),
             ));
         }
         if !solid && self.simulation.gradient_correction != GradientCorrectionName::None {

@@ -14,7 +14,9 @@
 //!    speed, pairwise energy rates;
 //! 2. [`PairTerm::heating`], at the half step too, for terms whose heating needs the velocity
 //!    gradients of both particles (the hourglass viscosity); run only where such a term is on;
-//! 3. [`PairTerm::force`], at `x^{n+1}`: the acceleration.
+//! 3. [`PairTerm::force`], at `x^{n+1}`: the acceleration;
+//! 4. [`PairTerm::drift`], between the kick and the drift, at `x^n` with `v^{n+1/2}`: a
+//!    correction to the drift velocity (XSPH); run only where such a term is on.
 //!
 //! Every loop is gather-style: iteration `i` writes only particle `i`'s sums, in the order of its
 //! neighbour row, so 1 and N threads give bit-identical results.
@@ -166,6 +168,11 @@ pub trait PairTerm<const D: usize>: Copy + Send + Sync + std::fmt::Debug + 'stat
     #[inline(always)]
     fn force<K: Kernel>(&self, _input: &Input<'_, D>, _own: &Own<D>, _pair: &Pair<D>, _sum: &mut Vector<D>) {}
 
+    /// Adds the pair's part of `i`'s drift velocity correction (the drift loop, see
+    /// [`crate::terms::xsph`]).
+    #[inline(always)]
+    fn drift<K: Kernel>(&self, _input: &Input<'_, D>, _own: &Own<D>, _pair: &Pair<D>, _sum: &mut Vector<D>) {}
+
     /// The term's own signal speed for the stable step, per unit sound speed (zero by default).
     #[inline(always)]
     fn signal_factor(&self) -> Real {
@@ -191,6 +198,10 @@ macro_rules! tuple_terms {
             #[inline(always)]
             fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
                 $(self.$n.force::<K>(input, own, pair, sum);)+
+            }
+            #[inline(always)]
+            fn drift<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
+                $(self.$n.drift::<K>(input, own, pair, sum);)+
             }
             #[inline(always)]
             fn signal_factor(&self) -> Real {
@@ -327,6 +338,25 @@ pub fn forces<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
         let mut sum = Vector::<D>::zeros();
         for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
             terms.force::<K>(input, &own, pair, &mut sum)
+        });
+        *o = sum;
+    });
+}
+
+/// The drift loop: `out[i] = sum_j` of the terms' drift velocity corrections at the current
+/// positions.
+pub fn drift<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: &mut [Vector<D>],
+) {
+    parallel::for_each_mut(out, |i, o| {
+        let own = Own::of(input, i);
+        let mut sum = Vector::<D>::zeros();
+        for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), T::KERNEL_VALUE, |pair| {
+            terms.drift::<K>(input, &own, pair, &mut sum)
         });
         *o = sum;
     });

@@ -20,6 +20,7 @@ use crate::particles::{Particles, Thermo};
 use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation};
 use crate::strength::{Hypoelastic, J2Plasticity, Strength};
 use crate::summation::summation_density;
+use crate::terms::Xsph;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
@@ -247,6 +248,7 @@ pub fn settings(case: &Case) -> Settings {
             .then_some(HourglassStiffness { beta: case.simulation.hourglass_stiffness }),
         conductivity: (case.simulation.conductivity > 0.0)
             .then_some(Conductivity { alpha: case.simulation.conductivity }),
+        xsph: (case.simulation.xsph > 0.0).then_some(Xsph { epsilon: case.simulation.xsph }),
         ..Settings::default()
     }
 }

@@ -44,6 +44,7 @@ use crate::parallel;
 use crate::particles::Particles;
 use crate::scheme::{self, with_shear, Scheme};
 use crate::strength::{Strength, Tensor};
+use crate::terms::Xsph;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
@@ -94,6 +95,8 @@ pub struct Settings {
     pub hourglass_stiffness: Option<HourglassStiffness>,
     /// Artificial conductivity ([`crate::conductivity`], fluid scenes); `None`: off.
     pub conductivity: Option<Conductivity>,
+    /// The XSPH drift velocity correction ([`crate::terms::xsph`]); `None`: off.
+    pub xsph: Option<Xsph>,
 }
 
 /// The default of [`Settings::energy_growth_limit`]: well above the few percent a conservative
@@ -131,6 +134,7 @@ impl Default for Settings {
             hourglass: None,
             hourglass_stiffness: None,
             conductivity: None,
+            xsph: None,
         }
     }
 }
@@ -160,6 +164,8 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     scheme: Box<dyn Scheme<D>>,
     /// Rigid walls.
     walls: Vec<Wall<D>>,
+    /// The drift velocity corrections of the active particles (XSPH; empty where it is off).
+    drift: Vec<Vector<D>>,
     _scheme: PhantomData<(K, F)>,
 }
 
@@ -247,6 +253,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             energy_guard: None,
             scheme,
             walls,
+            drift: Vec::new(),
             _scheme: PhantomData,
         }
     }
@@ -467,15 +474,33 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     }
 
     /// The kick `v^{n+1/2} = v^{n-1/2} + kick a^n`, then the drift `x^{n+1} = x^n + dt v^{n+1/2}`
-    /// (boundary particles drift with their own velocity).
+    /// (boundary particles drift with their own velocity). Where a term corrects the drift
+    /// velocity (XSPH), the drift is `x^{n+1} = x^n + dt (v^{n+1/2} + dv)`, with `dv` from the
+    /// scheme's drift loop at `x^n` and `v^{n+1/2}`.
     fn kick_and_drift(&mut self, kick: Real, dt: Real) {
+        let active = self.particles.active;
+        if self.settings.xsph.is_some() {
+            let p = &mut self.particles;
+            let acceleration = &p.acceleration;
+            parallel::for_each_mut(&mut p.velocity[..active], |i, v| *v += acceleration[i] * kick);
+            let mut drift = std::mem::take(&mut self.drift);
+            drift.resize(active, Vector::<D>::zeros());
+            let corrected = self.scheme.drift(&self.particles, self.search.list(), &mut drift);
+            let p = &mut self.particles;
+            let velocity = &p.velocity;
+            parallel::for_each_mut(&mut p.position[..active], |i, x| {
+                *x += if corrected { velocity[i] + drift[i] } else { velocity[i] } * dt;
+            });
+            self.drift = drift;
+        } else {
+            let p = &mut self.particles;
+            let acceleration = &p.acceleration;
+            parallel::for_each_mut2(&mut p.velocity[..active], &mut p.position[..active], |i, v, x| {
+                *v += acceleration[i] * kick;
+                *x += *v * dt;
+            });
+        }
         let p = &mut self.particles;
-        let active = p.active;
-        let acceleration = &p.acceleration;
-        parallel::for_each_mut2(&mut p.velocity[..active], &mut p.position[..active], |i, v, x| {
-            *v += acceleration[i] * kick;
-            *x += *v * dt;
-        });
         for i in active..p.len() {
             let v = p.velocity[i];
             p.position[i] += v * dt;

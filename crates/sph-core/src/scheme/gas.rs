@@ -157,6 +157,12 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         self.core.active
     }
 
+    fn drift(&mut self, particles: &Particles<D>, list: &NeighbourList, out: &mut [Vector<D>]) -> bool {
+        let Some(xsph) = &self.core.settings.xsph else { return false };
+        pair::drift::<D, K, _, _>(&Input::of(particles, 0.0), list, &Continuum, xsph, out);
+        true
+    }
+
     fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
         let input = Input::of(particles, half_dt);
         let out = &mut self.core.kinematics[..];

@@ -44,8 +44,8 @@ pub struct Kinematics {
 
 /// The stages of a step that depend on the scene (see the module documentation). The order in
 /// which [`crate::simulation::Simulation::step_by`] calls them is: [`Scheme::before_kick`], the
-/// kick and drift, the neighbour update, [`Scheme::rates`], [`Scheme::update`],
-/// [`Scheme::forces`].
+/// kick, [`Scheme::drift`] (where a term corrects the drift), the drift, the neighbour update,
+/// [`Scheme::rates`], [`Scheme::update`], [`Scheme::forces`].
 pub trait Scheme<const D: usize>: Send + Sync {
     /// A copy of the scheme, boxed (a simulation can be cloned).
     fn boxed_clone(&self) -> Box<dyn Scheme<D>>;
@@ -58,6 +58,13 @@ pub trait Scheme<const D: usize>: Send + Sync {
     /// Called before the kick that takes `v^{n-1/2}` to `v^{n+1/2}` by `kick`, for work the
     /// scheme accounts for itself (the hourglass stiffness's).
     fn before_kick(&mut self, _particles: &Particles<D>, _kick: Real) {}
+
+    /// The drift velocity corrections of the active particles (`out`), at the current positions
+    /// with the kicked velocities, where a term of the scene corrects the drift (XSPH); returns
+    /// false, leaving `out` as it is, where none does.
+    fn drift(&mut self, _particles: &Particles<D>, _list: &NeighbourList, _out: &mut [Vector<D>]) -> bool {
+        false
+    }
 
     /// The first pair loop, at the half step `half_dt` before the current positions (and the
     /// heating loop where a term needs one).

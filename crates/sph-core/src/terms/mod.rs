@@ -16,6 +16,7 @@
 //! | [`crate::artificial_stress::ArtificialStress`] | force | Monaghan's artificial stress | [`crate::artificial_stress`] |
 //! | [`crate::hourglass::Hourglass`] | heating, force | the hourglass viscosity and its heat | [`crate::hourglass`] |
 //! | [`crate::conductivity::Conductivity`] | rates | artificial conductivity (Price 2008) | [`crate::conductivity`] |
+//! | [`Xsph`] | drift | the XSPH velocity correction (Monaghan 1989) | [`xsph`] |
 //!
 //! Adding a term: a type implementing [`crate::pair::PairTerm`] for the loops it takes part in,
 //! in a file of its own; one line in the scheme builder that appends it to the list when the case
@@ -26,9 +27,11 @@ pub mod max_speed;
 pub mod momentum;
 pub mod moving_frame;
 pub mod symmetric_energy;
+pub mod xsph;
 
 pub use continuity::{Divergence, VelocityGradient};
 pub use max_speed::MaxSpeed;
 pub use momentum::{PressureForce, StressForce};
 pub use moving_frame::MovingFrame;
 pub use symmetric_energy::SymmetricEnergy;
+pub use xsph::Xsph;
