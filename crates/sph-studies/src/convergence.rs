@@ -163,7 +163,7 @@ impl ConvergenceError {
 }
 
 /// The exact problem a case poses and where its errors are measured.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct RiemannSetup {
     /// The initial states, gas and diaphragm.
     pub problem: RiemannProblem,
@@ -173,6 +173,14 @@ pub struct RiemannSetup {
     pub tube_length: Real,
     /// The end time of the case.
     pub end_time: Real,
+    /// The case's `simulation.spacing`.
+    pub spacing: Real,
+    /// The bodies with a spacing of their own (index, spacing), walls included: the sweep
+    /// refines each by the same factor as `simulation.spacing`.
+    pub own_spacings: Vec<(usize, Real)>,
+    /// The particles of the tube as the case is written (each evolving body's length over its
+    /// spacing): a run of N particles scales every spacing by this over N.
+    pub particles: Real,
 }
 
 impl RiemannSetup {
@@ -185,7 +193,8 @@ impl RiemannSetup {
 
 /// Recognises a 1D Riemann problem: dimension 1; exactly two evolving bodies, boxes side by side,
 /// each of one uniform state, of ideal gases with one `gamma` and no strength; no contact between
-/// them; no body spacing of their own and no `max_steps` (every run must reach the end time).
+/// them; no `max_steps` (every run must reach the end time). Bodies may have spacings of their
+/// own (an equal-mass tube): the sweep refines them all by one factor.
 /// Boundary bodies (walls) may be anywhere outside the tube. Errors say why, naming the key.
 pub fn riemann_setup(case: &Case) -> Result<RiemannSetup, String> {
     if case.simulation.dimension != 1 {
@@ -214,11 +223,6 @@ pub fn riemann_setup(case: &Case) -> Result<RiemannSetup, String> {
         ));
     }
     for k in [left, right] {
-        if case.bodies[k].spacing.is_some() {
-            return Err(format!(
-                "bodies[{k}].spacing is set: the sweep sets simulation.spacing, so remove the body's own"
-            ));
-        }
         if case.contact.iter().any(|c| c.bodies.contains(&case.bodies[k].name)) {
             return Err(format!(
                 "bodies[{k}] (`{}`) is in a [[contact]] pair: the two states must form one continuum",
@@ -239,11 +243,18 @@ pub fn riemann_setup(case: &Case) -> Result<RiemannSetup, String> {
         gamma,
         x0,
     );
+    let spacing_of = |k: usize| case.bodies[k].spacing.unwrap_or(case.simulation.spacing);
+    let particles = (x0 - start) / spacing_of(left) + (end - touch) / spacing_of(right);
+    let own_spacings =
+        (0..case.bodies.len()).filter_map(|k| case.bodies[k].spacing.map(|dx| (k, dx))).collect();
     Ok(RiemannSetup {
         problem,
         tube_start: start,
         tube_length: end - start,
         end_time: case.simulation.end_time,
+        spacing: case.simulation.spacing,
+        own_spacings,
+        particles,
     })
 }
 
@@ -448,16 +459,30 @@ impl Plan {
 
     /// The sweep's overrides of one run.
     fn overrides(&self, formulation: &str, kernel: &str, resolution: usize) -> Vec<String> {
-        vec![
+        let mut o = vec![
             format!("simulation.formulation={formulation}"),
             format!("simulation.kernel={kernel}"),
             format!("simulation.spacing={:e}", self.spacing(resolution)),
-        ]
+        ];
+        let scale = self.scale(resolution);
+        o.extend(
+            self.setup.own_spacings.iter().map(|(k, dx)| format!("bodies.{k}.spacing={:e}", dx * scale)),
+        );
+        o
     }
 
-    /// The spacing of resolution `n`.
+    /// The factor every spacing of the case is multiplied by for N = `resolution` particles.
+    fn scale(&self, resolution: usize) -> Real {
+        self.setup.particles / resolution as Real
+    }
+
+    /// `simulation.spacing` at resolution `n` (tube length / N where no body has its own).
     fn spacing(&self, resolution: usize) -> Real {
-        self.setup.tube_length / resolution as Real
+        if self.setup.own_spacings.is_empty() {
+            self.setup.tube_length / resolution as Real
+        } else {
+            self.setup.spacing * self.scale(resolution)
+        }
     }
 
     /// The case of one run.
@@ -730,6 +755,19 @@ fn sig4(v: Real) -> String {
     format!("{v:.decimals$}")
 }
 
+/// How the sweep sets the spacings, for the page.
+fn spacing_text(setup: &RiemannSetup) -> String {
+    if setup.own_spacings.is_empty() {
+        format!("spacing = {} / N", setup.tube_length)
+    } else {
+        format!(
+            "every spacing of the case (its bodies have their own) times {} / N, the case having {} particles in the tube",
+            setup.particles.round(),
+            setup.particles.round()
+        )
+    }
+}
+
 /// The generated section of the page: provenance, the table, the picture and the findings.
 pub fn section(plan: &Plan, runs: &[Run], provenance: &Provenance) -> String {
     let p = &plan.setup.problem;
@@ -757,7 +795,7 @@ pub fn section(plan: &Plan, runs: &[Run], provenance: &Provenance) -> String {
     let _ = writeln!(
         out,
         "- Case `{}`: left (rho, u, p) = ({}, {}, {}), right ({}, {}, {}), gamma {}, diaphragm at x = {}, \
-         end time {}; spacing = {} / N. L1 = mean absolute error over the particles in {} against \
+         end time {}; {}. L1 = mean absolute error over the particles in {} against \
          the exact solution (Toro ch. 4). Wall time is the solver's alone (build + advance), with whatever \
          else the machine was running.",
         plan.path.display(),
@@ -770,7 +808,7 @@ pub fn section(plan: &Plan, runs: &[Run], provenance: &Provenance) -> String {
         p.gamma,
         p.x0,
         plan.setup.end_time,
-        plan.setup.tube_length,
+        spacing_text(&plan.setup),
         window_text(&plan.setup)
     );
     let _ = writeln!(
