@@ -49,6 +49,9 @@ pub struct Case {
     /// Rigid frictionless planes.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub walls: Vec<WallSection>,
+    /// Pairs of evolving bodies whose initial jump in state is smoothed over a width.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub interfaces: Vec<InterfaceSection>,
     /// Monaghan's artificial stress against the tensile instability (solids); off when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub artificial_stress: Option<ArtificialStressSection>,
@@ -318,6 +321,20 @@ pub enum StrengthSection {
 pub struct ContactSection {
     /// The two bodies' names.
     pub bodies: [String; 2],
+}
+
+/// The widest smoothed interface, in particle spacings (the larger of its two bodies').
+pub const MAX_INTERFACE_WIDTH: Real = 3.0;
+
+/// `[[interfaces]]`: the jump in the initial state between two evolving bodies, smoothed over
+/// `width` (see [`crate::interface`]).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InterfaceSection {
+    /// The two bodies' names.
+    pub bodies: [String; 2],
+    /// The width `w` of the tanh profile (a length; a few particle spacings).
+    pub width: Real,
 }
 
 /// `[[walls]]`: a rigid frictionless plane.
@@ -766,6 +783,44 @@ impl Case {
         }
         if self.bodies.is_empty() {
             return Err(CaseError::at("bodies", "the case defines no body: add a [[bodies]] table"));
+        }
+        for (k, c) in self.interfaces.iter().enumerate() {
+            for name in &c.bodies {
+                match self.bodies.iter().find(|b| &b.name == name) {
+                    None => {
+                        return Err(CaseError::at(
+                            format!("interfaces[{k}].bodies"),
+                            format!("no body is named `{name}`"),
+                        ))
+                    }
+                    Some(b) if b.boundary => {
+                        return Err(CaseError::at(
+                            format!("interfaces[{k}].bodies"),
+                            format!("`{name}` is a boundary body: an interface joins two evolving bodies"),
+                        ))
+                    }
+                    Some(_) => {}
+                }
+            }
+            if c.bodies[0] == c.bodies[1] {
+                return Err(CaseError::at(format!("interfaces[{k}].bodies"), "give two different bodies"));
+            }
+            // The blend reaches 8 w from the interface through a neighbour search of that
+            // radius: a few spacings keep it cheap.
+            let spacing = |name: &str| {
+                let b = self.bodies.iter().find(|b| b.name == name).expect("checked above");
+                b.spacing.unwrap_or(self.simulation.spacing)
+            };
+            let widest = MAX_INTERFACE_WIDTH * spacing(&c.bodies[0]).max(spacing(&c.bodies[1]));
+            if !(c.width > 0.0 && c.width <= widest) {
+                return Err(CaseError::at(
+                    format!("interfaces[{k}].width"),
+                    format!(
+                        "must be above 0 and at most {MAX_INTERFACE_WIDTH} particle spacings ({widest:e}), not {}",
+                        c.width
+                    ),
+                ));
+            }
         }
         for (k, b) in self.bodies.iter().enumerate() {
             let key = |field: &str| format!("bodies[{k}].{field}");

@@ -17,6 +17,7 @@ pub mod fields;
 pub mod formulation;
 pub mod gradient_correction;
 pub mod hourglass;
+pub mod interface;
 pub mod kernel;
 pub mod neighbours;
 pub mod pair;

@@ -190,7 +190,8 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Result<Bo
 }
 
 /// Replaces the active particles' densities by their summation densities, keeping each body's
-/// given pressure (or internal energy).
+/// given pressure (or internal energy); in a body with a smoothed interface, each particle's own
+/// pressure.
 pub fn start_from_summation_density<const D: usize, K: Kernel>(
     case: &Case,
     particles: &mut Particles<D>,
@@ -198,9 +199,20 @@ pub fn start_from_summation_density<const D: usize, K: Kernel>(
 ) {
     let mut rho = vec![0.0; particles.active];
     summation_density::<D, K>(&particles.position, &particles.mass, &particles.smoothing_length, &mut rho);
+    let smoothed = |name: &str| case.interfaces.iter().any(|c| c.bodies.iter().any(|b| b == name));
     for (i, &r) in rho.iter().enumerate() {
         let body = &case.bodies[particles.body[i] as usize];
+        let eos = &materials[particles.material[i] as usize];
         let th = &mut particles.thermo[i];
+        if smoothed(&body.name) {
+            let p = eos.pressure(th.density, th.internal_energy);
+            let (a, b) = eos.affine(r);
+            th.density = r;
+            if b != 0.0 {
+                th.internal_energy = ((p - a) / b).max(0.0);
+            }
+            continue;
+        }
         th.density = r;
         if let (Some(p), None) = (body.pressure, body.internal_energy) {
             let (a, b) = materials[particles.material[i] as usize].affine(r);
@@ -366,6 +378,7 @@ pub fn particles<const D: usize>(case: &Case) -> Result<(Particles<D>, Vec<Eos>)
     if particles.active == 0 {
         return Err(CaseError::at("bodies", "every body is a boundary: at least one must evolve"));
     }
+    crate::interface::smooth(case, &mut particles, &materials);
     Ok((particles, materials))
 }
 
