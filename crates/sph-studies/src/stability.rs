@@ -538,6 +538,13 @@ pub const TORO_5: Riemann =
 pub const NOH_1D: Riemann = Riemann { case: "noh_1d", title: "Noh (1D)", window: (0.7, 1.3), density: 200 };
 /// Sod's tube (the paper's 8:1 case).
 pub const SOD: Riemann = Riemann { case: "sod", title: "Sod", window: (0.1, 0.9), density: 100 };
+/// Sod's tube with its initial jump smoothed over two spacings (`[[interfaces]]`).
+pub const SOD_SMOOTHED: Riemann =
+    Riemann { case: "sod_smoothed", title: "Sod, smoothed jump", window: (0.1, 0.9), density: 100 };
+
+/// The recommended shock-tube numerics of `cases/sod_recommended.toml`, as overrides.
+pub const RECOMMENDED: [&str; 4] =
+    ["viscosity.model=\"monaghan\"", "viscosity.alpha=1", "viscosity.beta=2", "simulation.xsph=0.5"];
 
 /// The exact solution of a Riemann case (its bodies 0 and 1).
 pub fn exact_of(case: &Case) -> Solution {

@@ -601,6 +601,48 @@ fn relative_velocity(r: &mut Report, head: &mut Headline) {
         f2.weight_before_all
     ));
 
+    r.progress("form 2 from a smoothed jump");
+    r.line("#### Form 2 from a smoothed jump\n");
+    r.para(
+        "The paper does not say how it set up Sod's initial jump. `cases/sod_smoothed.toml` \
+         smooths it over a tanh of width w (`[[interfaces]]`, docs/cases.md); 100 particles, \
+         t = 0.2, both formulations from the same start.",
+    );
+    let mut rows = vec![];
+    for w in [0.5, 1.0, 1.5, 2.0, 3.0] {
+        for f in ["conventional", "moving-frame-form2"] {
+            let width = vec![format!("interfaces.0.width={:e}", w / SOD_SMOOTHED.density as Real)];
+            let row = riemann(&SOD_SMOOTHED, f, SOD_SMOOTHED.density, &width, false, false);
+            rows.push(vec![format!("{w} dx"), short(f).into(), status(&row.outcome), f4(row.l1[0])]);
+        }
+    }
+    r.table(&["width w", "formulation", "run", "L1 density"], &rows);
+
+    r.progress("the recommended numerics on the shocks");
+    r.line("#### The recommended numerics on the shocks\n");
+    r.para(&format!(
+        "Conventional SPH at the second resolution of the table above, with the case's numerics \
+         (von Neumann-Richtmyer) and with the recommended ones of `cases/sod_recommended.toml` \
+         (`{}`). Relative L1 density.",
+        RECOMMENDED.join("`, `")
+    ));
+    let mut rows = vec![];
+    for problem in [SOD, TORO_3, TORO_5, NOH_1D] {
+        let n = 2 * problem.density;
+        let today = riemann(&problem, "conventional", n, &[], false, false);
+        let extra: Vec<String> = RECOMMENDED.iter().map(|s| s.to_string()).collect();
+        let recommended = riemann(&problem, "conventional", n, &extra, false, false);
+        let cell = |row: &RiemannRow| {
+            if row.outcome.ok() {
+                f3(row.l1_relative)
+            } else {
+                status(&row.outcome)
+            }
+        };
+        rows.push(vec![problem.title.into(), format!("{n}"), cell(&today), cell(&recommended)]);
+    }
+    r.table(&["problem", "particles / length", "case's numerics", "recommended"], &rows);
+
     r.line("### 2.3 Noh's problem in 2D\n");
     r.para(
         "Cold gas (gamma 5/3) converging radially at unit speed on the origin in [-1, 1]^2, set \
