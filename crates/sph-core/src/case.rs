@@ -230,6 +230,34 @@ pub struct ViscositySection {
     /// Monaghan's `beta`.
     #[serde(default = "default_beta")]
     pub beta: Real,
+    /// The viscosity switch (Monaghan's viscosity only).
+    #[serde(default)]
+    pub switch: ViscositySwitchName,
+    /// The switch's floor `alpha_min` (its ceiling is `alpha`).
+    #[serde(default = "default_alpha_min")]
+    pub alpha_min: Real,
+    /// The switch's decay constant `l` of `tau = h / (l c)`.
+    #[serde(default = "default_switch_decay")]
+    pub switch_decay: Real,
+}
+
+/// Viscosity switch names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscositySwitchName {
+    /// A fixed `alpha`.
+    #[default]
+    None,
+    /// Morris and Monaghan (1997): each particle's own `alpha`.
+    MorrisMonaghan,
+}
+
+fn default_alpha_min() -> Real {
+    0.1
+}
+
+fn default_switch_decay() -> Real {
+    0.2
 }
 
 impl Default for ViscositySection {
@@ -240,6 +268,9 @@ impl Default for ViscositySection {
             quadratic: default_quadratic(),
             alpha: default_alpha(),
             beta: default_beta(),
+            switch: ViscositySwitchName::default(),
+            alpha_min: default_alpha_min(),
+            switch_decay: default_switch_decay(),
         }
     }
 }
@@ -630,6 +661,26 @@ impl Case {
         ] {
             if !(value >= 0.0 && value.is_finite()) {
                 return Err(CaseError::at(key, format!("must be a non-negative number, not {value}")));
+            }
+        }
+        if v.switch != ViscositySwitchName::None {
+            if v.model != ViscosityModel::Monaghan {
+                return Err(CaseError::at(
+                    "viscosity.switch",
+                    "switches Monaghan's alpha: set viscosity.model = \"monaghan\", or the switch to \"none\"",
+                ));
+            }
+            if !(v.alpha_min >= 0.0 && v.alpha_min <= v.alpha) {
+                return Err(CaseError::at(
+                    "viscosity.alpha_min",
+                    format!("must be from 0 to viscosity.alpha ({}), not {}", v.alpha, v.alpha_min),
+                ));
+            }
+            if !(v.switch_decay > 0.0 && v.switch_decay.is_finite()) {
+                return Err(CaseError::at(
+                    "viscosity.switch_decay",
+                    format!("must be a finite number above 0, not {}", v.switch_decay),
+                ));
             }
         }
         if self.materials.is_empty() {

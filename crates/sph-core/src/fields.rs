@@ -60,6 +60,8 @@ pub enum Scope {
     All,
     /// Scenes with strength.
     Solid,
+    /// Scenes with the viscosity switch ([`crate::viscosity::MorrisMonaghan`]).
+    ViscositySwitch,
 }
 
 /// What the table says of one field.
@@ -208,6 +210,9 @@ macro_rules! registry {
             self.get(Field::$variant).map_or(&[], FieldData::integers)
         }
     };
+    (@accessor true $variant:ident $name:ident Real ViscositySwitch $doc:expr) => {
+        registry!(@accessor true $variant $name Real Solid $doc);
+    };
     (@accessor true $variant:ident $name:ident Real Solid $doc:expr) => {
         #[doc = $doc]
         pub fn $name(&self) -> Option<&[Real]> {
@@ -341,6 +346,10 @@ registry! {
     DeviatoricStress(deviatoric), Tensor3, Real, "stress", Solid, snapshot: false,
         read: |s| s.solid.map(|solid| tensors3(&solid.deviatoric)),
         restore: (|c, v| solid_of(c).deviatoric = v.reals().chunks_exact(9).map(Tensor::from_row_slice).collect());
+    /// Each particle's Monaghan `alpha` under the viscosity switch.
+    ViscosityAlpha(viscosity_alpha), Scalar, Real, "", ViscositySwitch, snapshot: true,
+        read: |s| (!s.particles.viscosity_alpha.is_empty()).then(|| FieldData::Real(s.particles.viscosity_alpha.clone())),
+        restore: (|c, v| c.particles.viscosity_alpha = v.reals().to_vec());
     /// Reference (initial) positions of the hourglass stiffness.
     ReferencePosition(reference_position), Vector, Real, "length", Solid, snapshot: false,
         read: |s| s.solid.map(|_| vectors(s.reference)),

@@ -96,6 +96,8 @@ pub struct Input<'a, const D: usize> {
     pub gradient: &'a [Matrix<D>],
     /// Monaghan's artificial stress tensors `R_i` (where that term is on).
     pub artificial: &'a [Matrix<D>],
+    /// Each particle's Monaghan `alpha` under the viscosity switch (empty where it is off).
+    pub alpha: &'a [Real],
     /// Half the step: the rates loops place the pairs at `x_ij - v_ij half_dt`, and the force
     /// loop's hourglass term evaluates its rate there.
     pub half_dt: Real,
@@ -115,6 +117,7 @@ impl<'a, const D: usize> Input<'a, D> {
             stress: &[],
             gradient: &[],
             artificial: &[],
+            alpha: &particles.viscosity_alpha,
             half_dt,
         }
     }

@@ -49,6 +49,9 @@ pub struct Particles<const D: usize> {
     pub body: Vec<i32>,
     /// Index into the scene's materials.
     pub material: Vec<u16>,
+    /// Each particle's Monaghan `alpha` under the viscosity switch
+    /// ([`crate::viscosity::MorrisMonaghan`]); empty where the switch is off.
+    pub viscosity_alpha: Vec<Real>,
     /// Number of evolving particles; they come first.
     pub active: usize,
 }
@@ -106,5 +109,8 @@ impl<const D: usize> Particles<D> {
         permute(&mut self.smoothing_length, &order);
         permute(&mut self.body, &order);
         permute(&mut self.material, &order);
+        if !self.viscosity_alpha.is_empty() {
+            permute(&mut self.viscosity_alpha, &order);
+        }
     }
 }

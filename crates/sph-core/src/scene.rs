@@ -6,6 +6,7 @@ use crate::artificial_stress::ArtificialStress;
 use crate::case::{
     BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, GradientCorrectionName,
     InitialDensityName, KernelName, Shape, SmoothingLengthName, StrengthSection, ViscosityModel,
+    ViscositySwitchName,
 };
 use crate::conductivity::Conductivity;
 use crate::contact::ContactPairs;
@@ -22,7 +23,7 @@ use crate::strength::{Hypoelastic, J2Plasticity, Strength};
 use crate::summation::summation_density;
 use crate::terms::Xsph;
 use crate::types::{Real, Vector};
-use crate::viscosity::{Monaghan, Viscosity, VonNeumannRichtmyer};
+use crate::viscosity::{Monaghan, MorrisMonaghan, Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
 
 pub use crate::fields::State;
@@ -261,6 +262,11 @@ pub fn settings(case: &Case) -> Settings {
         conductivity: (case.simulation.conductivity > 0.0)
             .then_some(Conductivity { alpha: case.simulation.conductivity }),
         xsph: (case.simulation.xsph > 0.0).then_some(Xsph { epsilon: case.simulation.xsph }),
+        viscosity_switch: (v.switch == ViscositySwitchName::MorrisMonaghan).then_some(MorrisMonaghan {
+            alpha_min: v.alpha_min,
+            alpha_max: v.alpha,
+            decay: v.switch_decay,
+        }),
         ..Settings::default()
     }
 }
@@ -606,7 +612,7 @@ impl Restart {
         let solid = Field::restart().any(|f| f.spec().scope == Scope::Solid && has(f));
         for field in Field::restart() {
             let spec = field.spec();
-            if !has(field) && (spec.scope == Scope::All || solid) {
+            if !has(field) && (spec.scope == Scope::All || (solid && spec.scope == Scope::Solid)) {
                 return Err(format!("the restart state lacks the field `{}`", spec.name));
             }
         }

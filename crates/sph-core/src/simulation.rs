@@ -46,7 +46,7 @@ use crate::scheme::{self, with_shear, Scheme};
 use crate::strength::{Strength, Tensor};
 use crate::terms::Xsph;
 use crate::types::{Real, Vector};
-use crate::viscosity::{Viscosity, VonNeumannRichtmyer};
+use crate::viscosity::{MorrisMonaghan, Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
 
 pub use crate::scheme::SolidState;
@@ -97,6 +97,9 @@ pub struct Settings {
     pub conductivity: Option<Conductivity>,
     /// The XSPH drift velocity correction ([`crate::terms::xsph`]); `None`: off.
     pub xsph: Option<Xsph>,
+    /// The viscosity switch of Morris and Monaghan, with Monaghan's viscosity; `None`: a fixed
+    /// `alpha`.
+    pub viscosity_switch: Option<MorrisMonaghan>,
 }
 
 /// The default of [`Settings::energy_growth_limit`]: well above the few percent a conservative
@@ -135,6 +138,7 @@ impl Default for Settings {
             hourglass_stiffness: None,
             conductivity: None,
             xsph: None,
+            viscosity_switch: None,
         }
     }
 }
@@ -228,12 +232,22 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 
     /// The simulation of `particles` with `scheme` at `t = 0`, its neighbour list built.
     fn around(
-        particles: Particles<D>,
+        mut particles: Particles<D>,
         scheme: Box<dyn Scheme<D>>,
         walls: Vec<Wall<D>>,
         settings: Settings,
         h_cap: Vec<Real>,
     ) -> Self {
+        // The switch's alpha starts at its floor (off in smooth flow; the source raises it within
+        // a step at a shock). A resumed run keeps the alpha of its restart folder; one written
+        // without the switch starts from the floor too.
+        match settings.viscosity_switch {
+            Some(switch) if particles.viscosity_alpha.len() != particles.len() => {
+                particles.viscosity_alpha = vec![switch.alpha_min; particles.len()];
+            }
+            Some(_) => {}
+            None => particles.viscosity_alpha.clear(),
+        }
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         // The skin only decides when the list is rebuilt, never what the sums add.
         let mut search =
@@ -461,6 +475,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
         self.adapt_smoothing_lengths(dt);
         self.next_dt = self.scheme.update(&mut self.particles, dt);
+        self.step_viscosity_switch(dt);
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
             self.support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
@@ -505,6 +520,21 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             let v = p.velocity[i];
             p.position[i] += v * dt;
         }
+    }
+
+    /// With the viscosity switch, `alpha^{n+1}` of the active particles from the divergence of the
+    /// step's rates and the new sound speeds (boundary particles keep theirs).
+    fn step_viscosity_switch(&mut self, dt: Real) {
+        let Some(switch) = self.settings.viscosity_switch else { return };
+        let kin = self.scheme.kinematics();
+        let p = &mut self.particles;
+        let active = p.active;
+        let (thermo, h) = (&p.thermo, &p.smoothing_length);
+        parallel::for_each_mut(&mut p.viscosity_alpha[..active], |i, alpha| {
+            // The divergence the step's continuity rate used: d rho/dt = -rho div v.
+            let div_v = -kin[i].density_rate / thermo[i].density;
+            *alpha = switch.step(*alpha, div_v, h[i], thermo[i].sound_speed, dt);
+        });
     }
 
     /// The accelerations at `x^{n+1}`: the scheme's, then the walls'.

@@ -366,6 +366,13 @@ impl PySimulation {
         self.field(py, Field::PlasticStrain)
     }
 
+    /// Each particle's Monaghan alpha under the viscosity switch, float64 array N (a copy); None
+    /// where the switch is off.
+    #[getter]
+    fn viscosity_alpha<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.field(py, Field::ViscosityAlpha)
+    }
+
     /// Von Mises equivalent stress, float64 array N (a copy), in scenes with strength; None in
     /// gas scenes.
     #[getter]

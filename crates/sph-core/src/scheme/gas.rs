@@ -59,12 +59,15 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         kinematics: vec![Kinematics::default(); active],
         stable_dt: vec![Real::INFINITY; active],
     };
-    let monaghan = settings.viscosity.monaghan();
+    let (monaghan, switched) = super::monaghan_terms(settings);
     let done = Done::<D, K, F> { core, _scheme: PhantomData };
     let symmetric = (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy);
     let chain = AddRates {
         term: symmetric,
-        next: AddBoth { term: monaghan, next: AddRates { term: settings.conductivity, next: done } },
+        next: AddBoth {
+            term: monaghan,
+            next: AddBoth { term: switched, next: AddRates { term: settings.conductivity, next: done } },
+        },
     };
     chain.finish((Divergence::<F>::default(), MaxSpeed), PressureForce::<F>::default())
 }

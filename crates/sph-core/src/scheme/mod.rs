@@ -21,7 +21,9 @@
 use crate::neighbours::NeighbourList;
 use crate::pair::PairTerm;
 use crate::particles::Particles;
+use crate::simulation::Settings;
 use crate::types::{Real, Vector};
+use crate::viscosity::{Monaghan, SwitchedMonaghan};
 
 pub mod gas;
 pub mod solid;
@@ -180,6 +182,15 @@ impl<const D: usize, T: PairTerm<D>, N: Finish<D>> Finish<D> for AddBoth<T, N> {
             Some(term) => self.next.finish((rates, term), (forces, term)),
             None => self.next.finish(rates, forces),
         }
+    }
+}
+
+/// Monaghan's viscosity as the scheme's pair term: with a fixed `alpha`, or, under the viscosity
+/// switch, with each pair's `alpha_ij` (at most one of the two is `Some`).
+pub fn monaghan_terms(settings: &Settings) -> (Option<Monaghan>, Option<SwitchedMonaghan>) {
+    match (settings.viscosity.monaghan(), settings.viscosity_switch) {
+        (Some(m), Some(_)) => (None, Some(SwitchedMonaghan { viscosity: m })),
+        (m, _) => (m, None),
     }
 }
 

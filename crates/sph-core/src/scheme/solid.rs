@@ -127,7 +127,7 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
     settings: &Settings,
     n: usize,
 ) -> Box<dyn Scheme<D>> {
-    let monaghan = settings.viscosity.monaghan();
+    let (monaghan, switched) = super::monaghan_terms(settings);
     let core = Core {
         scratch: Scratch::new(n, settings.artificial_stress.is_some()),
         setup,
@@ -141,7 +141,10 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         term: settings.gradient_correction.then(BonetLok::<F>::default),
         next: AddForces {
             term: settings.artificial_stress,
-            next: AddBoth { term: monaghan, next: AddForces { term: settings.hourglass, next: done } },
+            next: AddBoth {
+                term: monaghan,
+                next: AddBoth { term: switched, next: AddForces { term: settings.hourglass, next: done } },
+            },
         },
     };
     chain.finish((MaxSpeed, VelocityGradient::<F>::default()), (contact, StressForce::<F>::default()))

@@ -1,10 +1,12 @@
 //! Artificial viscosity: the per-particle von Neumann-Richtmyer pressure of the paper and
-//! Monaghan's pairwise `Pi_ij`.
+//! Monaghan's pairwise `Pi_ij`, and the switch that gives each particle its own Monaghan `alpha`.
 
 mod monaghan;
+mod switch;
 mod von_neumann_richtmyer;
 
 pub use monaghan::Monaghan;
+pub use switch::{MorrisMonaghan, SwitchedMonaghan};
 pub use von_neumann_richtmyer::VonNeumannRichtmyer;
 
 /// The artificial viscosity a scene uses, chosen once at set-up.

@@ -176,6 +176,9 @@ class Simulation:
     def plastic_strain(self) -> _Floats | None:
         """Equivalent plastic strain, N, in scenes with strength; None in gas scenes."""
     @property
+    def viscosity_alpha(self) -> _Floats | None:
+        """Each particle's Monaghan alpha under the viscosity switch, N; None where it is off."""
+    @property
     def von_mises(self) -> _Floats | None:
         """Von Mises equivalent stress, N, in scenes with strength; None in gas scenes."""
     def state(self) -> dict[str, Any]:
