@@ -50,33 +50,25 @@ pub struct SwitchedMonaghan {
 }
 
 impl SwitchedMonaghan {
-    /// `Pi_ij` with `alpha_ij = (alpha_i + alpha_j) / 2`.
+    /// Monaghan's viscosity of the pair, with `alpha_ij = (alpha_i + alpha_j) / 2`.
     #[inline(always)]
-    fn pair_pi<const D: usize>(&self, own: &Own<D>, input: &Input<'_, D>, pair: &Pair<D>) -> Real {
+    fn of_pair<const D: usize>(&self, own: &Own<D>, input: &Input<'_, D>, pair: &Pair<D>) -> Monaghan {
         let m = &self.viscosity;
         let alpha = 0.5 * (input.alpha[own.i] + input.alpha[pair.j]);
         let ratio = if m.alpha > 0.0 { m.beta / m.alpha } else { 0.0 };
-        let pair_viscosity = Monaghan { alpha, beta: ratio * alpha, epsilon: m.epsilon };
-        let (ti, tj) = (own.thermo, input.thermo[pair.j]);
-        let c = 0.5 * (ti.sound_speed + tj.sound_speed);
-        pair_viscosity.pi(pair.v_ij.dot(&pair.x_ij), pair.r2, pair.h_ij, c, 0.5 * (ti.density + tj.density))
+        Monaghan { alpha, beta: ratio * alpha, epsilon: m.epsilon }
     }
 }
 
-/// The heating and force of [`Monaghan`], with the switched coefficients.
+/// The heating and force of [`Monaghan`], with the pair's switched coefficients.
 impl<const D: usize> PairTerm<D> for SwitchedMonaghan {
     #[inline(always)]
     fn rates<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Rates<D>) {
-        if pair.coupled {
-            let pi = self.pair_pi(own, input, pair);
-            sum.energy += 0.5 * input.m[pair.j] * pi * pair.v_ij.dot(&pair.g);
-        }
+        self.of_pair(own, input, pair).rates::<K>(input, own, pair, sum);
     }
 
     #[inline(always)]
     fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
-        if pair.coupled {
-            *sum -= pair.g * (input.m[pair.j] * self.pair_pi(own, input, pair));
-        }
+        self.of_pair(own, input, pair).force::<K>(input, own, pair, sum);
     }
 }
