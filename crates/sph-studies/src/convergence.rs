@@ -1175,6 +1175,31 @@ mod tests {
         }
     }
 
+    /// The equal-mass tube's bodies have spacings of their own: a sweep to 4N particles divides
+    /// every spacing (the walls' too) by four, and the tube holds 4N particles.
+    #[test]
+    fn a_sweep_refines_the_bodies_own_spacings_by_one_factor() {
+        let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/sod_equal_mass.toml"));
+        let args = ConvergenceArgs {
+            case: path,
+            resolutions: vec![720, 2880],
+            formulations: vec!["conventional".into()],
+            kernels: vec!["cubic-spline".into()],
+            output: std::env::temp_dir().join("sph-convergence-test"),
+            docs: false,
+        };
+        let plan = Plan::new(&args, &[]).expect("an equal-mass Riemann case");
+        assert!((plan.setup.particles - 720.0).abs() < 1e-9, "{}", plan.setup.particles);
+        assert_eq!(plan.setup.window(), (-0.4, 0.4));
+        let case = plan.case("conventional", "cubic-spline", 2880).expect("valid");
+        assert!((case.simulation.spacing - 0.00078125 / 4.0).abs() < 1e-15);
+        for k in [1, 3] {
+            assert!((case.bodies[k].spacing.expect("own") - 0.00625 / 4.0).abs() < 1e-15, "body {k}");
+        }
+        let (particles, _) = sph_core::scene::particles::<1>(&case).expect("particles");
+        assert_eq!(particles.active, 2880);
+    }
+
     #[test]
     fn orders_are_against_the_previous_completed_run_of_the_combination() {
         let mut runs =
