@@ -23,6 +23,7 @@ pub mod neighbours;
 pub mod pair;
 pub mod parallel;
 pub mod particles;
+pub mod random;
 pub mod reference;
 pub mod scene;
 pub mod scheme;

@@ -18,6 +18,7 @@ use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingF
 use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use crate::particles::{Particles, Thermo};
+use crate::random::SplitMix64;
 use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation};
 use crate::strength::{Hypoelastic, J2Plasticity, Strength};
 use crate::summation::summation_density;
@@ -533,31 +534,6 @@ impl<const D: usize> VelocityField<D> {
 
     fn at(&self, x: &Vector<D>) -> Vector<D> {
         self.gradient * (x - self.centre)
-    }
-}
-
-/// Steele, Lea and Flood's SplitMix64: a tiny, fast generator whose every seed gives a
-/// well-mixed stream, enough for reproducible lattice jitter without a dependency.
-///
-/// # References
-/// - Steele G L, Lea D, Flood C H, Fast splittable pseudorandom number generators, *OOPSLA*
-///   (2014) 453-472.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// The stream of body `body` under `seed` (each body of a case gets its own).
-    fn new(seed: u64, body: usize) -> Self {
-        Self(seed ^ (body as u64 + 1).wrapping_mul(0xD1B5_4A32_D192_ED03))
-    }
-
-    /// The next number, uniform in [0, 1).
-    fn uniform(&mut self) -> Real {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as Real / (1u64 << 53) as Real
     }
 }
 

@@ -9,6 +9,7 @@
 //! `sph restart` reads back) and its output times, and is built into a solver when it has few
 //! particles. Nothing is run.
 
+use sph_core::random::SplitMix64;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Component, Path};
 
@@ -59,25 +60,12 @@ const AWKWARD: [&str; 34] = [
     "1979-05-27T07:32:00Z",
 ];
 
-/// SplitMix64: a small seeded generator.
-struct Rng(u64);
+/// The seeded generator of the mutants (the one the jitter uses).
+type Rng = SplitMix64;
 
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-
-    fn pick<'a>(&mut self, items: &[&'a str]) -> &'a str {
-        items[self.below(items.len())]
-    }
+/// One of `items`, drawn by `rng`.
+fn pick<'a>(rng: &mut Rng, items: &[&'a str]) -> &'a str {
+    items[rng.below(items.len())]
 }
 
 /// The values of `key = value` lines of every case, for swapping between lines.
@@ -101,7 +89,7 @@ fn mutate(text: &str, rng: &mut Rng, values: &[String]) -> String {
                 let value = if rng.below(2) == 0 {
                     values[rng.below(values.len())].clone()
                 } else {
-                    rng.pick(&AWKWARD).to_string()
+                    pick(rng, &AWKWARD).to_string()
                 };
                 let key = lines[i].split_once(" = ").map(|(k, _)| k.to_string()).unwrap_or_default();
                 lines[i] = format!("{key} = {value}");
@@ -170,15 +158,15 @@ fn override_of(rng: &mut Rng, values: &[String]) -> String {
         "",
         "type",
     ];
-    let mut key = rng.pick(&sections).to_string();
+    let mut key = pick(rng, &sections).to_string();
     for _ in 0..rng.below(4) {
         key.push('.');
-        key.push_str(rng.pick(&fields));
+        key.push_str(pick(rng, &fields));
     }
     let value = if rng.below(2) == 0 {
         values[rng.below(values.len())].clone()
     } else {
-        rng.pick(&AWKWARD).to_string()
+        pick(rng, &AWKWARD).to_string()
     };
     match rng.below(10) {
         0 => key,
@@ -233,7 +221,7 @@ fn mutated_cases_are_accepted_or_rejected_with_a_case_error_never_a_panic() {
     let started = std::time::Instant::now();
     // CI runs the fixed seed; `SPH_FUZZ_SEED=N` runs another set of mutants.
     let seed = std::env::var("SPH_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0xCA5E_F11E);
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut counts = Counts::default();
     let mut k = 0;
     for (path, text) in paths.iter().zip(&texts) {

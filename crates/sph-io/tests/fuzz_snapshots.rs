@@ -8,6 +8,7 @@
 //! absurd sizes, and seeded random byte flips. Each read runs under `catch_unwind`, and the whole
 //! set under a watchdog, so that a hang fails the test instead of stalling CI.
 
+use sph_core::random::SplitMix64;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -145,23 +146,6 @@ fn set_attr<T: hdf5::H5Type>(file: &hdf5::File, name: &str, value: &T) -> hdf5::
         file.delete_attr(name)?;
     }
     file.new_attr::<T>().shape(()).create(name)?.write_scalar(value)
-}
-
-/// SplitMix64: a seeded generator, so a failing mutant can be found again.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
 }
 
 /// Runs `f` on a thread of its own and fails if it does not finish in `limit` (a hang inside the
@@ -344,7 +328,7 @@ fn truncated_and_bit_flipped_snapshots_never_panic_or_hang() {
         let started = std::time::Instant::now();
         let dir = tempfile::tempdir().unwrap();
         let mut tally = Tally::default();
-        let mut rng = Rng(0x005e_ed0f_5a4d);
+        let mut rng = SplitMix64(0x005e_ed0f_5a4d);
         let mut k = 0;
         for (dimension, n, solid, compress) in
             [(1, 40, false, false), (2, 30, true, false), (2, 30, true, true), (3, 8, true, false)]
