@@ -147,6 +147,12 @@ fn load(path: &Path, set: &[String]) -> Result<Case, ExitCode> {
     // A case without a name is named after its file, made a valid name (`my case.toml` runs as
     // `my_case`): the user's own file name never makes an unrunnable case.
     case.name_after_file(path);
+    // The bodies' files (meshes, particle lists) are relative to the case file.
+    let base = path.parent().unwrap_or(Path::new("."));
+    sph_io::inputs::load(&mut case, base).map_err(|e| {
+        eprintln!("error: in {}: {e}", path.display());
+        ExitCode::from(2)
+    })?;
     Ok(case)
 }
 

@@ -58,6 +58,10 @@ pub struct Case {
     /// What to write and where.
     #[serde(default)]
     pub output: OutputSection,
+    /// The contents of the bodies' files and arrays (read by `sph_io::inputs::load`, or set by
+    /// Python's `Case.add_body`).
+    #[serde(skip)]
+    pub inputs: Inputs,
 }
 
 /// `[simulation]`.
@@ -503,13 +507,45 @@ pub enum Shape {
         /// Length along the axis.
         length: Real,
     },
+    /// A solid sphere (a disc in 2D, a segment in 1D), filled on the lattice centred on it.
+    Sphere {
+        /// Centre.
+        centre: Vec<Real>,
+        /// Radius.
+        radius: Real,
+    },
+    /// A polygon (2D only), its vertices in order (either sense); filled by a winding-number
+    /// test on the lattice centred on the box around it.
+    Polygon {
+        /// Vertices `[x, y]`, the last joined back to the first.
+        vertices: Vec<Vec<Real>>,
+    },
+    /// The inside of a closed triangle surface (3D only) read from an STL file (binary or
+    /// ASCII), filled on the lattice centred on the box around it.
+    Mesh {
+        /// The STL file, relative to the case file (or absolute).
+        file: String,
+    },
+    /// Particles listed in a file: an HDF5 snapshot (`.h5`) or a CSV table with a header
+    /// (`.csv`); see [`crate::particle_table`] for the columns and what they replace.
+    Particles {
+        /// The file, relative to the case file (or absolute).
+        file: String,
+        /// Only the particles whose `body` column is this id (a snapshot's body index).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        body: Option<i32>,
+    },
+    /// Particles handed over as arrays by Python's `Case.add_body`: a case file cannot give
+    /// them (write them to a CSV file and use `particles`).
+    Arrays {},
 }
 
 impl Shape {
-    /// The axis-aligned box around the shape, `(min, max)`.
-    pub fn bounds(&self) -> (Vec<Real>, Vec<Real>) {
+    /// The axis-aligned box around the shape, `(min, max)`; `None` for the shapes whose extent
+    /// is in a file or an array ([`crate::geometry::bounds`] knows a mesh's).
+    pub fn bounds(&self) -> Option<(Vec<Real>, Vec<Real>)> {
         match self {
-            Shape::Box { min, max } => (min.clone(), max.clone()),
+            Shape::Box { min, max } => Some((min.clone(), max.clone())),
             Shape::Cylinder { base, axis, radius, length } => {
                 let norm = axis.iter().map(|a| a * a).sum::<Real>().sqrt();
                 let end: Vec<Real> = base.iter().zip(axis).map(|(b, a)| b + a / norm * length).collect();
@@ -517,10 +553,47 @@ impl Shape {
                 let reach = |k: usize| radius * (1.0 - (axis[k] / norm).powi(2)).max(0.0).sqrt();
                 let lo = (0..base.len()).map(|k| base[k].min(end[k]) - reach(k)).collect();
                 let hi = (0..base.len()).map(|k| base[k].max(end[k]) + reach(k)).collect();
-                (lo, hi)
+                Some((lo, hi))
             }
+            Shape::Sphere { centre, radius } => Some((
+                centre.iter().map(|c| c - radius).collect(),
+                centre.iter().map(|c| c + radius).collect(),
+            )),
+            Shape::Polygon { vertices } => {
+                let along = |a: usize, f: fn(Real, Real) -> Real, start: Real| {
+                    vertices.iter().map(|v| v[a]).fold(start, f)
+                };
+                Some((
+                    vec![along(0, Real::min, Real::INFINITY), along(1, Real::min, Real::INFINITY)],
+                    vec![along(0, Real::max, Real::NEG_INFINITY), along(1, Real::max, Real::NEG_INFINITY)],
+                ))
+            }
+            Shape::Mesh { .. } | Shape::Particles { .. } | Shape::Arrays {} => None,
         }
     }
+
+    /// The file the shape reads, if any.
+    pub fn file(&self) -> Option<&str> {
+        match self {
+            Shape::Mesh { file } | Shape::Particles { file, .. } => Some(file),
+            _ => None,
+        }
+    }
+
+    /// Whether the shape lists its particles (a file or arrays) instead of filling a region.
+    pub fn is_list(&self) -> bool {
+        matches!(self, Shape::Particles { .. } | Shape::Arrays {})
+    }
+}
+
+/// What a case's files (and Python's arrays) hold, read before its scene is built: not part of
+/// the TOML text, and carried along by overrides. Keyed by body index.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// The surfaces of the `mesh` bodies.
+    pub meshes: std::collections::BTreeMap<usize, std::sync::Arc<crate::geometry::TriangleMesh>>,
+    /// The particles of the `particles` and `arrays` bodies.
+    pub tables: std::collections::BTreeMap<usize, std::sync::Arc<crate::particle_table::ParticleTable>>,
 }
 
 /// `[output]`.
@@ -590,7 +663,12 @@ impl Case {
             unreachable!("a case serialises to a table")
         };
         apply_override(&mut table, assignment)?;
-        let case = deserialize_value(toml::Value::Table(table))?;
+        let mut case = deserialize_value(toml::Value::Table(table))?;
+        // What the files held stays, for the bodies whose shape the assignment left alone.
+        let same = |k: &usize| case.bodies.get(*k).map(|b| &b.shape) == self.bodies.get(*k).map(|b| &b.shape);
+        case.inputs = self.inputs.clone();
+        case.inputs.meshes.retain(|k, _| same(k));
+        case.inputs.tables.retain(|k, _| same(k));
         case.validate()?;
         *self = case;
         Ok(())
@@ -917,9 +995,10 @@ impl Case {
             }
             validate_shape(&b.shape, d, &key)?;
             validate_velocity_field(k, b, d)?;
-            let (min, max) = b.shape.bounds();
+            // Bodies from files or arrays are not checked here: their extent is not in the case.
+            let Some((min, max)) = b.shape.bounds() else { continue };
             for (l, other) in self.bodies[..k].iter().enumerate() {
-                let (omin, omax) = other.shape.bounds();
+                let Some((omin, omax)) = other.shape.bounds() else { continue };
                 let overlap = (0..d).all(|a| min[a] < omax[a] && omin[a] < max[a]);
                 if overlap {
                     return Err(CaseError::at(
@@ -1044,6 +1123,53 @@ fn validate_shape(shape: &Shape, d: usize, key: &dyn Fn(&str) -> String) -> Resu
             positive(&key("shape.radius"), *radius)?;
             positive(&key("shape.length"), *length)?;
         }
+        Shape::Sphere { centre, radius } => {
+            if centre.len() != d {
+                return Err(CaseError::at(key("shape.centre"), format!("needs {d} components")));
+            }
+            if !finite(centre) {
+                return Err(CaseError::at(key("shape.centre"), "must hold finite numbers"));
+            }
+            positive(&key("shape.radius"), *radius)?;
+        }
+        Shape::Polygon { vertices } => {
+            if d != 2 {
+                return Err(CaseError::at(
+                    key("shape.type"),
+                    "a polygon needs `dimension = 2`: use a box, or a mesh in 3D",
+                ));
+            }
+            if vertices.len() < 3 || vertices.iter().any(|v| v.len() != 2) {
+                return Err(CaseError::at(key("shape.vertices"), "needs at least 3 vertices of 2 components each"));
+            }
+            if vertices.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(CaseError::at(key("shape.vertices"), "must hold finite numbers"));
+            }
+            // The shoelace formula: twice the signed area.
+            let area2: Real = (0..vertices.len())
+                .map(|i| {
+                    let (a, b) = (&vertices[i], &vertices[(i + 1) % vertices.len()]);
+                    a[0] * b[1] - b[0] * a[1]
+                })
+                .sum();
+            if area2 == 0.0 || !area2.is_finite() {
+                return Err(CaseError::at(key("shape.vertices"), "enclose no area: list the corners in order"));
+            }
+        }
+        Shape::Mesh { file } => {
+            if d != 3 {
+                return Err(CaseError::at(key("shape.type"), "a mesh needs `dimension = 3`: in 2D use a polygon"));
+            }
+            if file.trim().is_empty() {
+                return Err(CaseError::at(key("shape.file"), "names no file"));
+            }
+        }
+        Shape::Particles { file, .. } => {
+            if file.trim().is_empty() {
+                return Err(CaseError::at(key("shape.file"), "names no file"));
+            }
+        }
+        Shape::Arrays {} => {}
     }
     Ok(())
 }
@@ -1080,6 +1206,9 @@ fn validate_velocity_field(k: usize, b: &BodySection, d: usize) -> Result<(), Ca
                 format!("must be in [0, 0.5) (a fraction of the spacing), not {j}"),
             ));
         }
+    }
+    if b.jitter.is_some() && b.shape.is_list() {
+        return Err(CaseError::at(key("jitter"), "moves lattice sites: a body of listed particles has none"));
     }
     if b.seed.is_some() && b.jitter.is_none() {
         return Err(CaseError::at(key("seed"), "seeds the jitter: set `jitter` too, or remove `seed`"));

@@ -23,6 +23,7 @@ use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation};
 use crate::strength::{Hypoelastic, J2Plasticity, Strength};
 use crate::summation::summation_density;
 use crate::terms::Xsph;
+use crate::strength::Tensor;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, MorrisMonaghan, Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
@@ -142,46 +143,171 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
 
 /// Builds the solver a case describes.
 pub fn build(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+    build_with(case, &Initial::default())
+}
+
+/// Per-particle initial values that replace what the case gives (Python's setters before the
+/// first step), each a flat array in particle order, `None` where the case's own stand. The key
+/// of an error is the value's name (`density`, ...).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Initial {
+    /// Velocities, `N x D`.
+    pub velocity: Option<Vec<Real>>,
+    /// Densities, `N` (after the summation start, if the case asks for one).
+    pub density: Option<Vec<Real>>,
+    /// Specific internal energies, `N`.
+    pub internal_energy: Option<Vec<Real>>,
+    /// Pressures, `N`: each particle's internal energy follows from its equation of state at its
+    /// density (used where `internal_energy` is `None`).
+    pub pressure: Option<Vec<Real>>,
+    /// Deviatoric stresses `S`, `N x 3 x 3`, symmetric and traceless (solid scenes only).
+    pub deviatoric_stress: Option<Vec<Real>>,
+}
+
+impl Initial {
+    /// Puts the values into `particles` (every one, boundary particles included) with the
+    /// checks of their shapes and signs; the deviatoric stresses, checked, come back.
+    fn apply<const D: usize>(
+        &self,
+        particles: &mut Particles<D>,
+        materials: &[Eos],
+        solid: bool,
+    ) -> Result<Option<Vec<Tensor>>, CaseError> {
+        let n = particles.len();
+        let sized = |name: &str, values: &[Real], width: usize| {
+            if values.len() != n * width {
+                let shape = if width == 1 { format!("({n},)") } else { format!("({n}, {width})") };
+                let got = values.len();
+                return Err(CaseError::at(name, format!("needs shape {shape}: {got} values for {n} particles")));
+            }
+            match values.iter().position(|v| !v.is_finite()) {
+                Some(k) => Err(CaseError::at(name, format!("of particle {} is {}", k / width, values[k]))),
+                None => Ok(()),
+            }
+        };
+        if let Some(v) = &self.velocity {
+            sized("velocity", v, D)?;
+            for (i, v) in v.chunks_exact(D).enumerate() {
+                particles.velocity[i] = Vector::<D>::from_column_slice(v);
+            }
+        }
+        if let Some(rho) = &self.density {
+            sized("density", rho, 1)?;
+            if let Some(i) = rho.iter().position(|&r| r <= 0.0) {
+                let message = format!("of particle {i} is {}: densities are positive", rho[i]);
+                return Err(CaseError::at("density", message));
+            }
+            for (th, &r) in particles.thermo.iter_mut().zip(rho) {
+                th.density = r;
+            }
+        }
+        match (&self.internal_energy, &self.pressure) {
+            (Some(e), _) => {
+                sized("internal_energy", e, 1)?;
+                if let Some(i) = e.iter().position(|&e| e < 0.0) {
+                    let message = format!("of particle {i} is {}: it must be non-negative", e[i]);
+                    return Err(CaseError::at("internal_energy", message));
+                }
+                for (th, &e) in particles.thermo.iter_mut().zip(e) {
+                    th.internal_energy = e;
+                }
+            }
+            (None, Some(p)) => {
+                sized("pressure", p, 1)?;
+                for (i, &p) in p.iter().enumerate() {
+                    let eos = &materials[particles.material[i] as usize];
+                    let th = &mut particles.thermo[i];
+                    let e = energy_of(eos, th.density, p)
+                        .map_err(|m| CaseError::at("pressure", format!("of particle {i}: {m}")))?;
+                    if !(e >= 0.0) {
+                        let message =
+                            format!("of particle {i} ({p:e}) needs a negative internal energy {e:e} at its density");
+                        return Err(CaseError::at("pressure", message));
+                    }
+                    th.internal_energy = e;
+                }
+            }
+            (None, None) => {}
+        }
+        let Some(s) = &self.deviatoric_stress else { return Ok(None) };
+        if !solid {
+            let message = "the scene has no material with strength to carry a stress";
+            return Err(CaseError::at("deviatoric_stress", message));
+        }
+        sized("deviatoric_stress", s, 9)?;
+        let tensors: Vec<Tensor> = s.chunks_exact(9).map(Tensor::from_row_slice).collect();
+        for (i, t) in tensors.iter().enumerate() {
+            // Relative to the tensor's largest component: a deviator read back from a file
+            // keeps its symmetry and zero trace to rounding.
+            let scale = t.abs().max().max(Real::MIN_POSITIVE);
+            if (t - t.transpose()).abs().max() > 1e-12 * scale {
+                return Err(CaseError::at("deviatoric_stress", format!("of particle {i} is not symmetric")));
+            }
+            if t.trace().abs() > 1e-12 * scale {
+                let message = format!(
+                    "of particle {i} has trace {:e}: a deviator is traceless (the pressure comes from density and energy)",
+                    t.trace()
+                );
+                return Err(CaseError::at("deviatoric_stress", message));
+            }
+        }
+        Ok(Some(tensors))
+    }
+}
+
+/// Builds the solver a case describes, with the particles' initial values of `initial` in
+/// place of the case's.
+pub fn build_with(case: &Case, initial: &Initial) -> Result<Box<dyn Solver>, CaseError> {
     case.validate()?;
     match case.simulation.dimension {
-        1 => with_kernel::<1>(case),
-        2 => with_kernel::<2>(case),
-        3 => with_kernel::<3>(case),
+        1 => with_kernel::<1>(case, initial),
+        2 => with_kernel::<2>(case, initial),
+        3 => with_kernel::<3>(case, initial),
         d => Err(CaseError::at("simulation.dimension", format!("must be 1, 2 or 3, not {d}"))),
     }
 }
 
-fn with_kernel<const D: usize>(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+fn with_kernel<const D: usize>(case: &Case, initial: &Initial) -> Result<Box<dyn Solver>, CaseError> {
     match case.simulation.kernel {
-        KernelName::CubicSpline => with_formulation::<D, CubicSpline>(case),
-        KernelName::QuinticSpline => with_formulation::<D, QuinticSpline>(case),
-        KernelName::WendlandC2 => with_formulation::<D, WendlandC2>(case),
-        KernelName::WendlandC4 => with_formulation::<D, WendlandC4>(case),
+        KernelName::CubicSpline => with_formulation::<D, CubicSpline>(case, initial),
+        KernelName::QuinticSpline => with_formulation::<D, QuinticSpline>(case, initial),
+        KernelName::WendlandC2 => with_formulation::<D, WendlandC2>(case, initial),
+        KernelName::WendlandC4 => with_formulation::<D, WendlandC4>(case, initial),
     }
 }
 
-fn with_formulation<const D: usize, K: Kernel>(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+fn with_formulation<const D: usize, K: Kernel>(
+    case: &Case,
+    initial: &Initial,
+) -> Result<Box<dyn Solver>, CaseError> {
     match case.simulation.formulation {
-        FormulationName::Conventional => start::<D, K, Conventional>(case),
-        FormulationName::MovingFrameForm1 => start::<D, K, MovingFrameForm1>(case),
-        FormulationName::MovingFrameForm2 => start::<D, K, MovingFrameForm2>(case),
+        FormulationName::Conventional => start::<D, K, Conventional>(case, initial),
+        FormulationName::MovingFrameForm1 => start::<D, K, MovingFrameForm1>(case, initial),
+        FormulationName::MovingFrameForm2 => start::<D, K, MovingFrameForm2>(case, initial),
     }
 }
 
-fn start<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Result<Box<dyn Solver>, CaseError> {
+fn start<const D: usize, K: Kernel, F: Discretisation>(
+    case: &Case,
+    initial: &Initial,
+) -> Result<Box<dyn Solver>, CaseError> {
     let (mut particles, materials) = particles::<D>(case)?;
     if case.simulation.initial_density == InitialDensityName::Summation {
         start_from_summation_density::<D, K>(case, &mut particles, &materials);
     }
+    let strength = strengths(case);
+    let solid = strength.iter().any(|s| *s != Strength::None);
+    let deviatoric = initial.apply(&mut particles, &materials, solid)?;
     let walls = walls::<D>(case);
     check_walls(case, &particles, &walls)?;
-    let sim = Simulation::<D, K, F>::with_strength(
+    let sim = Simulation::<D, K, F>::with_initial_stress(
         particles,
         materials,
-        strengths(case),
+        strength,
         contact_pairs(case),
         walls,
         settings(case),
+        deviatoric,
     )
     .map_err(|e| CaseError {
         key: None,
@@ -193,7 +319,8 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Result<Bo
 
 /// Replaces the active particles' densities by their summation densities, keeping each body's
 /// given pressure (or internal energy); in a body with a smoothed interface, each particle's own
-/// pressure.
+/// pressure; in a listed body, each particle's own internal energy or pressure where the list
+/// gives one.
 pub fn start_from_summation_density<const D: usize, K: Kernel>(
     case: &Case,
     particles: &mut Particles<D>,
@@ -202,11 +329,18 @@ pub fn start_from_summation_density<const D: usize, K: Kernel>(
     let mut rho = vec![0.0; particles.active];
     summation_density::<D, K>(&particles.position, &particles.mass, &particles.smoothing_length, &mut rho);
     let smoothed = |name: &str| case.interfaces.iter().any(|c| c.bodies.iter().any(|b| b == name));
+    // A listed body keeps its particles' own energies, or their own pressures.
+    let table = |k: usize| case.inputs.tables.get(&k);
     for (i, &r) in rho.iter().enumerate() {
-        let body = &case.bodies[particles.body[i] as usize];
+        let k = particles.body[i] as usize;
+        let body = &case.bodies[k];
         let eos = &materials[particles.material[i] as usize];
         let th = &mut particles.thermo[i];
-        if smoothed(&body.name) {
+        if table(k).is_some_and(|t| t.internal_energy.is_some()) {
+            th.density = r;
+            continue;
+        }
+        if smoothed(&body.name) || table(k).is_some_and(|t| t.pressure.is_some()) {
             let p = eos.pressure(th.density, th.internal_energy);
             let (a, b) = eos.affine(r);
             th.density = r;
@@ -399,48 +533,55 @@ fn fill_body<const D: usize>(
 ) -> Result<usize, CaseError> {
     let dx = body.spacing.unwrap_or(case.simulation.spacing);
     let h = case.simulation.smoothing_length_factor * dx;
-    let rho = body.density;
-    let e = match (body.pressure, body.internal_energy) {
-        (_, Some(e)) => e,
-        (Some(p), None) => {
-            let (a, b) = eos.affine(rho);
-            if b != 0.0 {
-                (p - a) / b
-            } else if (p - a).abs() <= 1e-12 * p.abs().max(a.abs()).max(1e-300) {
-                0.0
-            } else {
-                return Err(CaseError::at(
-                    format!("bodies[{k}].pressure"),
-                    format!("this material's pressure does not depend on energy (it is {a:e} at density {rho}): remove `pressure`"),
-                ));
-            }
-        }
-        (None, None) => 0.0,
+    let key = |field: &str| format!("bodies[{k}].{field}");
+    // The body's own energy at a density: its `internal_energy`, or what its `pressure` gives.
+    let body_energy = |rho: Real| match (body.pressure, body.internal_energy) {
+        (_, Some(e)) => Ok(e),
+        (Some(p), None) => energy_of(eos, rho, p).map_err(|m| CaseError::at(key("pressure"), m)),
+        (None, None) => Ok(0.0),
     };
+    let velocity = body.velocity.as_ref().map_or(Vector::<D>::zeros(), |v| Vector::<D>::from_column_slice(v));
+    if body.shape.is_list() {
+        let Some(table) = case.inputs.tables.get(&k) else {
+            return Err(CaseError::at(
+                key("shape"),
+                match &body.shape {
+                    Shape::Arrays {} => "`arrays` bodies are made by Python's `Case.add_body`; in a case file, list the particles in a file and use `type = \"particles\"`".to_owned(),
+                    _ => format!("the file `{}` has not been read (cases with files are loaded by `sph_io::inputs::load`)", body.shape.file().unwrap_or_default()),
+                },
+            ));
+        };
+        return fill_from_table(particles, case, k, body, material, eos, table, &body_energy);
+    }
+    let rho = body.density;
+    let e = body_energy(rho)?;
     if !(e >= 0.0 && e.is_finite()) {
+        return Err(CaseError::at(key("pressure"), format!("gives a negative internal energy {e:e}")));
+    }
+    let mesh = case.inputs.meshes.get(&k).map(|m| &**m);
+    if matches!(body.shape, Shape::Mesh { .. }) && mesh.is_none() {
         return Err(CaseError::at(
-            format!("bodies[{k}].pressure"),
-            format!("gives a negative internal energy {e:e}"),
+            key("shape.file"),
+            format!("the mesh `{}` has not been read (cases with files are loaded by `sph_io::inputs::load`)", body.shape.file().unwrap_or_default()),
         ));
     }
-    let velocity = body.velocity.as_ref().map_or(Vector::<D>::zeros(), |v| Vector::<D>::from_column_slice(v));
-    let (lo, hi) = body.shape.bounds();
+    let (lo, hi) = crate::geometry::bounds(&body.shape, mesh).expect("a lattice shape has bounds");
     let estimate: Real = lo.iter().zip(&hi).map(|(a, b)| (b - a) / dx + 1.0).product();
     if estimate > 2e8 {
         return Err(CaseError::at(
-            format!("bodies[{k}].spacing"),
+            key("spacing"),
             format!("would make about {estimate:.1e} particles: use a coarser spacing"),
         ));
     }
-    let lattice = lattice::<D>(&body.shape, dx);
+    let lattice = crate::geometry::sites::<D>(&body.shape, dx, mesh);
     if lattice.is_empty() {
         return Err(CaseError::at(
-            format!("bodies[{k}].shape"),
+            key("shape"),
             format!("holds no particle at spacing {dx}: make it larger or the spacing smaller"),
         ));
     }
     let mass = rho * dx.powi(D as i32);
-    let field = VelocityField::<D>::of(body);
+    let field = VelocityField::<D>::of(body, &lo, &hi);
     let mut jitter =
         body.jitter.filter(|&j| j > 0.0).map(|j| (j * dx, SplitMix64::new(body.seed.unwrap_or(0), k)));
     for &site in &lattice {
@@ -455,67 +596,86 @@ fn fill_body<const D: usize>(
     Ok(lattice.len())
 }
 
-/// The particle positions of a shape: the centres of the cubic lattice cells of size `dx` that
-/// lie inside it. A box's lattice starts at its lower corner; a cylinder's is aligned with its
-/// axis, with layers at `(k + 1/2) dx` from the base and the cross-section lattice symmetric
-/// about the axis.
-fn lattice<const D: usize>(shape: &Shape, dx: Real) -> Vec<Vector<D>> {
-    match shape {
-        Shape::Box { min, max } => {
-            let mut counts = [0usize; D];
-            for a in 0..D {
-                counts[a] = ((max[a] - min[a]) / dx).round() as usize;
-            }
-            let total: usize = counts.iter().product();
-            (0..total)
-                .map(|index| {
-                    let mut rest = index;
-                    let mut x = Vector::<D>::zeros();
-                    for a in 0..D {
-                        let c = rest % counts[a];
-                        rest /= counts[a];
-                        x[a] = min[a] + (c as Real + 0.5) * dx;
-                    }
-                    x
-                })
-                .collect()
-        }
-        Shape::Cylinder { base, axis, radius, length } => {
-            let v = |a: &[Real]| nalgebra::Vector3::new(a[0], a[1], a[2]);
-            let along = v(axis).normalize();
-            // The coordinate axis least aligned with the cylinder's gives the first cross axis.
-            let least = (0..3).min_by(|&a, &b| along[a].abs().total_cmp(&along[b].abs())).unwrap_or(0);
-            let across = (nalgebra::Vector3::ith(least, 1.0) - along * along[least]).normalize();
-            let third = along.cross(&across);
-            let layers = (length / dx).round() as usize;
-            let half = (radius / dx).ceil() as i64;
-            let mut points = Vec::new();
-            for layer in 0..layers {
-                for i in -half..half {
-                    for j in -half..half {
-                        let (a, b) = ((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
-                        if a * a + b * b <= radius * radius {
-                            let p = v(base) + along * ((layer as Real + 0.5) * dx) + across * a + third * b;
-                            points.push(Vector::<D>::from_fn(|r, _| p[r]));
-                        }
-                    }
-                }
-            }
-            points
-        }
+/// The specific internal energy that gives pressure `p` at density `rho`.
+fn energy_of(eos: &Eos, rho: Real, p: Real) -> Result<Real, String> {
+    let (a, b) = eos.affine(rho);
+    if b != 0.0 {
+        Ok((p - a) / b)
+    } else if (p - a).abs() <= 1e-12 * p.abs().max(a.abs()).max(1e-300) {
+        Ok(0.0)
+    } else {
+        Err(format!(
+            "this material's pressure does not depend on energy (it is {a:e} at density {rho}): remove `pressure`"
+        ))
     }
 }
 
+/// The particles of a body listed in a table (see [`crate::particle_table`] for what each
+/// column replaces).
+#[allow(clippy::too_many_arguments)]
+fn fill_from_table<const D: usize>(
+    particles: &mut Particles<D>,
+    case: &Case,
+    k: usize,
+    body: &BodySection,
+    material: usize,
+    eos: &Eos,
+    table: &crate::particle_table::ParticleTable,
+    body_energy: &dyn Fn(Real) -> Result<Real, CaseError>,
+) -> Result<usize, CaseError> {
+    let key = format!("bodies[{k}].shape");
+    table.check(D).map_err(|m| CaseError::at(&key, m))?;
+    let dx = body.spacing.unwrap_or(case.simulation.spacing);
+    let n = table.len();
+    let x: Vec<Vector<D>> = table.position.chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
+    let mut lo = vec![Real::INFINITY; D];
+    let mut hi = vec![Real::NEG_INFINITY; D];
+    for p in &x {
+        for a in 0..D {
+            (lo[a], hi[a]) = (lo[a].min(p[a]), hi[a].max(p[a]));
+        }
+    }
+    let field = VelocityField::<D>::of(body, &lo, &hi);
+    let uniform = body.velocity.as_ref().map_or(Vector::<D>::zeros(), |v| Vector::<D>::from_column_slice(v));
+    let src = &table.source;
+    for i in 0..n {
+        let v = match &table.velocity {
+            Some(v) => Vector::<D>::from_column_slice(&v[i * D..(i + 1) * D]),
+            None => uniform + field.at(&x[i]),
+        };
+        let rho = table.density.as_ref().map_or(body.density, |d| d[i]);
+        let e = match (&table.internal_energy, &table.pressure) {
+            (Some(e), _) => e[i],
+            (None, Some(p)) => energy_of(eos, rho, p[i])
+                .map_err(|m| CaseError::at(&key, format!("`{src}`: column `pressure`, row {i}: {m}")))?,
+            (None, None) => body_energy(rho)?,
+        };
+        if !(e >= 0.0 && e.is_finite()) {
+            return Err(CaseError::at(
+                &key,
+                format!("`{src}`: row {i} gets a negative internal energy {e:e} from its pressure"),
+            ));
+        }
+        let m = match (&table.mass, &table.volume) {
+            (Some(m), _) => m[i],
+            (None, Some(vol)) => vol[i] * rho,
+            (None, None) => rho * dx.powi(D as i32),
+        };
+        let h = table.smoothing_length.as_ref().map_or(case.simulation.smoothing_length_factor * dx, |h| h[i]);
+        particles.push(x[i], v, m, rho, e, h, k as i32, material as u16);
+    }
+    Ok(n)
+}
+
 /// A body's `angular_velocity` and `velocity_gradient` as one linear field about the centre of
-/// its shape (of the box around it): `v(x) = G (x - c)`, with the rotation's skew part in `G`.
+/// the box `lo..hi` around it: `v(x) = G (x - c)`, with the rotation's skew part in `G`.
 struct VelocityField<const D: usize> {
     gradient: crate::types::Matrix<D>,
     centre: Vector<D>,
 }
 
 impl<const D: usize> VelocityField<D> {
-    fn of(body: &BodySection) -> Self {
-        let (min, max) = body.shape.bounds();
+    fn of(body: &BodySection, min: &[Real], max: &[Real]) -> Self {
         let mut gradient = crate::types::Matrix::<D>::zeros();
         if let Some(g) = &body.velocity_gradient {
             for (r, row) in g.iter().enumerate().take(D) {

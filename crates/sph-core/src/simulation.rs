@@ -190,12 +190,26 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// strength; only then does it carry stress tensors and run the strength code. `walls` are
     /// rigid planes every particle meets.
     pub fn with_strength(
+        particles: Particles<D>,
+        materials: Vec<Eos>,
+        strength: Vec<Strength>,
+        contact: ContactPairs,
+        walls: Vec<Wall<D>>,
+        settings: Settings,
+    ) -> Result<Self, Instability> {
+        Self::with_initial_stress(particles, materials, strength, contact, walls, settings, None)
+    }
+
+    /// As [`Simulation::with_strength`], with each particle's initial deviatoric stress `S`
+    /// (zero when `None`; ignored in a scene without strength).
+    pub fn with_initial_stress(
         mut particles: Particles<D>,
         materials: Vec<Eos>,
         strength: Vec<Strength>,
         contact: ContactPairs,
         walls: Vec<Wall<D>>,
         settings: Settings,
+        deviatoric: Option<Vec<Tensor>>,
     ) -> Result<Self, Instability> {
         let n = particles.len();
         let solid = strength.iter().any(|s| *s != Strength::None);
@@ -214,8 +228,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let h_cap = (particles.smoothing_length.iter().enumerate())
             .map(|(i, &h)| if i < active { MAX_SMOOTHING_GROWTH * h } else { h })
             .collect();
-        let state =
-            solid.then(|| SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] });
+        let deviatoric = deviatoric.filter(|s| s.len() == n).unwrap_or_else(|| vec![Tensor::zeros(); n]);
+        let state = solid.then(|| SolidState { deviatoric, plastic_strain: vec![0.0; n] });
         let reference = if solid { particles.position.clone() } else { vec![] };
         let scheme =
             build_scheme::<D, K, F>(&particles, materials, strength, contact, state, reference, &settings);

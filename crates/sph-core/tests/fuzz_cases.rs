@@ -181,7 +181,7 @@ fn particle_estimate(case: &Case) -> f64 {
         .iter()
         .map(|b| {
             let dx = b.spacing.unwrap_or(case.simulation.spacing);
-            let (lo, hi) = b.shape.bounds();
+            let Some((lo, hi)) = b.shape.bounds() else { return 0.0 };
             lo.iter().zip(&hi).map(|(a, b)| (b - a) / dx + 1.0).product::<f64>()
         })
         .sum()

@@ -8,6 +8,7 @@
 pub mod contents;
 mod global_heap;
 pub mod history;
+pub mod inputs;
 pub mod restart;
 pub mod snapshot;
 pub mod table;

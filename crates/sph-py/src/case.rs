@@ -1,11 +1,13 @@
 //! `sph.Case`: a newtype around [`Case`], read from TOML (a file or a string) or from a Python
 //! dict, and changed with the same `key=value` overrides as the CLI's `--set`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use sph_core::case::{Case, CaseError};
+use sph_core::case::{BodySection, Case, CaseError, Shape};
+use sph_core::particle_table::ParticleTable;
+use numpy::PyUntypedArrayMethods;
 
 use crate::detached;
 use crate::errors::{case_error, case_error_with_message};
@@ -40,6 +42,10 @@ impl PyCase {
         let mut case = detached(py, || Case::from_toml_str(&text, &overrides))?
             .map_err(|e| case_error_with_message(py, &e, format!("in {}: {e}", path.display())))?;
         case.name_after_file(&path);
+        // The bodies' files (meshes, particle lists) are relative to the case file.
+        let base = path.parent().map(PathBuf::from).unwrap_or_default();
+        detached(py, || sph_io::inputs::load(&mut case, &base))?
+            .map_err(|e| case_error_with_message(py, &e, format!("in {}: {e}", path.display())))?;
         Ok(Self(case))
     }
 
@@ -47,7 +53,10 @@ impl PyCase {
     #[staticmethod]
     #[pyo3(signature = (text, overrides = Vec::new()), text_signature = "(text, overrides=())")]
     fn from_str(py: Python<'_>, text: &str, overrides: Vec<String>) -> PyResult<Self> {
-        detached(py, || Case::from_toml_str(text, &overrides))?.map(Self).map_err(|e| case_error(py, &e))
+        let mut case = detached(py, || Case::from_toml_str(text, &overrides))?.map_err(|e| case_error(py, &e))?;
+        // The bodies' files are relative to the current directory.
+        detached(py, || sph_io::inputs::load(&mut case, Path::new(".")))?.map_err(|e| case_error(py, &e))?;
+        Ok(Self(case))
     }
 
     /// Builds a case from a dict with the layout of a case file (nested dicts for tables, lists
@@ -61,9 +70,10 @@ impl PyCase {
             case_error(py, &CaseError { key: None, line: None, message: format!("cannot form a case: {e}") })
         })?;
         // The lines of the generated text mean nothing to the caller: report the key alone.
-        detached(py, || Case::from_toml_str(&text, &[]))?
-            .map(Self)
-            .map_err(|e| case_error(py, &CaseError { line: None, ..e }))
+        let mut case = detached(py, || Case::from_toml_str(&text, &[]))?
+            .map_err(|e| case_error(py, &CaseError { line: None, ..e }))?;
+        detached(py, || sph_io::inputs::load(&mut case, Path::new(".")))?.map_err(|e| case_error(py, &e))?;
+        Ok(Self(case))
     }
 
     /// Sets one value, with the same keys, parsing and validation as the CLI's `--set`.
@@ -92,6 +102,117 @@ impl PyCase {
         };
         let case = &mut self.0;
         detached(py, || case.set(&assignment))?.map_err(|e| case_error(py, &e))
+    }
+
+    /// Adds a body of particles given as arrays (numpy or anything `numpy.asarray` takes), with
+    /// the same checks as a case file's bodies (a `CaseError` naming the key otherwise).
+    ///
+    /// `position` is N x D (or N in 1D). `density`, `pressure` and `internal_energy` are each a
+    /// number (the whole body's) or an array of N; `velocity` is D numbers or N x D; `mass`,
+    /// `volume` and `smoothing_length` are arrays of N. Where not given: the energy follows from
+    /// `pressure` through the material's equation of state (else 0), the mass is `volume` times
+    /// the density (else the density times `spacing**D`), `smoothing_length` is
+    /// `simulation.smoothing_length_factor` times `spacing` (default `simulation.spacing`).
+    /// `boundary=True` holds the particles at their initial state, as in a case file.
+    ///
+    /// The body's shape is `{ type = "arrays" }`: `to_toml()` writes no particle data, so write
+    /// the arrays to a CSV file to make the case a file.
+    #[pyo3(signature = (name, material, position, *, velocity = None, density = None, pressure = None,
+        internal_energy = None, mass = None, volume = None, smoothing_length = None, spacing = None,
+        boundary = false))]
+    #[allow(clippy::too_many_arguments)]
+    fn add_body(
+        &mut self,
+        py: Python<'_>,
+        name: String,
+        material: String,
+        position: &Bound<'_, PyAny>,
+        velocity: Option<&Bound<'_, PyAny>>,
+        density: Option<&Bound<'_, PyAny>>,
+        pressure: Option<&Bound<'_, PyAny>>,
+        internal_energy: Option<&Bound<'_, PyAny>>,
+        mass: Option<&Bound<'_, PyAny>>,
+        volume: Option<&Bound<'_, PyAny>>,
+        smoothing_length: Option<&Bound<'_, PyAny>>,
+        spacing: Option<f64>,
+        boundary: bool,
+    ) -> PyResult<()> {
+        let d = self.0.simulation.dimension;
+        let k = self.0.bodies.len();
+        let key = |field: &str| format!("bodies[{k}].{field}");
+        let fail = |field: &str, message: String| case_error(py, &CaseError::at(key(field), message));
+        let (shape, x) = floats(py, position)?;
+        let n = match shape.as_slice() {
+            [n] if d == 1 => *n,
+            [n, w] if *w == d => *n,
+            other => return Err(fail("position", format!("needs shape (N, {d}), not {other:?}"))),
+        };
+        let mut table = ParticleTable {
+            source: format!("the arrays of body `{name}`"),
+            dimension: d,
+            position: x,
+            ..ParticleTable::default()
+        };
+        // A number for the whole body, or an array of N for its particles.
+        let scalar_or_array = |field: &str, value: Option<&Bound<'_, PyAny>>| -> PyResult<(Option<f64>, Option<Vec<f64>>)> {
+            let Some(value) = value else { return Ok((None, None)) };
+            let (shape, v) = floats(py, value)?;
+            match shape.as_slice() {
+                [] => Ok((Some(v[0]), None)),
+                [m] if *m == n => Ok((None, Some(v))),
+                other => Err(fail(field, format!("needs a number or shape ({n},), not {other:?}"))),
+            }
+        };
+        let array = |field: &str, value: Option<&Bound<'_, PyAny>>| -> PyResult<Option<Vec<f64>>> {
+            match scalar_or_array(field, value)? {
+                (Some(_), _) => Err(fail(field, format!("needs an array of shape ({n},), one value a particle"))),
+                (None, v) => Ok(v),
+            }
+        };
+        let (rho, rhos) = scalar_or_array("density", density)?;
+        let (p, ps) = scalar_or_array("pressure", pressure)?;
+        let (e, es) = scalar_or_array("internal_energy", internal_energy)?;
+        table.density = rhos;
+        table.pressure = ps;
+        table.internal_energy = es;
+        table.mass = array("mass", mass)?;
+        table.volume = array("volume", volume)?;
+        table.smoothing_length = array("smoothing_length", smoothing_length)?;
+        let mut uniform = None;
+        if let Some(v) = velocity {
+            let (shape, v) = floats(py, v)?;
+            match shape.as_slice() {
+                [w] if *w == d => uniform = Some(v),
+                [m, w] if *m == n && *w == d => table.velocity = Some(v),
+                [m] if d == 1 && *m == n => table.velocity = Some(v),
+                other => return Err(fail("velocity", format!("needs {d} numbers or shape ({n}, {d}), not {other:?}"))),
+            }
+        }
+        let Some(nominal) = rho.or_else(|| table.density.as_ref().map(|r| r[0])) else {
+            return Err(fail("density", "is needed: a number for the body or an array of N".into()));
+        };
+        table.check(d).map_err(|m| fail("shape", m))?;
+        let body = BodySection {
+            name,
+            material,
+            shape: Shape::Arrays {},
+            spacing,
+            density: nominal,
+            pressure: p,
+            internal_energy: e,
+            velocity: uniform,
+            boundary,
+            angular_velocity: None,
+            velocity_gradient: None,
+            jitter: None,
+            seed: None,
+        };
+        let mut case = self.0.clone();
+        case.bodies.push(body);
+        case.inputs.tables.insert(k, std::sync::Arc::new(table));
+        case.validate().map_err(|e| case_error(py, &e))?;
+        self.0 = case;
+        Ok(())
     }
 
     /// The case as TOML text (what the CLI writes as `run.toml`).
@@ -234,4 +355,13 @@ fn to_python<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, P
             dict.into_any()
         }
     })
+}
+
+/// The float64 values of an array-like (through `numpy.asarray`) and its shape.
+pub fn floats(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    let np = py.import("numpy")?;
+    let array = np.call_method1("asarray", (value, np.getattr("float64")?))?;
+    let array: numpy::PyReadonlyArrayDyn<'_, f64> = array.extract()?;
+    let shape = array.shape().to_vec();
+    Ok((shape, array.as_array().iter().copied().collect()))
 }

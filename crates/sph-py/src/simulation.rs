@@ -11,7 +11,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sph_core::case::Case;
 use sph_core::fields::{Field, FieldData};
-use sph_core::scene::{self, Solver};
+use sph_core::case::CaseError;
+use sph_core::scene::{self, Initial, Solver};
 use sph_core::Instability;
 
 use crate::case::PyCase;
@@ -35,6 +36,9 @@ pub struct PySimulation {
     solver: Mutex<Box<dyn Solver>>,
     /// The case it was built from.
     case: Case,
+    /// The initial values set from Python before the first step (the solver is rebuilt with
+    /// them at each change).
+    initial: Mutex<Initial>,
 }
 
 /// Why one stretch of stepping (with the GIL released) ended.
@@ -48,6 +52,39 @@ enum Stretch {
 }
 
 impl PySimulation {
+    /// The values of an initial-value setter as a flat array of `width` values a particle,
+    /// checked for shape; a `CaseError` keyed `field` otherwise, or after the first step.
+    fn initial_values(&self, py: Python<'_>, field: &str, value: &Bound<'_, PyAny>, width: usize) -> PyResult<Vec<f64>> {
+        let (n, steps) = self.with_solver(py, |s| (s.len(), s.steps()))?;
+        if steps > 0 {
+            let message = format!("can be set only before the first step (this run has taken {steps})");
+            return Err(case_error(py, &CaseError::at(field, message)));
+        }
+        let (shape, values) = crate::case::floats(py, value)?;
+        let expected: Vec<usize> = match width {
+            1 => vec![n],
+            9 => vec![n, 3, 3],
+            w => vec![n, w],
+        };
+        if shape != expected {
+            let message = format!("needs shape {expected:?}, not {shape:?}");
+            return Err(case_error(py, &CaseError::at(field, message)));
+        }
+        Ok(values)
+    }
+
+    /// Sets the scene up again with the initial values changed by `change` (kept only if the
+    /// scene can be built with them).
+    fn rebuild(&self, py: Python<'_>, change: impl FnOnce(&mut Initial)) -> PyResult<()> {
+        let mut initial = self.initial.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        change(&mut initial);
+        let case = &self.case;
+        let built = detached(py, || scene::build_with(case, &initial))?.map_err(|e| case_error(py, &e))?;
+        detached(py, move || *self.lock() = built)?;
+        *self.initial.lock().unwrap_or_else(|e| e.into_inner()) = initial;
+        Ok(())
+    }
+
     /// Runs `f` on the solver with the GIL released (through [`detached`]).
     ///
     /// The lock is taken only with the GIL released and `f` never takes the GIL, so a thread that
@@ -135,7 +172,7 @@ impl PySimulation {
         let case = case.0.clone();
         let built = detached(py, || scene::build(&case))?;
         let solver = built.map_err(|e| case_error(py, &e))?;
-        Ok(Self { solver: Mutex::new(solver), case })
+        Ok(Self { solver: Mutex::new(solver), case, initial: Mutex::new(Initial::default()) })
     }
 
     /// Takes one step of the stable size (`dt`). Raises `InstabilityError` if the state becomes
@@ -313,7 +350,62 @@ impl PySimulation {
                 values[bad]
             )));
         }
+        let steps = self.with_solver(py, |s| s.steps())?;
+        if steps == 0 {
+            // Kept for the scene's rebuilds by the other initial-value setters.
+            self.initial.lock().unwrap_or_else(|e| e.into_inner()).velocity = Some(values.clone());
+        }
         self.with_solver(py, |s| s.set_velocity(&values))?.map_err(SphError::new_err)
+    }
+
+    /// Sets the densities before the first step from an array of N (a `CaseError` for another
+    /// shape, a non-positive or non-finite value, or after the first step). The scene is set up
+    /// again with them (after the case's summation start, if it has one): the pressures follow
+    /// from the equation of state at the particles' internal energies, unless `pressure` is set.
+    #[setter]
+    fn set_density(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let values = self.initial_values(py, "density", value, 1)?;
+        self.rebuild(py, |i| i.density = Some(values))
+    }
+
+    /// Sets the specific internal energies before the first step from an array of N (>= 0); the
+    /// scene is set up again with them (see `density`).
+    #[setter]
+    fn set_internal_energy(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let values = self.initial_values(py, "internal_energy", value, 1)?;
+        self.rebuild(py, |i| {
+            i.internal_energy = Some(values);
+            i.pressure = None;
+        })
+    }
+
+    /// Sets the pressures before the first step from an array of N: each particle's internal
+    /// energy becomes the one its equation of state gives at its density (a `CaseError` where
+    /// that would be negative, or where the pressure does not depend on energy).
+    #[setter]
+    fn set_pressure(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let values = self.initial_values(py, "pressure", value, 1)?;
+        self.rebuild(py, |i| {
+            i.pressure = Some(values);
+            i.internal_energy = None;
+        })
+    }
+
+    /// The 3 x 3 deviatoric stress `S` (plane strain in 2D, uniaxial strain in 1D), float64
+    /// array N x 3 x 3 (a copy), in scenes with strength; None in gas scenes.
+    #[getter]
+    fn deviatoric_stress<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.field(py, Field::DeviatoricStress)
+    }
+
+    /// Sets the deviatoric stresses before the first step (a pre-stressed part) from an array
+    /// N x 3 x 3, symmetric and traceless: the pressure part of the stress comes from the density
+    /// and energy through the equation of state. A `CaseError` in a gas scene, for another
+    /// shape, or after the first step.
+    #[setter]
+    fn set_deviatoric_stress(&self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let values = self.initial_values(py, "deviatoric_stress", value, 9)?;
+        self.rebuild(py, |i| i.deviatoric_stress = Some(values))
     }
 
     /// Densities, float64 array N (a copy).

@@ -556,7 +556,7 @@ pub fn exact_of(case: &Case) -> Solution {
         sph_core::case::EosSection::IdealGas { gamma } => gamma,
         _ => panic!("a Riemann case is an ideal gas"),
     };
-    let (_, max) = case.bodies[0].shape.bounds();
+    let (_, max) = case.bodies[0].shape.bounds().expect("a Riemann case's left body is a box");
     RiemannProblem { left: state(0), right: state(1), gamma, x0: max[0] }.solve().expect("exact solution")
 }
 

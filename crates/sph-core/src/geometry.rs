@@ -1,0 +1,191 @@
+//! The regions a body fills with particles, and the lattice sites inside each.
+//!
+//! Every shape is filled on a cubic lattice of the body's spacing `dx`, one particle at the
+//! centre of each lattice cell whose centre lies inside the shape:
+//!
+//! - a box's lattice starts at its lower corner (so a box of `n dx` holds `n` cells a side);
+//! - a cylinder's is aligned with its axis, in layers at `(k + 1/2) dx` from its base, each layer
+//!   symmetric about the axis;
+//! - a sphere (a disc in 2D), a polygon (2D) and a closed triangle mesh (3D) are filled on the
+//!   lattice centred on the middle of the box around them. For a box-shaped mesh `n dx` a side
+//!   this is the box's own lattice, and for a sphere it is symmetric under every reflection
+//!   through its centre and every exchange of axes.
+//!
+//! The inside tests come from `parry`: its winding-number test for polygons and, for meshes, the
+//! sign of the projection onto the surface through the angle-weighted pseudo-normals (Baerentzen
+//! and Aanaes 2005), which is exact for a closed, consistently oriented mesh.
+
+use parry3d_f64::math::Point as Point3;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{TriMesh, TriMeshFlags};
+
+use crate::case::Shape;
+use crate::types::{Real, Vector};
+
+/// A closed triangle surface (read from an STL file), its triangles oriented outwards.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TriangleMesh {
+    /// Where it came from, for messages (a file name).
+    pub source: String,
+    /// Vertex positions.
+    pub vertices: Vec<[Real; 3]>,
+    /// Triangles as indices into `vertices`, counter-clockwise seen from outside.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriangleMesh {
+    /// The enclosed volume: the sum of the signed volumes of the tetrahedra from the origin to
+    /// each triangle (divergence theorem); negative when the triangles face inwards.
+    pub fn signed_volume(&self) -> Real {
+        let v = |k: u32| nalgebra::Vector3::from(self.vertices[k as usize]);
+        self.triangles.iter().map(|t| v(t[0]).dot(&v(t[1]).cross(&v(t[2]))) / 6.0).sum()
+    }
+
+    /// The box around the vertices, `(min, max)`.
+    pub fn bounds(&self) -> ([Real; 3], [Real; 3]) {
+        let mut lo = [Real::INFINITY; 3];
+        let mut hi = [Real::NEG_INFINITY; 3];
+        for v in &self.vertices {
+            for a in 0..3 {
+                lo[a] = lo[a].min(v[a]);
+                hi[a] = hi[a].max(v[a]);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// The box around a shape, `(min, max)`; for a mesh, around `mesh`. `None` for the shapes whose
+/// particles come as a list (and for a mesh not given).
+pub fn bounds(shape: &Shape, mesh: Option<&TriangleMesh>) -> Option<(Vec<Real>, Vec<Real>)> {
+    match shape {
+        Shape::Mesh { .. } => mesh.map(|m| {
+            let (lo, hi) = m.bounds();
+            (lo.to_vec(), hi.to_vec())
+        }),
+        _ => shape.bounds(),
+    }
+}
+
+/// The lattice sites of a shape at spacing `dx` (see the module documentation); `mesh` is the
+/// surface of a [`Shape::Mesh`]. Empty for the shapes whose particles come as a list.
+pub fn sites<const D: usize>(shape: &Shape, dx: Real, mesh: Option<&TriangleMesh>) -> Vec<Vector<D>> {
+    match shape {
+        Shape::Box { min, max } => box_sites(min, max, dx),
+        Shape::Cylinder { base, axis, radius, length } => cylinder_sites(base, axis, *radius, *length, dx),
+        Shape::Sphere { centre, radius } => {
+            let c = Vector::<D>::from_column_slice(centre);
+            centred_sites(shape, dx, None, |x| (x - c).norm_squared() <= radius * radius)
+        }
+        Shape::Polygon { vertices } => {
+            let polygon: Vec<parry2d_f64::math::Point<Real>> =
+                vertices.iter().map(|v| parry2d_f64::math::Point::new(v[0], v[1])).collect();
+            centred_sites(shape, dx, None, |x| {
+                parry2d_f64::utils::point_in_poly2d(&parry2d_f64::math::Point::new(x[0], x[1]), &polygon)
+            })
+        }
+        Shape::Mesh { .. } => {
+            let Some(mesh) = mesh else { return Vec::new() };
+            let surface = parry_mesh(mesh);
+            centred_sites(shape, dx, Some(mesh), |x| surface.contains_local_point(&Point3::new(x[0], x[1], x[2])))
+        }
+        Shape::Particles { .. } | Shape::Arrays {} => Vec::new(),
+    }
+}
+
+/// `parry`'s mesh of a closed surface, oriented outwards whichever way the file faced.
+fn parry_mesh(mesh: &TriangleMesh) -> TriMesh {
+    let vertices = mesh.vertices.iter().map(|v| Point3::new(v[0], v[1], v[2])).collect();
+    let triangles = if mesh.signed_volume() < 0.0 {
+        mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect()
+    } else {
+        mesh.triangles.clone()
+    };
+    // The mesh was checked closed and non-degenerate when read, so parry accepts it.
+    TriMesh::with_flags(vertices, triangles, TriMeshFlags::ORIENTED | TriMeshFlags::MERGE_DUPLICATE_VERTICES)
+        .expect("a closed mesh with triangles")
+}
+
+/// A box's lattice, from its lower corner.
+fn box_sites<const D: usize>(min: &[Real], max: &[Real], dx: Real) -> Vec<Vector<D>> {
+    let mut counts = [0usize; D];
+    for a in 0..D {
+        counts[a] = ((max[a] - min[a]) / dx).round() as usize;
+    }
+    let total: usize = counts.iter().product();
+    (0..total)
+        .map(|index| {
+            let mut rest = index;
+            let mut x = Vector::<D>::zeros();
+            for a in 0..D {
+                let c = rest % counts[a];
+                rest /= counts[a];
+                x[a] = min[a] + (c as Real + 0.5) * dx;
+            }
+            x
+        })
+        .collect()
+}
+
+/// A cylinder's lattice, aligned with its axis.
+fn cylinder_sites<const D: usize>(
+    base: &[Real],
+    axis: &[Real],
+    radius: Real,
+    length: Real,
+    dx: Real,
+) -> Vec<Vector<D>> {
+    let v = |a: &[Real]| nalgebra::Vector3::new(a[0], a[1], a[2]);
+    let along = v(axis).normalize();
+    // The coordinate axis least aligned with the cylinder's gives the first cross axis.
+    let least = (0..3).min_by(|&a, &b| along[a].abs().total_cmp(&along[b].abs())).unwrap_or(0);
+    let across = (nalgebra::Vector3::ith(least, 1.0) - along * along[least]).normalize();
+    let third = along.cross(&across);
+    let layers = (length / dx).round() as usize;
+    let half = (radius / dx).ceil() as i64;
+    let mut points = Vec::new();
+    for layer in 0..layers {
+        for i in -half..half {
+            for j in -half..half {
+                let (a, b) = ((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
+                if a * a + b * b <= radius * radius {
+                    let p = v(base) + along * ((layer as Real + 0.5) * dx) + across * a + third * b;
+                    points.push(Vector::<D>::from_fn(|r, _| p[r]));
+                }
+            }
+        }
+    }
+    points
+}
+
+/// The sites inside `shape` of the lattice centred on the middle of the box around it. Along
+/// each axis an extent `L` holds `n = round(L / dx)` cells, shifted by `(L - n dx) / 2` from the
+/// box's lower corner, plus one more cell each side to catch the sites an extent a little over
+/// `n dx` leaves inside. When `L = n dx` exactly the sites are the box's, bit for bit.
+fn centred_sites<const D: usize>(
+    shape: &Shape,
+    dx: Real,
+    mesh: Option<&TriangleMesh>,
+    inside: impl Fn(&Vector<D>) -> bool,
+) -> Vec<Vector<D>> {
+    let Some((lo, hi)) = bounds(shape, mesh) else { return Vec::new() };
+    let mut counts = [0usize; D];
+    let mut start = [0.0; D];
+    for a in 0..D {
+        let n = ((hi[a] - lo[a]) / dx).round();
+        counts[a] = n as usize + 2;
+        start[a] = lo[a] + 0.5 * ((hi[a] - lo[a]) - n * dx);
+    }
+    let total: usize = counts.iter().product();
+    (0..total)
+        .map(|index| {
+            let mut rest = index;
+            Vector::<D>::from_fn(|a, _| {
+                let c = (rest % counts[a]) as i64 - 1;
+                rest /= counts[a];
+                start[a] + (c as Real + 0.5) * dx
+            })
+        })
+        .filter(|x| inside(x))
+        .collect()
+}
