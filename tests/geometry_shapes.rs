@@ -12,13 +12,18 @@ fn case(dimension: usize, spacing: f64, shapes: &[&str]) -> Case {
          [[materials]]\nname = \"steel\"\neos = {{ type = \"linear\", bulk_modulus = 1.0, reference_density = 1.0 }}\n"
     );
     for (k, shape) in shapes.iter().enumerate() {
-        text += &format!("[[bodies]]\nname = \"b{k}\"\nmaterial = \"steel\"\ndensity = 7.8\nshape = {shape}\n");
+        text +=
+            &format!("[[bodies]]\nname = \"b{k}\"\nmaterial = \"steel\"\ndensity = 7.8\nshape = {shape}\n");
     }
     Case::from_toml_str(&text, &[]).expect("a valid case")
 }
 
 /// The sites of a case's particles in units of half a spacing about `centre`, as integers.
-fn half_steps<const D: usize>(positions: &[sph_core::Vector<D>], centre: [f64; D], dx: f64) -> BTreeSet<[i64; D]> {
+fn half_steps<const D: usize>(
+    positions: &[sph_core::Vector<D>],
+    centre: [f64; D],
+    dx: f64,
+) -> BTreeSet<[i64; D]> {
     positions
         .iter()
         .map(|x| {
@@ -37,7 +42,11 @@ fn half_steps<const D: usize>(positions: &[sph_core::Vector<D>], centre: [f64; D
 fn a_spheres_lattice_holds_its_volume_within_the_half_diagonal_shell_and_is_symmetric() {
     let (r, dx, rho) = (1.0, 0.1, 7.8);
     let c = [0.3, -0.2, 0.5];
-    let case = case(3, dx, &[&format!("{{ type = \"sphere\", centre = [{}, {}, {}], radius = {r} }}", c[0], c[1], c[2])]);
+    let case = case(
+        3,
+        dx,
+        &[&format!("{{ type = \"sphere\", centre = [{}, {}, {}], radius = {r} }}", c[0], c[1], c[2])],
+    );
     let (p, _) = scene::particles::<3>(&case).unwrap();
     let n = p.len() as f64;
     // Each kept cell's centre is inside the sphere, so the cells lie within R + sqrt(3) dx / 2;
@@ -56,11 +65,25 @@ fn a_spheres_lattice_holds_its_volume_within_the_half_diagonal_shell_and_is_symm
     let sites = half_steps(&p.position, c, dx);
     assert_eq!(sites.len(), p.len());
     for a in 0..3 {
-        let reflected: BTreeSet<[i64; 3]> = sites.iter().map(|s| { let mut t = *s; t[a] = -t[a]; t }).collect();
+        let reflected: BTreeSet<[i64; 3]> = sites
+            .iter()
+            .map(|s| {
+                let mut t = *s;
+                t[a] = -t[a];
+                t
+            })
+            .collect();
         assert_eq!(reflected, sites, "not symmetric about the centre along axis {a}");
     }
     for (a, b) in [(0, 1), (1, 2), (0, 2)] {
-        let swapped: BTreeSet<[i64; 3]> = sites.iter().map(|s| { let mut t = *s; t.swap(a, b); t }).collect();
+        let swapped: BTreeSet<[i64; 3]> = sites
+            .iter()
+            .map(|s| {
+                let mut t = *s;
+                t.swap(a, b);
+                t
+            })
+            .collect();
         assert_eq!(swapped, sites, "not symmetric under exchanging axes {a} and {b}");
     }
 }
@@ -88,7 +111,8 @@ fn a_square_polygon_is_its_box_bit_for_bit_and_an_l_shape_is_its_two_boxes() {
     let (b, _) = scene::particles::<2>(&boxed).unwrap();
     assert_eq!(a.position, b.position, "the same sites in the same order");
     // Clockwise this time: the winding test does not mind the sense.
-    let l_shape = case(2, dx, &["{ type = \"polygon\", vertices = [[0, 0], [0, 2], [1, 2], [1, 1], [2, 1], [2, 0]] }"]);
+    let l_shape =
+        case(2, dx, &["{ type = \"polygon\", vertices = [[0, 0], [0, 2], [1, 2], [1, 1], [2, 1], [2, 0]] }"]);
     let two_boxes = case(
         2,
         dx,

@@ -1140,7 +1140,10 @@ fn validate_shape(shape: &Shape, d: usize, key: &dyn Fn(&str) -> String) -> Resu
                 ));
             }
             if vertices.len() < 3 || vertices.iter().any(|v| v.len() != 2) {
-                return Err(CaseError::at(key("shape.vertices"), "needs at least 3 vertices of 2 components each"));
+                return Err(CaseError::at(
+                    key("shape.vertices"),
+                    "needs at least 3 vertices of 2 components each",
+                ));
             }
             if vertices.iter().flatten().any(|v| !v.is_finite()) {
                 return Err(CaseError::at(key("shape.vertices"), "must hold finite numbers"));
@@ -1153,12 +1156,18 @@ fn validate_shape(shape: &Shape, d: usize, key: &dyn Fn(&str) -> String) -> Resu
                 })
                 .sum();
             if area2 == 0.0 || !area2.is_finite() {
-                return Err(CaseError::at(key("shape.vertices"), "enclose no area: list the corners in order"));
+                return Err(CaseError::at(
+                    key("shape.vertices"),
+                    "enclose no area: list the corners in order",
+                ));
             }
         }
         Shape::Mesh { file } => {
             if d != 3 {
-                return Err(CaseError::at(key("shape.type"), "a mesh needs `dimension = 3`: in 2D use a polygon"));
+                return Err(CaseError::at(
+                    key("shape.type"),
+                    "a mesh needs `dimension = 3`: in 2D use a polygon",
+                ));
             }
             if file.trim().is_empty() {
                 return Err(CaseError::at(key("shape.file"), "names no file"));

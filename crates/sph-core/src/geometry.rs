@@ -87,7 +87,9 @@ pub fn sites<const D: usize>(shape: &Shape, dx: Real, mesh: Option<&TriangleMesh
         Shape::Mesh { .. } => {
             let Some(mesh) = mesh else { return Vec::new() };
             let surface = parry_mesh(mesh);
-            centred_sites(shape, dx, Some(mesh), |x| surface.contains_local_point(&Point3::new(x[0], x[1], x[2])))
+            centred_sites(shape, dx, Some(mesh), |x| {
+                surface.contains_local_point(&Point3::new(x[0], x[1], x[2]))
+            })
         }
         Shape::Particles { .. } | Shape::Arrays {} => Vec::new(),
     }

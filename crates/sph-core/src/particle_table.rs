@@ -89,7 +89,8 @@ impl ParticleTable {
         };
         let keep: Vec<usize> = (0..self.len()).filter(|&i| body[i] == id).collect();
         let d = self.dimension;
-        let rows = |v: &Vec<Real>, w: usize| keep.iter().flat_map(|&i| v[i * w..(i + 1) * w].to_vec()).collect();
+        let rows =
+            |v: &Vec<Real>, w: usize| keep.iter().flat_map(|&i| v[i * w..(i + 1) * w].to_vec()).collect();
         let pick = |v: &Option<Vec<Real>>| v.as_ref().map(|v| rows(v, 1));
         Ok(ParticleTable {
             source: format!("{} (body {id})", self.source),
@@ -117,7 +118,7 @@ impl ParticleTable {
                 self.dimension
             ));
         }
-        if self.position.is_empty() || self.position.len() % d != 0 {
+        if self.position.is_empty() || !self.position.len().is_multiple_of(d) {
             return Err(format!("`{src}`: column `position` holds no particle"));
         }
         let n = self.len();
@@ -146,7 +147,10 @@ impl ParticleTable {
                 _ => (values.iter().position(|&v| v <= 0.0), "positive"),
             };
             if let Some(k) = bad {
-                return Err(format!("`{src}`: column `{name}` holds {} at row {k}: it must be {need}", values[k]));
+                return Err(format!(
+                    "`{src}`: column `{name}` holds {} at row {k}: it must be {need}",
+                    values[k]
+                ));
             }
         }
         if let Some(b) = &self.body {

@@ -20,10 +20,10 @@ use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use crate::particles::{Particles, Thermo};
 use crate::random::SplitMix64;
 use crate::simulation::{Checkpoint, EnergyForm, Settings, Simulation};
+use crate::strength::Tensor;
 use crate::strength::{Hypoelastic, J2Plasticity, Strength};
 use crate::summation::summation_density;
 use crate::terms::Xsph;
-use crate::strength::Tensor;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, MorrisMonaghan, Viscosity, VonNeumannRichtmyer};
 use crate::wall::Wall;
@@ -178,7 +178,10 @@ impl Initial {
             if values.len() != n * width {
                 let shape = if width == 1 { format!("({n},)") } else { format!("({n}, {width})") };
                 let got = values.len();
-                return Err(CaseError::at(name, format!("needs shape {shape}: {got} values for {n} particles")));
+                return Err(CaseError::at(
+                    name,
+                    format!("needs shape {shape}: {got} values for {n} particles"),
+                ));
             }
             match values.iter().position(|v| !v.is_finite()) {
                 Some(k) => Err(CaseError::at(name, format!("of particle {} is {}", k / width, values[k]))),
@@ -220,8 +223,9 @@ impl Initial {
                     let e = energy_of(eos, th.density, p)
                         .map_err(|m| CaseError::at("pressure", format!("of particle {i}: {m}")))?;
                     if !(e >= 0.0) {
-                        let message =
-                            format!("of particle {i} ({p:e}) needs a negative internal energy {e:e} at its density");
+                        let message = format!(
+                            "of particle {i} ({p:e}) needs a negative internal energy {e:e} at its density"
+                        );
                         return Err(CaseError::at("pressure", message));
                     }
                     th.internal_energy = e;
@@ -562,7 +566,10 @@ fn fill_body<const D: usize>(
     if matches!(body.shape, Shape::Mesh { .. }) && mesh.is_none() {
         return Err(CaseError::at(
             key("shape.file"),
-            format!("the mesh `{}` has not been read (cases with files are loaded by `sph_io::inputs::load`)", body.shape.file().unwrap_or_default()),
+            format!(
+                "the mesh `{}` has not been read (cases with files are loaded by `sph_io::inputs::load`)",
+                body.shape.file().unwrap_or_default()
+            ),
         ));
     }
     let (lo, hi) = crate::geometry::bounds(&body.shape, mesh).expect("a lattice shape has bounds");
@@ -661,7 +668,8 @@ fn fill_from_table<const D: usize>(
             (None, Some(vol)) => vol[i] * rho,
             (None, None) => rho * dx.powi(D as i32),
         };
-        let h = table.smoothing_length.as_ref().map_or(case.simulation.smoothing_length_factor * dx, |h| h[i]);
+        let h =
+            table.smoothing_length.as_ref().map_or(case.simulation.smoothing_length_factor * dx, |h| h[i]);
         particles.push(x[i], v, m, rho, e, h, k as i32, material as u16);
     }
     Ok(n)

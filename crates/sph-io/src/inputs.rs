@@ -55,14 +55,20 @@ pub fn load(case: &mut Case, base: &Path) -> Result<(), CaseError> {
                     };
                     let table = match id {
                         Some(id) => Arc::new(
-                            table.of_body(*id).map_err(|m| CaseError::at(format!("bodies[{k}].shape.body"), m))?,
+                            table
+                                .of_body(*id)
+                                .map_err(|m| CaseError::at(format!("bodies[{k}].shape.body"), m))?,
                         ),
                         None => table,
                     };
                     if table.is_empty() {
                         return Err(CaseError::at(
                             format!("bodies[{k}].shape"),
-                            format!("`{}` lists no particle{}", path.display(), id.map(|i| format!(" of body {i}")).unwrap_or_default()),
+                            format!(
+                                "`{}` lists no particle{}",
+                                path.display(),
+                                id.map(|i| format!(" of body {i}")).unwrap_or_default()
+                            ),
                         ));
                     }
                     table.check(d).map_err(|m| CaseError::at(&key, m))?;
@@ -86,7 +92,9 @@ pub fn read_stl(path: &Path) -> Result<TriangleMesh, String> {
         return Err(format!("`{name}` holds no triangle"));
     }
     mesh.validate().map_err(|e| {
-        format!("`{name}` is not a closed, consistently oriented surface ({e}): a body needs a watertight mesh")
+        format!(
+            "`{name}` is not a closed, consistently oriented surface ({e}): a body needs a watertight mesh"
+        )
     })?;
     let vertices: Vec<[f64; 3]> =
         mesh.vertices.iter().map(|v| [v[0] as f64, v[1] as f64, v[2] as f64]).collect();
@@ -116,7 +124,8 @@ fn read_hdf5(path: &Path) -> Result<ParticleTable, String> {
     let (header, fields) = read_snapshot(path).map_err(|e| e.to_string())?;
     let d = header.dimension;
     let field = |n: &str| fields.iter().find(|f| f.name == n);
-    let position = field("position").ok_or_else(|| format!("`{name}` has no dataset `particles/position`"))?;
+    let position =
+        field("position").ok_or_else(|| format!("`{name}` has no dataset `particles/position`"))?;
     let OwnedData::Real(x) = &position.data else {
         return Err(format!("`{name}`: dataset `particles/position` is not floating-point"));
     };
@@ -129,7 +138,9 @@ fn read_hdf5(path: &Path) -> Result<ParticleTable, String> {
         match field(n).map(|f| &f.data) {
             None => Ok(None),
             Some(OwnedData::Real(v)) => Ok(Some(v.clone())),
-            Some(OwnedData::Integer(_)) => Err(format!("`{name}`: dataset `particles/{n}` is not floating-point")),
+            Some(OwnedData::Integer(_)) => {
+                Err(format!("`{name}`: dataset `particles/{n}` is not floating-point"))
+            }
         }
     };
     table.velocity = reals("velocity")?;
@@ -139,7 +150,9 @@ fn read_hdf5(path: &Path) -> Result<ParticleTable, String> {
     table.body = match field("body").map(|f| &f.data) {
         None => None,
         Some(OwnedData::Integer(v)) => Some(v.clone()),
-        Some(OwnedData::Real(_)) => return Err(format!("`{name}`: dataset `particles/body` is not an integer")),
+        Some(OwnedData::Real(_)) => {
+            return Err(format!("`{name}`: dataset `particles/body` is not an integer"))
+        }
     };
     Ok(table)
 }
@@ -172,7 +185,11 @@ fn read_csv(path: &Path, d: usize) -> Result<ParticleTable, String> {
     let index = |c: &str| header.iter().position(|h| h == c);
     let position: Vec<usize> = axes[..d]
         .iter()
-        .map(|c| index(c).ok_or_else(|| format!("`{name}`: column `{c}` is missing (a {d}D file needs {})", axes[..d].join(", "))))
+        .map(|c| {
+            index(c).ok_or_else(|| {
+                format!("`{name}`: column `{c}` is missing (a {d}D file needs {})", axes[..d].join(", "))
+            })
+        })
         .collect::<Result<_, _>>()?;
     let velocity: Vec<Option<usize>> = speeds[..d].iter().map(|c| index(c)).collect();
     let velocity: Option<Vec<usize>> = match velocity.iter().filter(|v| v.is_some()).count() {
@@ -209,10 +226,10 @@ fn read_csv(path: &Path, d: usize) -> Result<ParticleTable, String> {
         }
         if let Some(c) = body {
             let text = record.get(c).unwrap_or("");
-            bodies.push(
-                text.parse::<i32>()
-                    .map_err(|_| format!("`{name}`: column `body`, row {row}: `{text}` is not an integer"))?,
-            );
+            bodies
+                .push(text.parse::<i32>().map_err(|_| {
+                    format!("`{name}`: column `body`, row {row}: `{text}` is not an integer")
+                })?);
         }
     }
     table.velocity = velocity.map(|_| v);

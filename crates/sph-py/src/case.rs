@@ -3,11 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
+use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use sph_core::case::{BodySection, Case, CaseError, Shape};
 use sph_core::particle_table::ParticleTable;
-use numpy::PyUntypedArrayMethods;
 
 use crate::detached;
 use crate::errors::{case_error, case_error_with_message};
@@ -53,7 +53,8 @@ impl PyCase {
     #[staticmethod]
     #[pyo3(signature = (text, overrides = Vec::new()), text_signature = "(text, overrides=())")]
     fn from_str(py: Python<'_>, text: &str, overrides: Vec<String>) -> PyResult<Self> {
-        let mut case = detached(py, || Case::from_toml_str(text, &overrides))?.map_err(|e| case_error(py, &e))?;
+        let mut case =
+            detached(py, || Case::from_toml_str(text, &overrides))?.map_err(|e| case_error(py, &e))?;
         // The bodies' files are relative to the current directory.
         detached(py, || sph_io::inputs::load(&mut case, Path::new(".")))?.map_err(|e| case_error(py, &e))?;
         Ok(Self(case))
@@ -154,18 +155,21 @@ impl PyCase {
             ..ParticleTable::default()
         };
         // A number for the whole body, or an array of N for its particles.
-        let scalar_or_array = |field: &str, value: Option<&Bound<'_, PyAny>>| -> PyResult<(Option<f64>, Option<Vec<f64>>)> {
-            let Some(value) = value else { return Ok((None, None)) };
-            let (shape, v) = floats(py, value)?;
-            match shape.as_slice() {
-                [] => Ok((Some(v[0]), None)),
-                [m] if *m == n => Ok((None, Some(v))),
-                other => Err(fail(field, format!("needs a number or shape ({n},), not {other:?}"))),
-            }
-        };
+        let scalar_or_array =
+            |field: &str, value: Option<&Bound<'_, PyAny>>| -> PyResult<(Option<f64>, Option<Vec<f64>>)> {
+                let Some(value) = value else { return Ok((None, None)) };
+                let (shape, v) = floats(py, value)?;
+                match shape.as_slice() {
+                    [] => Ok((Some(v[0]), None)),
+                    [m] if *m == n => Ok((None, Some(v))),
+                    other => Err(fail(field, format!("needs a number or shape ({n},), not {other:?}"))),
+                }
+            };
         let array = |field: &str, value: Option<&Bound<'_, PyAny>>| -> PyResult<Option<Vec<f64>>> {
             match scalar_or_array(field, value)? {
-                (Some(_), _) => Err(fail(field, format!("needs an array of shape ({n},), one value a particle"))),
+                (Some(_), _) => {
+                    Err(fail(field, format!("needs an array of shape ({n},), one value a particle")))
+                }
                 (None, v) => Ok(v),
             }
         };
@@ -185,7 +189,12 @@ impl PyCase {
                 [w] if *w == d => uniform = Some(v),
                 [m, w] if *m == n && *w == d => table.velocity = Some(v),
                 [m] if d == 1 && *m == n => table.velocity = Some(v),
-                other => return Err(fail("velocity", format!("needs {d} numbers or shape ({n}, {d}), not {other:?}"))),
+                other => {
+                    return Err(fail(
+                        "velocity",
+                        format!("needs {d} numbers or shape ({n}, {d}), not {other:?}"),
+                    ))
+                }
             }
         }
         let Some(nominal) = rho.or_else(|| table.density.as_ref().map(|r| r[0])) else {

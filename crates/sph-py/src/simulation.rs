@@ -10,8 +10,8 @@ use numpy::{IntoPyArray, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sph_core::case::Case;
-use sph_core::fields::{Field, FieldData};
 use sph_core::case::CaseError;
+use sph_core::fields::{Field, FieldData};
 use sph_core::scene::{self, Initial, Solver};
 use sph_core::Instability;
 
@@ -54,7 +54,13 @@ enum Stretch {
 impl PySimulation {
     /// The values of an initial-value setter as a flat array of `width` values a particle,
     /// checked for shape; a `CaseError` keyed `field` otherwise, or after the first step.
-    fn initial_values(&self, py: Python<'_>, field: &str, value: &Bound<'_, PyAny>, width: usize) -> PyResult<Vec<f64>> {
+    fn initial_values(
+        &self,
+        py: Python<'_>,
+        field: &str,
+        value: &Bound<'_, PyAny>,
+        width: usize,
+    ) -> PyResult<Vec<f64>> {
         let (n, steps) = self.with_solver(py, |s| (s.len(), s.steps()))?;
         if steps > 0 {
             let message = format!("can be set only before the first step (this run has taken {steps})");
