@@ -41,7 +41,9 @@ pub struct Case {
     pub viscosity: ViscositySection,
     /// Materials, referred to by name from the bodies.
     pub materials: Vec<MaterialSection>,
-    /// Bodies of particles.
+    /// Bodies of particles (a case without any is valid, so that Python can add bodies from
+    /// arrays; building its scene is an error).
+    #[serde(default)]
     pub bodies: Vec<BodySection>,
     /// Pairs of bodies that meet through contact instead of as one continuum.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -909,9 +911,6 @@ impl Case {
                     "a body cannot be in contact with itself",
                 ));
             }
-        }
-        if self.bodies.is_empty() {
-            return Err(CaseError::at("bodies", "the case defines no body: add a [[bodies]] table"));
         }
         for (k, c) in self.interfaces.iter().enumerate() {
             for name in &c.bodies {

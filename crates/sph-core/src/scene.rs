@@ -263,6 +263,9 @@ impl Initial {
 /// place of the case's.
 pub fn build_with(case: &Case, initial: &Initial) -> Result<Box<dyn Solver>, CaseError> {
     case.validate()?;
+    if case.bodies.is_empty() {
+        return Err(CaseError::at("bodies", "the case defines no body: add a [[bodies]] table"));
+    }
     match case.simulation.dimension {
         1 => with_kernel::<1>(case, initial),
         2 => with_kernel::<2>(case, initial),

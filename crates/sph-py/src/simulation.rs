@@ -29,7 +29,9 @@ const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(50);
 /// not change the simulation). `step()` takes one step, `run()` advances through the output
 /// times; both release the GIL, so other Python threads run meanwhile, and stop with
 /// `KeyboardInterrupt` on Ctrl-C (between steps, leaving a consistent state that can be run
-/// further). The state properties return copies as numpy arrays; `velocity` can be assigned.
+/// further). The state properties return copies as numpy arrays; `velocity` can be assigned,
+/// and before the first step `density`, `internal_energy`, `pressure` and `deviatoric_stress`
+/// too (the scene is then set up again with them).
 #[pyclass(module = "sph_solver", name = "Simulation", frozen)]
 pub struct PySimulation {
     /// The solver; locked only while the GIL is released (see [`PySimulation::with_solver`]).

@@ -81,6 +81,33 @@ class Case:
         ``case.set("simulation.formulation", "moving-frame-form2")``, or ``case.set("key=value")``.
         A str value is read as the text after ``=`` of ``--set``. Raises ``CaseError``.
         """
+    def add_body(
+        self,
+        name: str,
+        material: str,
+        position: npt.ArrayLike,
+        *,
+        velocity: npt.ArrayLike | None = None,
+        density: float | npt.ArrayLike | None = None,
+        pressure: float | npt.ArrayLike | None = None,
+        internal_energy: float | npt.ArrayLike | None = None,
+        mass: npt.ArrayLike | None = None,
+        volume: npt.ArrayLike | None = None,
+        smoothing_length: npt.ArrayLike | None = None,
+        spacing: float | None = None,
+        boundary: bool = False,
+    ) -> None:
+        """Adds a body of particles given as arrays, with the checks of a case file's bodies.
+
+        ``position`` is N x D (or N in 1D). ``density`` (required), ``pressure`` and
+        ``internal_energy`` are a number for the body or an array of N; ``velocity`` is D numbers
+        or N x D; ``mass``, ``volume`` and ``smoothing_length`` are arrays of N. Where not given,
+        the energy follows from the pressure through the equation of state, the mass is
+        ``volume * density`` (else ``density * spacing**D``) and the smoothing length is
+        ``simulation.smoothing_length_factor * spacing``. Raises ``CaseError`` naming the key
+        (``bodies[k].position``, ...). ``to_toml()`` writes the body's shape as ``arrays``, without
+        the data.
+        """
     def to_toml(self) -> str:
         """The case as TOML text (what the CLI writes as ``run.toml``)."""
     def to_dict(self) -> dict[str, Any]:
@@ -99,7 +126,9 @@ class Simulation:
     """A running simulation of a case (a copy of it).
 
     ``step()`` and ``run()`` release the GIL and stop with ``KeyboardInterrupt`` on Ctrl-C.
-    State properties return copies as numpy arrays; ``velocity`` can be assigned.
+    State properties return copies as numpy arrays; ``velocity`` can be assigned, and before
+    the first step ``density``, ``internal_energy``, ``pressure`` and ``deviatoric_stress`` too
+    (the scene is set up again with them; ``CaseError`` for a wrong shape or sign).
     """
 
     def __new__(cls, case: Case) -> Simulation:
@@ -153,16 +182,23 @@ class Simulation:
     def velocity(self, value: npt.ArrayLike) -> None: ...
     @property
     def density(self) -> _Floats:
-        """Densities, N."""
+        """Densities, N; before the first step, assign an array of N (> 0) to set them."""
+    @density.setter
+    def density(self, value: npt.ArrayLike) -> None: ...
     @property
     def pressure(self) -> _Floats:
-        """Pressures (without artificial viscosity), N."""
+        """Pressures (without artificial viscosity), N; before the first step, assign an array
+        of N to set each particle's internal energy from its equation of state."""
+    @pressure.setter
+    def pressure(self, value: npt.ArrayLike) -> None: ...
     @property
     def mass(self) -> _Floats:
         """Masses, N."""
     @property
     def internal_energy(self) -> _Floats:
-        """Specific internal energies, N."""
+        """Specific internal energies, N; before the first step, assign an array of N (>= 0)."""
+    @internal_energy.setter
+    def internal_energy(self, value: npt.ArrayLike) -> None: ...
     @property
     def smoothing_length(self) -> _Floats:
         """Smoothing lengths, N."""
@@ -172,6 +208,12 @@ class Simulation:
     @property
     def stress(self) -> _Floats | None:
         """Cauchy stress, N x D x D, in scenes with strength; None in gas scenes."""
+    @property
+    def deviatoric_stress(self) -> _Floats | None:
+        """The 3 x 3 deviatoric stress, N x 3 x 3, in scenes with strength; None in gas scenes.
+        Before the first step, assign a symmetric traceless N x 3 x 3 array to pre-stress."""
+    @deviatoric_stress.setter
+    def deviatoric_stress(self, value: npt.ArrayLike) -> None: ...
     @property
     def plastic_strain(self) -> _Floats | None:
         """Equivalent plastic strain, N, in scenes with strength; None in gas scenes."""
