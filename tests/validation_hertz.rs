@@ -120,7 +120,10 @@ fn two_lattice_spheres_rebound_elastically_with_a_contact_shorter_than_hertz() {
     let start = start.expect("the spheres met");
     let ratio = (end - start) / hertz;
     let restitution = before[0] / upper_mass / (SPEED / 2.0);
-    eprintln!("Hertz: t_c = {:.3} us against {hertz:.3} (ratio {ratio:.3}), restitution {restitution:.3}", end - start);
+    eprintln!(
+        "Hertz: t_c = {:.3} us against {hertz:.3} (ratio {ratio:.3}), restitution {restitution:.3}",
+        end - start
+    );
     // The contact starts as the nominal surfaces meet (facing particles one spacing apart);
     // measured 0.09 us early, two steps.
     assert!((start - GAP / SPEED).abs() < 0.15, "contact from t = {start}");

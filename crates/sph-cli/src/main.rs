@@ -187,11 +187,15 @@ fn report(
     match result {
         Ok(summary) => {
             if !quiet {
+                let files = summary.snapshots.len().max(1) as f64;
                 println!(
-                    "{name}: {} steps, {} particles, {:.3} s, {:.3e} particle-steps/s, energy drift {:+.3e}, output in {}",
+                    "{name}: {} steps, {} particles, {:.3} s ({:.3} s of it writing {} snapshots and the restart folders, {:.0} ns a particle a snapshot), {:.3e} particle-steps/s, energy drift {:+.3e}, output in {}",
                     summary.steps,
                     summary.particles,
                     summary.wall_seconds,
+                    summary.output_seconds,
+                    summary.snapshots.len(),
+                    1e9 * summary.output_seconds / files / summary.particles.max(1) as f64,
                     summary.particle_steps_per_second(),
                     summary.energy_drift(),
                     dir.display()

@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use sph_core::case::Case;
+use sph_core::case::{Case, OutputSection, RestartPolicy};
 use sph_core::scene::{self, Solver};
 use sph_core::{Diagnostics, Instability};
-use sph_io::contents::snapshot_contents;
+use sph_io::contents::chosen_contents;
 use sph_io::history::{History, HISTORY_FILE};
 use sph_io::restart::{read_restart, write_restart, RestartError, RESTART_DIR};
 use sph_io::snapshot::{read_snapshot, write_snapshot, Field, SnapshotError};
@@ -73,6 +73,8 @@ pub struct Summary {
     pub energy: (f64, f64),
     /// The snapshots written.
     pub snapshots: Vec<PathBuf>,
+    /// Wall-clock seconds spent writing snapshots (with the XDMF index) and restart folders.
+    pub output_seconds: f64,
 }
 
 impl Summary {
@@ -182,7 +184,7 @@ pub fn run(case: &Case, dir: &Path, force: bool, monitor: &mut dyn Monitor) -> R
     let mut output = Output::create(dir, &name, solver.dimension())?;
     let initial = solver.diagnostics();
     output.history_row(&*solver, &initial)?;
-    output.snapshot(&*solver, case.output.compress)?;
+    output.snapshot(&*solver, &case.output)?;
     drive(case, solver, output, monitor)
 }
 
@@ -220,14 +222,14 @@ fn drive(
     let initial = solver.diagnostics();
     let end = case.simulation.end_time;
     let max_steps = case.simulation.max_steps.unwrap_or(u64::MAX);
-    let compress = case.output.compress;
     let now = solver.time();
+    let mut last_restart = now;
     for t in case.output_times().into_iter().filter(|&t| t > now) {
         loop {
             if monitor.interrupted() {
                 let d = solver.diagnostics();
                 output.history_row(&*solver, &d)?;
-                let snapshot = output.snapshot(&*solver, compress)?;
+                let snapshot = output.snapshot(&*solver, &case.output)?;
                 output.restart(&*solver)?;
                 return Err(RunError::Interrupted {
                     time: solver.time(),
@@ -240,7 +242,7 @@ fn drive(
                 Ok(true) if solver.steps() < max_steps => monitor.step(&*solver, end),
                 Ok(_) => break,
                 Err(error) => {
-                    let snapshot = output.snapshot(&*solver, compress)?;
+                    let snapshot = output.snapshot(&*solver, &case.output)?;
                     return Err(RunError::Instability { error, snapshot });
                 }
             }
@@ -248,8 +250,12 @@ fn drive(
         monitor.step(&*solver, end);
         let d = solver.diagnostics();
         output.history_row(&*solver, &d)?;
-        output.snapshot(&*solver, compress)?;
-        output.restart(&*solver)?;
+        output.snapshot(&*solver, &case.output)?;
+        let last = solver.time() >= end || solver.steps() >= max_steps;
+        if restart_due(&case.output, solver.time(), last_restart, last) {
+            output.restart(&*solver)?;
+            last_restart = solver.time();
+        }
         if solver.steps() >= max_steps {
             monitor.message(&format!("stopped at simulation.max_steps = {max_steps}"));
             break;
@@ -262,7 +268,18 @@ fn drive(
         wall_seconds: start.elapsed().as_secs_f64(),
         energy: (initial.total_energy(), last.total_energy()),
         snapshots: output.written.clone(),
+        output_seconds: output.seconds,
     })
+}
+
+/// Whether the restart folder is written at an output time `t` (the last of the run when
+/// `last`), the previous one having been written at `previous` (the run's start if none was).
+fn restart_due(output: &OutputSection, t: f64, previous: f64, last: bool) -> bool {
+    match output.restart {
+        RestartPolicy::EveryOutput => last || output.restart_interval.is_none_or(|dt| t >= previous + dt),
+        RestartPolicy::End => last,
+        RestartPolicy::OnInterrupt => false,
+    }
 }
 
 /// The files of one run's output directory.
@@ -272,6 +289,8 @@ struct Output {
     history: History,
     entries: Vec<XdmfEntry>,
     written: Vec<PathBuf>,
+    /// Seconds spent writing snapshots and restart folders.
+    seconds: f64,
 }
 
 impl Output {
@@ -283,6 +302,7 @@ impl Output {
             xdmf: dir.join(format!("{name}.xdmf")),
             history,
             entries: Vec::new(),
+            seconds: 0.0,
             written: Vec::new(),
         })
     }
@@ -321,6 +341,7 @@ impl Output {
             history,
             entries,
             written: Vec::new(),
+            seconds: 0.0,
         })
     }
 
@@ -330,9 +351,11 @@ impl Output {
             .map_err(|source| RunError::Io { path: self.history.path().to_path_buf(), source })
     }
 
-    fn snapshot(&mut self, solver: &dyn Solver, compress: bool) -> Result<PathBuf, RunError> {
+    fn snapshot(&mut self, solver: &dyn Solver, section: &OutputSection) -> Result<PathBuf, RunError> {
+        let start = Instant::now();
+        let compress = section.compress;
         let state = solver.state();
-        let (header, fields) = snapshot_contents(solver, &state);
+        let (header, fields) = chosen_contents(solver, &state, section.fields.as_deref());
         let file_name = format!("snapshot_{:04}.h5", self.entries.len());
         let path = self.dir.join(&file_name);
         write_snapshot(&path, &header, &fields, compress)?;
@@ -340,11 +363,35 @@ impl Output {
         write_xdmf(&self.xdmf, &self.entries)
             .map_err(|source| RunError::Io { path: self.xdmf.clone(), source })?;
         self.written.push(path.clone());
+        self.seconds += start.elapsed().as_secs_f64();
         Ok(path)
     }
 
-    fn restart(&self, solver: &dyn Solver) -> Result<(), RunError> {
+    fn restart(&mut self, solver: &dyn Solver) -> Result<(), RunError> {
+        let start = Instant::now();
         write_restart(&self.dir.join(RESTART_DIR), solver)?;
+        self.seconds += start.elapsed().as_secs_f64();
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_restart_folder_is_written_as_output_restart_says() {
+        let mut output = OutputSection::default();
+        assert!(restart_due(&output, 0.1, 0.0, false), "every output time by default");
+        output.restart_interval = Some(0.15);
+        assert!(!restart_due(&output, 0.1, 0.0, false), "0.1 after the start is within the interval");
+        assert!(restart_due(&output, 0.15, 0.0, false));
+        assert!(!restart_due(&output, 0.25, 0.15, false));
+        assert!(restart_due(&output, 0.25, 0.15, true), "the end always writes one");
+        output.restart_interval = None;
+        output.restart = RestartPolicy::End;
+        assert!(!restart_due(&output, 0.1, 0.0, false) && restart_due(&output, 0.2, 0.0, true));
+        output.restart = RestartPolicy::OnInterrupt;
+        assert!(!restart_due(&output, 0.2, 0.0, true), "only the interrupt writes one");
     }
 }

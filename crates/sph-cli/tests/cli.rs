@@ -543,3 +543,50 @@ fn restart_reproduces_the_block_impact_with(option: &str) {
     let stress = fields.iter().find(|f| f.name == "stress").expect("a stress field");
     assert_eq!(stress.shape, vec![2000, 2, 2]);
 }
+
+#[test]
+fn output_fields_choose_the_optional_datasets_and_restart_when_to_write_the_folder() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("block");
+    let common = ["--set", "simulation.end_time=0.2", "--set", "output.fields=[\"velocity\"]", "-q"];
+    let run = |restart: &str| {
+        let mut args = vec!["cases/block.toml", "-o", out.to_str().unwrap(), "--force"];
+        args.extend(common);
+        let set = format!("output.restart={restart}");
+        args.extend(["--set", set.as_str()]);
+        let o = sph(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    run("on-interrupt");
+    let (_, fields) = read_snapshot(&out.join("snapshot_0002.h5")).expect("read");
+    let names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "body",
+            "density",
+            "internal_energy",
+            "mass",
+            "position",
+            "pressure",
+            "smoothing_length",
+            "velocity"
+        ],
+        "the required fields and the velocity; no stress, von_mises or plastic_strain"
+    );
+    assert!(!out.join("restart").exists(), "a completed run writes no restart folder");
+    run("end");
+    let state = sph_io::restart::read_restart(&out.join("restart")).expect("restart");
+    assert_eq!(state.time, 0.2);
+    // A field that is not a snapshot field is an error naming the key.
+    let o = sph(&[
+        "cases/block.toml",
+        "-o",
+        out.to_str().unwrap(),
+        "--force",
+        "--set",
+        "output.fields=[\"stres\"]",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("output.fields[0]") && stderr(&o).contains("von_mises"), "{}", stderr(&o));
+}

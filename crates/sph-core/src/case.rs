@@ -615,6 +615,38 @@ pub struct OutputSection {
     /// Gzip-compress the snapshot datasets.
     #[serde(default)]
     pub compress: bool,
+    /// The snapshot fields to write besides the ones every snapshot has (position, density,
+    /// pressure, internal energy, mass, smoothing length, body); default: every field the scene
+    /// has.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fields: Option<Vec<String>>,
+    /// When the restart folder is written: at every output time, at the end only, or only when
+    /// the run is interrupted (Ctrl-C, SIGTERM), which always writes one.
+    #[serde(default, skip_serializing_if = "RestartPolicy::is_default")]
+    pub restart: RestartPolicy,
+    /// With `restart = "every-output"`, write it only at output times at least this long after
+    /// the last one (and at the end).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restart_interval: Option<Real>,
+}
+
+/// `output.restart`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum RestartPolicy {
+    /// At every output time (thinned by `restart_interval`).
+    #[default]
+    EveryOutput,
+    /// At the end time only.
+    End,
+    /// Only when the run is interrupted.
+    OnInterrupt,
+}
+
+impl RestartPolicy {
+    fn is_default(&self) -> bool {
+        *self == RestartPolicy::EveryOutput
+    }
 }
 
 /// A case that cannot be run, with the key to fix.
@@ -1066,6 +1098,27 @@ impl Case {
                         "would write {count:.1e} snapshots before end_time; at most {MAX_OUTPUT_TIMES} \
                          are allowed: use a longer interval"
                     ),
+                ));
+            }
+        }
+        if let Some(fields) = &self.output.fields {
+            for (k, name) in fields.iter().enumerate() {
+                let known = crate::fields::Field::named(name).is_some_and(|f| f.spec().snapshot);
+                if !known {
+                    let names: Vec<&str> = crate::fields::Field::snapshot().map(|f| f.spec().name).collect();
+                    return Err(CaseError::at(
+                        format!("output.fields[{k}]"),
+                        format!("`{name}` is not a snapshot field: one of {}", names.join(", ")),
+                    ));
+                }
+            }
+        }
+        if let Some(dt) = self.output.restart_interval {
+            positive("output.restart_interval", dt)?;
+            if self.output.restart != RestartPolicy::EveryOutput {
+                return Err(CaseError::at(
+                    "output.restart_interval",
+                    "thins `restart = \"every-output\"`: remove it or that `restart`",
                 ));
             }
         }

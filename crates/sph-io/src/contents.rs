@@ -43,3 +43,17 @@ pub fn datasets<'a>(
 pub fn snapshot_contents<'a>(solver: &dyn Solver, state: &'a State) -> (Header, Vec<Field<'a>>) {
     (header(solver), datasets(solver.len(), state.dimension, state.fields()))
 }
+
+/// As [`snapshot_contents`], writing of the optional fields only those named in `fields` (the
+/// fields of [`crate::snapshot::REQUIRED_FIELDS`] are always written); `None` writes them all.
+pub fn chosen_contents<'a>(
+    solver: &dyn Solver,
+    state: &'a State,
+    fields: Option<&[String]>,
+) -> (Header, Vec<Field<'a>>) {
+    let keep = |c: &Column| {
+        let name = c.spec().name;
+        fields.is_none_or(|f| f.iter().any(|n| n == name)) || crate::snapshot::REQUIRED_FIELDS.contains(&name)
+    };
+    (header(solver), datasets(solver.len(), state.dimension, state.fields().filter(|(c, _)| keep(c))))
+}
