@@ -7,6 +7,13 @@
 //! more than `skin / 2` since it was built, so it is rebuilt only then. Building is O(N) and, after
 //! the first build, allocation-free unless the particle count or the number of pairs grows.
 //!
+//! The simulation builds the list per pair ([`NeighbourSearch::build_per_pair`]): `j` is in
+//! `i`'s row while closer than `K h_ij + skin`, each pair's own kernel support plus the skin,
+//! rather than the support of the largest `h` in the scene. Where `h` varies (an equal-mass shock
+//! tube, h eight times larger in the light gas) the dense side then lists a fraction of the
+//! pairs; the pair loops skip the pairs beyond `K h_ij` anyway, so the sums are the same bit for
+//! bit. The list is rebuilt when `K max_i (h_i - h_i^build) + 2 max displacement` exceeds the skin.
+//!
 //! # References
 //! - Hockney R W, Eastwood J W, *Computer Simulation Using Particles*, McGraw-Hill (1981):
 //!   the cell (linked-list) method.
@@ -50,9 +57,22 @@ pub struct NeighbourSearch<const D: usize> {
     sorted: Vec<u32>,
     counts: Vec<usize>,
     reference: Vec<Vector<D>>,
+    /// The smoothing lengths at the last build, when the list was built per pair.
+    h_reference: Vec<Real>,
     radius: Real,
     skin: Real,
     builds: u64,
+}
+
+/// The pair radius of a list built for kernels of support `support_factor h_ij`, `h_ij` the
+/// mean of the pair's smoothing lengths: a pair is listed while closer than
+/// `support_factor h_ij + skin`.
+#[derive(Clone, Copy, Debug)]
+pub struct PairSupport<'a> {
+    /// Each particle's smoothing length.
+    pub h: &'a [Real],
+    /// The kernel's support in units of `h` (`Kernel::SUPPORT`).
+    pub support_factor: Real,
 }
 
 impl<const D: usize> NeighbourSearch<D> {
@@ -85,6 +105,7 @@ impl<const D: usize> NeighbourSearch<D> {
     /// `support + 2 max displacement <= radius`. With a constant support this is the classic
     /// half-skin rule. A rebuild sets `radius = support + skin`. Returns whether it rebuilt.
     pub fn update(&mut self, positions: &[Vector<D>], active: usize, support: Real) -> bool {
+        self.h_reference.clear();
         let stale = self.reference.len() != positions.len() || self.list.rows() != active || {
             let reference = &self.reference;
             let moved = parallel::max_of(positions.len(), |i| (positions[i] - reference[i]).norm_squared());
@@ -97,8 +118,53 @@ impl<const D: usize> NeighbourSearch<D> {
         stale
     }
 
+    /// As [`NeighbourSearch::update`], for a list of each pair's own support (see
+    /// [`NeighbourSearch::build_per_pair`]). A pair missing from the list was at least
+    /// `K h_ij + skin` apart at the last build (`h` then); it is still beyond `K h_ij` now while
+    /// `K max_i (h_i - h_i^build) + 2 max displacement <= skin`, the test here. The grid's cells
+    /// are sized for the largest pair radius, `K max h + skin`. Returns whether it rebuilt.
+    pub fn update_per_pair(
+        &mut self,
+        positions: &[Vector<D>],
+        active: usize,
+        support: PairSupport<'_>,
+    ) -> bool {
+        let stale = self.reference.len() != positions.len()
+            || self.h_reference.len() != positions.len()
+            || self.list.rows() != active
+            || {
+                let (reference, h0, h) = (&self.reference, &self.h_reference, support.h);
+                let moved =
+                    parallel::max_of(positions.len(), |i| (positions[i] - reference[i]).norm_squared());
+                let grown = parallel::max_of(positions.len(), |i| h[i] - h0[i]).max(0.0);
+                support.support_factor * grown + 2.0 * moved.sqrt() > self.skin
+            };
+        if stale {
+            self.build_per_pair(positions, active, support);
+        }
+        stale
+    }
+
+    /// Builds the list of the pairs closer than their own radius `K h_ij + skin`, `h_ij` the mean
+    /// of the two smoothing lengths: the pairs a kernel of support `K h_ij` can reach, and no
+    /// pair a uniform radius `K max h + skin` would add only because some other particle's `h`
+    /// is larger. With a uniform `h` it is the list of [`NeighbourSearch::build`].
+    pub fn build_per_pair(&mut self, positions: &[Vector<D>], active: usize, support: PairSupport<'_>) {
+        let largest = support.h.iter().cloned().fold(0.0, Real::max);
+        self.radius = support.support_factor * largest + self.skin;
+        self.h_reference.clear();
+        self.h_reference.extend_from_slice(support.h);
+        self.fill(positions, active, Some(support));
+    }
+
     /// Builds the list for particles `0..active` against all `positions`.
     pub fn build(&mut self, positions: &[Vector<D>], active: usize) {
+        self.h_reference.clear();
+        self.fill(positions, active, None);
+    }
+
+    /// Builds the list within `radius` (with `per_pair`, within each pair's own radius).
+    fn fill(&mut self, positions: &[Vector<D>], active: usize, per_pair: Option<PairSupport<'_>>) {
         let n = positions.len();
         assert!(active <= n && n < u32::MAX as usize, "neighbour search: bad particle counts");
         self.builds += 1;
@@ -135,12 +201,21 @@ impl<const D: usize> NeighbourSearch<D> {
 
         // Two passes over the candidates: count, then fill, each row written by one iteration.
         let r2 = self.radius * self.radius;
+        let skin = self.skin;
         let (cell_start, sorted) = (&self.cell_start, &self.sorted);
         let visit = |i: usize, found: &mut dyn FnMut(u32)| {
             let xi = &positions[i];
             grid.for_each_cell_around(xi, |cell| {
                 for &j in &sorted[cell_start[cell]..cell_start[cell + 1]] {
-                    if j as usize != i && (xi - positions[j as usize]).norm_squared() < r2 {
+                    let d2 = (xi - positions[j as usize]).norm_squared();
+                    let within = match per_pair {
+                        None => d2 < r2,
+                        Some(s) => {
+                            let reach = s.support_factor * 0.5 * (s.h[i] + s.h[j as usize]) + skin;
+                            d2 < reach * reach
+                        }
+                    };
+                    if j as usize != i && within {
                         found(j);
                     }
                 }
@@ -359,5 +434,42 @@ mod tests {
         assert!(!search.update(&x, 10, 1.65));
         assert!(search.update(&x, 10, 1.75));
         assert!(!search.update(&x, 10, 1.75));
+    }
+
+    /// A list of each pair's own support holds exactly the pairs within `K h_ij + skin` (fewer
+    /// than the uniform radius of the largest `h` would), and it is rebuilt when a particle's
+    /// `h` grows by more than what the skin leaves after the motion.
+    #[test]
+    fn a_per_pair_list_holds_each_pairs_own_support_and_follows_growing_h() {
+        let mut seed = 11;
+        let n = 600;
+        let x: Vec<Vector<2>> = (0..n).map(|_| Vector::<2>::from_fn(|_, _| 2.0 * lcg(&mut seed))).collect();
+        // h from 0.02 to 0.16 across the box: an eightfold contrast, as in an equal-mass tube.
+        let mut h: Vec<Real> = x.iter().map(|p| 0.02 + 0.07 * p[0]).collect();
+        let (k, skin, active) = (2.0, 0.01, n - 50);
+        let mut search = NeighbourSearch::<2>::new(k * 0.16, skin);
+        search.build_per_pair(&x, active, PairSupport { h: &h, support_factor: k });
+        let mut listed = 0;
+        for i in 0..active {
+            let want: Vec<u32> = (0..n)
+                .filter(|&j| j != i && (x[i] - x[j]).norm() < k * 0.5 * (h[i] + h[j]) + skin)
+                .map(|j| j as u32)
+                .collect();
+            assert_eq!(search.list().of(i), want.as_slice(), "particle {i}");
+            listed += want.len();
+        }
+        let uniform: usize = brute_force(&x, active, search.radius()).iter().map(Vec::len).sum();
+        assert!(2 * listed < uniform, "{listed} pairs against {uniform} at the uniform radius");
+        fn support(h: &[Real]) -> PairSupport<'_> {
+            PairSupport { h, support_factor: 2.0 }
+        }
+        assert!(!search.update_per_pair(&x, active, support(&h)));
+        // The smallest particle's h grows by less than the skin over K: the list still holds.
+        let small = (0..n).min_by(|&a, &b| h[a].total_cmp(&h[b])).unwrap();
+        h[small] += 0.4 * skin / k;
+        assert!(!search.update_per_pair(&x, active, support(&h)));
+        // By more: a rebuild, though the largest h (which sets the uniform radius) is unchanged.
+        h[small] += 0.7 * skin / k;
+        assert!(search.update_per_pair(&x, active, support(&h)));
     }
 }

@@ -266,7 +266,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         // The skin only decides when the list is rebuilt, never what the sums add.
         let mut search =
             NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
-        search.build(&particles.position, scheme.evolving());
+        search.build_per_pair(&particles.position, scheme.evolving(), pair_support::<D, K>(&particles));
         Self {
             particles,
             settings,
@@ -485,7 +485,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let kick = 0.5 * (self.last_dt + dt);
         self.scheme.before_kick(&self.particles, kick);
         self.kick_and_drift(kick, dt);
-        self.search.update(&self.particles.position, self.scheme.evolving(), self.support);
+        self.search.update_per_pair(
+            &self.particles.position,
+            self.scheme.evolving(),
+            pair_support::<D, K>(&self.particles),
+        );
         self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
         self.adapt_smoothing_lengths(dt);
         self.next_dt = self.scheme.update(&mut self.particles, dt);
@@ -493,7 +497,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
             self.support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
-            self.search.update(&self.particles.position, self.scheme.evolving(), self.support);
+            self.search.update_per_pair(
+                &self.particles.position,
+                self.scheme.evolving(),
+                pair_support::<D, K>(&self.particles),
+            );
         }
         self.forces(0.5 * dt);
         self.last_dt = dt;
@@ -713,4 +721,9 @@ fn build_scheme<const D: usize, K: Kernel, F: Discretisation>(
         }
         None => scheme::gas::build::<D, K, F>(materials, settings, particles.active),
     }
+}
+
+/// The pair radii of the neighbour list: each pair's kernel support `K h_ij` (plus the skin).
+fn pair_support<const D: usize, K: Kernel>(particles: &Particles<D>) -> crate::neighbours::PairSupport<'_> {
+    crate::neighbours::PairSupport { h: &particles.smoothing_length, support_factor: K::SUPPORT }
 }
