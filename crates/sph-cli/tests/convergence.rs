@@ -3,20 +3,11 @@
 //! resolution, and cases without an exact solution or with bad names are refused with exit code 2
 //! before anything is written.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn sph(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sph")).args(args).current_dir(repo()).output().expect("run sph")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{repo, sph, stderr};
 
 /// The small sweep of the tests, into `out`.
 fn small_sweep(out: &Path) -> Output {

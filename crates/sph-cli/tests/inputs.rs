@@ -5,23 +5,13 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use sph_core::case::Case;
 use sph_core::scene;
 use sph_io::snapshot::{read_snapshot, OwnedData};
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn sph(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sph")).args(args).current_dir(repo()).output().expect("run sph")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{repo, sph, stderr};
 
 /// A case file in `dir` with one body of `shape` (and what `extra` adds), loaded as the CLI does.
 fn solid_case(dir: &Path, dimension: usize, spacing: f64, shape: &str) -> (PathBuf, Case) {

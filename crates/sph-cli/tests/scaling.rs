@@ -5,20 +5,9 @@
 //! rule 9): only that the figures are there and consistent with each other.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn sph(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sph")).args(args).current_dir(repo()).output().expect("run sph")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{sph, stderr};
 
 /// The CSV as rows of named cells (no cell holds a comma).
 fn csv_rows(text: &str) -> Vec<HashMap<String, String>> {
