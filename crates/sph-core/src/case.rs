@@ -119,6 +119,12 @@ pub struct SimulationSection {
     /// The hourglass stiffness's coefficient `beta` (solid scenes; `0` turns it off).
     #[serde(default)]
     pub hourglass_stiffness: Real,
+    /// The neighbour list's skin, a fraction of the kernel support: pairs up to `(1 + skin)`
+    /// times their support are listed, so that the list is rebuilt only when a particle has
+    /// moved half the skin (default 0.2). It changes the run time only, never the results: the
+    /// pair loops skip the pairs beyond their support.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub neighbour_skin: Option<Real>,
     /// The artificial conductivity's coefficient `alpha_u` (fluid scenes; `0` turns it off).
     #[serde(default)]
     pub conductivity: Real,
@@ -869,6 +875,14 @@ impl Case {
                     }
                 }
                 None => {}
+            }
+        }
+        if let Some(skin) = self.simulation.neighbour_skin {
+            if !(0.0..=2.0).contains(&skin) {
+                return Err(CaseError::at(
+                    "simulation.neighbour_skin",
+                    format!("must be between 0 and 2 (a fraction of the kernel support), not {skin}"),
+                ));
             }
         }
         for (key, value) in [

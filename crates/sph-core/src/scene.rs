@@ -404,12 +404,12 @@ pub fn settings(case: &Case) -> Settings {
         conductivity: (case.simulation.conductivity > 0.0)
             .then_some(Conductivity { alpha: case.simulation.conductivity }),
         xsph: (case.simulation.xsph > 0.0).then_some(Xsph { epsilon: case.simulation.xsph }),
+        skin_fraction: case.simulation.neighbour_skin.unwrap_or(Settings::default().skin_fraction),
         viscosity_switch: (v.switch == ViscositySwitchName::MorrisMonaghan).then_some(MorrisMonaghan {
             alpha_min: v.alpha_min,
             alpha_max: v.alpha,
             decay: v.switch_decay,
         }),
-        ..Settings::default()
     }
 }
 
