@@ -165,6 +165,15 @@ def test_a_case_files_csv_and_stl_bodies_load_from_python(tmp_path):
         "[[bodies]]\nname = \"points\"\nmaterial = \"m\"\ndensity = 1.0\npressure = 1.0\n"
         "shape = { type = \"particles\", file = \"points.csv\" }\n"
     )
-    sim = sph.Simulation(sph.Case.from_toml(tmp_path / "case.toml"))
+    case = sph.Case.from_toml(tmp_path / "case.toml")
+    sim = sph.Simulation(case)
     assert len(sim) == 64 + 2
     assert np.array_equal(sim.density[64:], [2.0, 2.0])
+    # A file named through `set` is read there and then (relative to the current directory).
+    (tmp_path / "three.csv").write_text("x,y,z\n3,3,3\n3.1,3,3\n3.2,3,3\n")
+    case.set("bodies.1.shape", {"type": "particles", "file": str(tmp_path / "three.csv")})
+    assert len(sph.Simulation(case)) == 64 + 3
+    with pytest.raises(sph.CaseError) as e:
+        case.set("bodies.1.shape", {"type": "particles", "file": str(tmp_path / "none.csv")})
+    assert e.value.key == "bodies[1].shape.file"
+    assert len(sph.Simulation(case)) == 64 + 3, "a failed set leaves the case as it was"

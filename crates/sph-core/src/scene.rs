@@ -554,7 +554,7 @@ fn fill_body<const D: usize>(
                 key("shape"),
                 match &body.shape {
                     Shape::Arrays {} => "`arrays` bodies are made by Python's `Case.add_body`; in a case file, list the particles in a file and use `type = \"particles\"`".to_owned(),
-                    _ => format!("the file `{}` has not been read (cases with files are loaded by `sph_io::inputs::load`)", body.shape.file().unwrap_or_default()),
+                    _ => format!("the file `{}` was not read with the case (the `sph` command and Python's `Case` read a case's files; in Rust, call `sph_io::inputs::load`)", body.shape.file().unwrap_or_default()),
                 },
             ));
         };
@@ -570,7 +570,7 @@ fn fill_body<const D: usize>(
         return Err(CaseError::at(
             key("shape.file"),
             format!(
-                "the mesh `{}` has not been read (cases with files are loaded by `sph_io::inputs::load`)",
+                "the mesh `{}` was not read with the case (the `sph` command and Python's `Case` read a case's files; in Rust, call `sph_io::inputs::load`)",
                 body.shape.file().unwrap_or_default()
             ),
         ));

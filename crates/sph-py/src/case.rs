@@ -101,8 +101,15 @@ impl PyCase {
                 format!("{key}={text}")
             }
         };
-        let case = &mut self.0;
-        detached(py, || case.set(&assignment))?.map_err(|e| case_error(py, &e))
+        // On a copy, so that an error leaves the case as it was; a file the change names is read
+        // relative to the current directory.
+        let mut case = self.0.clone();
+        detached(py, || {
+            case.set(&assignment).and_then(|()| sph_io::inputs::load(&mut case, Path::new(".")))
+        })?
+        .map_err(|e| case_error(py, &e))?;
+        self.0 = case;
+        Ok(())
     }
 
     /// Adds a body of particles given as arrays (numpy or anything `numpy.asarray` takes), with
