@@ -152,8 +152,6 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     search: NeighbourSearch<D>,
     /// The largest smoothing length each particle may adapt to.
     h_cap: Vec<Real>,
-    /// The largest kernel radius `k h` now; changes only with adaptive smoothing.
-    support: Real,
     time: Real,
     steps: u64,
     /// `dt^{n-1/2}`, the last step taken (zero before the first).
@@ -272,7 +270,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             settings,
             search,
             h_cap,
-            support,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,
@@ -496,7 +493,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.step_viscosity_switch(dt);
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
-            self.support = K::SUPPORT * self.particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
             self.search.update_per_pair(
                 &self.particles.position,
                 self.scheme.evolving(),
