@@ -1,4 +1,4 @@
-"""Sod's shock tube with the three formulations, against the exact solution.
+"""Sod's shock tube with the three formulations for fluids, against the exact solution.
 
 Runs ``cases/sod.toml`` (Vignjevic et al. 2009, section 5.1) once per formulation from Python
 and plots each run's density beside the exact Riemann solution at the time the run reached,
@@ -59,7 +59,7 @@ def main():
     args = parser.parse_args()
     overrides = list(args.set) + ([f"simulation.spacing={args.spacing}"] if args.spacing else [])
 
-    names = sph.formulations()
+    names = sph.formulations(fluids=True)
     fig, axes = plt.subplots(1, len(names), figsize=(5 * len(names), 4), sharey=True, constrained_layout=True)
     for ax, name in zip(axes, names):
         case, sim, note = run(args.case, name, overrides)

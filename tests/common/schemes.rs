@@ -45,7 +45,11 @@ pub fn solid<const D: usize, F: Discretisation>(
         materials: vec![Eos::IdealGas(IdealGas { gamma: 1.4 })],
         strength: vec![Strength::None],
         contact: ContactPairs::none(),
-        state: SolidState { deviatoric: vec![Tensor::zeros(); n], plastic_strain: vec![0.0; n] },
+        state: SolidState {
+            deviatoric: vec![Tensor::zeros(); n],
+            plastic_strain: vec![0.0; n],
+            reference_density: vec![],
+        },
         reference: p.position.clone(),
     };
     let mut scheme = solid::build::<D, CubicSpline, F>(setup, settings, n);

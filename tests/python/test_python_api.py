@@ -371,10 +371,13 @@ def test_case_constructors_and_set():
     assert sph.Case.from_str(text, ["simulation.formulation=moving-frame-form1"]).to_dict()[
         "simulation"
     ]["formulation"] == "moving-frame-form1"
-    assert sph.formulations() == ["conventional", "moving-frame-form1", "moving-frame-form2"]
+    assert sph.formulations() == ["conventional", "moving-frame-form1", "moving-frame-form2", "total-lagrangian"]
+    assert sph.formulations(fluids=True) == ["conventional", "moving-frame-form1", "moving-frame-form2"]
     assert sph.kernels() == ["cubic-spline", "quintic-spline", "wendland-c2", "wendland-c4"]
-    for name in sph.formulations():
+    for name in sph.formulations(fluids=True):
         case.set("simulation.formulation", name)
+    with pytest.raises(sph.CaseError, match="simulation.formulation"):
+        case.set("simulation.formulation", "total-lagrangian")
     for name in sph.kernels():
         case.set("simulation.kernel", name)
 
@@ -643,9 +646,9 @@ def test_the_formulation_example_writes_its_png(tmp_path):
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
     # The image header: one 5 x 4 inch panel per formulation at 120 dpi.
     width, height = struct.unpack(">II", data[16:24])
-    assert (width, height) == (5 * 120 * len(sph.formulations()), 4 * 120)
+    assert (width, height) == (5 * 120 * len(sph.formulations(fluids=True)), 4 * 120)
     lines = {line.split()[0]: line for line in result.stdout.splitlines() if line.split()}
-    l1 = {name: float(re.search(r"L1 = ([0-9.]+)", lines[name]).group(1)) for name in sph.formulations()}
+    l1 = {name: float(re.search(r"L1 = ([0-9.]+)", lines[name]).group(1)) for name in sph.formulations(fluids=True)}
     # The example's L1 density errors are those of tests/validation_sod.rs at 100 particles:
     # below its bounds (0.026, 0.022), and not far below what it measured (0.0207, 0.0171), which
     # would mean the example compares the wrong arrays.

@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use sph_core::case::{Case, OutputSection, RestartPolicy};
+use sph_core::pairing::{ClosestPair, PAIRING_WARNING};
 use sph_core::scene::{self, Solver};
 use sph_core::{Diagnostics, Instability};
 use sph_io::contents::chosen_contents;
@@ -224,6 +225,7 @@ fn drive(
     let max_steps = case.simulation.max_steps.unwrap_or(u64::MAX);
     let now = solver.time();
     let mut last_restart = now;
+    let mut warned_pairing = false;
     for t in case.output_times().into_iter().filter(|&t| t > now) {
         loop {
             if monitor.interrupted() {
@@ -250,6 +252,12 @@ fn drive(
         monitor.step(&*solver, end);
         let d = solver.diagnostics();
         output.history_row(&*solver, &d)?;
+        if !warned_pairing && d.closest_pair < PAIRING_WARNING {
+            warned_pairing = true;
+            if let Some(c) = solver.closest_pair() {
+                monitor.message(&pairing_warning(&c, solver.time()));
+            }
+        }
         output.snapshot(&*solver, &case.output)?;
         let last = solver.time() >= end || solver.steps() >= max_steps;
         if restart_due(&case.output, solver.time(), last_restart, last) {
@@ -280,6 +288,17 @@ fn restart_due(output: &OutputSection, t: f64, previous: f64, last: bool) -> boo
         RestartPolicy::End => last,
         RestartPolicy::OnInterrupt => false,
     }
+}
+
+/// The warning, once a run, that two particles have come closer than [`PAIRING_WARNING`] of
+/// their local spacing.
+fn pairing_warning(c: &ClosestPair, time: f64) -> String {
+    format!(
+        "warning: at t = {time:e}, particles {} and {} are {:.2} of their local spacing apart (the lattice \
+         is pairing, the tensile instability, or particles passed through each other); history.csv's \
+         closest_pair follows it, and simulation.pairing_limit stops a run there",
+        c.i, c.j, c.ratio
+    )
 }
 
 /// The files of one run's output directory.

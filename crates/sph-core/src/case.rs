@@ -131,6 +131,15 @@ pub struct SimulationSection {
     /// The XSPH coefficient `eps` of the drift velocity correction (`0` turns it off).
     #[serde(default)]
     pub xsph: Real,
+    /// Total-Lagrangian formulation: the Green strain (Frobenius norm of `(F^T F - I) / 2`) at
+    /// which the current configuration becomes the reference (default
+    /// [`crate::simulation::DEFAULT_REREFERENCE_STRAIN`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rereference_strain: Option<Real>,
+    /// Stop the run (exit 3) once two particles are closer than this fraction of their local
+    /// spacing (`0`, the default, turns it off; see `sph_core::pairing`).
+    #[serde(default)]
+    pub pairing_limit: Real,
 }
 
 fn default_energy_growth_limit() -> Real {
@@ -158,6 +167,8 @@ pub enum FormulationName {
     /// Moving-frame form 2 (eqs. 4.27, 4.32).
     #[serde(rename = "moving-frame-form2")]
     MovingFrameForm2,
+    /// Total-Lagrangian SPH, solids only (Vignjevic, Reveles and Campbell 2006).
+    TotalLagrangian,
 }
 
 /// Kernel names in case files.
@@ -877,6 +888,14 @@ impl Case {
                 None => {}
             }
         }
+        self.validate_total_lagrangian(solid)?;
+        let pairing = self.simulation.pairing_limit;
+        if !(0.0..1.0).contains(&pairing) {
+            return Err(CaseError::at(
+                "simulation.pairing_limit",
+                format!("must be a fraction of the spacing from 0 (off) to below 1, not {pairing}"),
+            ));
+        }
         if let Some(skin) = self.simulation.neighbour_skin {
             if !(0.0..=2.0).contains(&skin) {
                 return Err(CaseError::at(
@@ -1156,6 +1175,57 @@ fn finite(values: &[Real]) -> bool {
 }
 
 /// A body's shape makes sense in `d` dimensions.
+impl Case {
+    /// The checks of `simulation.formulation = "total-lagrangian"` (and of its own key).
+    fn validate_total_lagrangian(&self, solid: bool) -> Result<(), CaseError> {
+        let s = &self.simulation;
+        if let Some(limit) = s.rereference_strain {
+            if !(limit > 0.0) {
+                return Err(CaseError::at(
+                    "simulation.rereference_strain",
+                    format!("must be a Green strain above 0 (inf: never re-reference), not {limit}"),
+                ));
+            }
+        }
+        if s.formulation != FormulationName::TotalLagrangian {
+            return Ok(());
+        }
+        let key = "simulation.formulation";
+        let fluid = self.bodies.iter().find(|b| {
+            self.materials.iter().find(|m| m.name == b.material).is_some_and(|m| m.strength.is_none())
+        });
+        if !solid || fluid.is_some() {
+            let which = fluid.map_or(String::new(), |b| format!(" (body `{}` is a fluid)", b.name));
+            return Err(CaseError::at(
+                key,
+                format!(
+                    "\"total-lagrangian\" is for solids: every body's material needs a `strength`{which}"
+                ),
+            ));
+        }
+        if s.smoothing_length != SmoothingLengthName::Constant {
+            return Err(CaseError::at(
+                "simulation.smoothing_length",
+                "the total-Lagrangian kernel lives on the reference configuration: use \"constant\"",
+            ));
+        }
+        if self.artificial_stress.is_some() {
+            return Err(CaseError::at(
+                "artificial_stress",
+                "a total-Lagrangian kernel has no tensile instability to correct: remove [artificial_stress]",
+            ));
+        }
+        if s.hourglass > 0.0 {
+            return Err(CaseError::at(
+                "simulation.hourglass",
+                "the hourglass viscosity is a term of the Eulerian-kernel velocity gradient: with \
+                 \"total-lagrangian\" use simulation.hourglass_stiffness, or set it to 0",
+            ));
+        }
+        Ok(())
+    }
+}
+
 fn validate_shape(shape: &Shape, d: usize, key: &dyn Fn(&str) -> String) -> Result<(), CaseError> {
     match shape {
         Shape::Box { min, max } => {

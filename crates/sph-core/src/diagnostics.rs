@@ -16,13 +16,16 @@ pub struct Diagnostics {
     pub kinetic_energy: Real,
     /// Internal energy `sum m e`.
     pub internal_energy: Real,
+    /// The closest pair's distance over its local spacing ([`crate::pairing`]; infinite where
+    /// no pair was measured).
+    pub closest_pair: Real,
 }
 
 impl Diagnostics {
     /// The totals of `particles` with velocities `velocity` (synchronised to the current time).
     /// Summed serially in particle order, so the figures do not depend on the thread count.
     pub fn of<const D: usize>(particles: &Particles<D>, velocity: &[Vector<D>]) -> Self {
-        let mut d = Self::default();
+        let mut d = Self { closest_pair: Real::INFINITY, ..Self::default() };
         for ((&m, v), th) in particles.mass.iter().zip(velocity).zip(&particles.thermo).take(particles.active)
         {
             d.mass += m;

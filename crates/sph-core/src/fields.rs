@@ -62,6 +62,8 @@ pub enum Scope {
     Solid,
     /// Scenes with the viscosity switch ([`crate::viscosity::MorrisMonaghan`]).
     ViscositySwitch,
+    /// Scenes of the total-Lagrangian formulation ([`crate::scheme::total_lagrangian`]).
+    TotalLagrangian,
 }
 
 /// What the table says of one field.
@@ -350,10 +352,16 @@ registry! {
     ViscosityAlpha(viscosity_alpha), Scalar, Real, "", ViscositySwitch, snapshot: true,
         read: |s| (!s.particles.viscosity_alpha.is_empty()).then(|| FieldData::Real(s.particles.viscosity_alpha.clone())),
         restore: (|c, v| c.particles.viscosity_alpha = v.reals().to_vec());
-    /// Reference (initial) positions of the hourglass stiffness.
+    /// Reference positions: the initial ones (the hourglass stiffness), or those of the last
+    /// re-referencing (total-Lagrangian).
     ReferencePosition(reference_position), Vector, Real, "length", Solid, snapshot: false,
         read: |s| s.solid.map(|_| vectors(s.reference)),
         restore: (|c, v| c.reference = to_vectors(v));
+    /// Density in the reference configuration (total-Lagrangian).
+    ReferenceDensity(reference_density), Scalar, Real, "mass / length^D", TotalLagrangian, snapshot: false,
+        read: |s| s.solid.filter(|solid| !solid.reference_density.is_empty())
+            .map(|solid| FieldData::Real(solid.reference_density.clone())),
+        restore: (|c, v| solid_of(c).reference_density = v.reals().to_vec());
 }
 
 impl Field {

@@ -22,6 +22,7 @@ pub mod interface;
 pub mod kernel;
 pub mod neighbours;
 pub mod pair;
+pub mod pairing;
 pub mod parallel;
 pub mod particle_table;
 pub mod particles;

@@ -14,7 +14,7 @@ use crate::diagnostics::Diagnostics;
 use crate::eos::{Eos, EquationOfState, IdealGas, LinearPolynomial, MieGruneisen, Tait};
 use crate::error::Instability;
 use crate::fields::{Field, FieldData, Kind, Scope};
-use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
+use crate::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2, TotalLagrangian};
 use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};
 use crate::particles::{Particles, Thermo};
@@ -65,6 +65,8 @@ pub trait Solver: Send {
     }
     /// Conserved quantities of the evolving particles.
     fn diagnostics(&self) -> Diagnostics;
+    /// The closest pair of particles over their local spacing ([`crate::pairing`]).
+    fn closest_pair(&self) -> Option<crate::pairing::ClosestPair>;
     /// A copy of the state: every snapshot field the scene has.
     fn state(&self) -> State;
     /// A copy of one field; `None` where the scene has no such field.
@@ -108,6 +110,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
     }
     fn step_towards(&mut self, t_end: Real) -> Result<bool, Instability> {
         Simulation::step_towards(self, t_end)
+    }
+    fn closest_pair(&self) -> Option<crate::pairing::ClosestPair> {
+        Simulation::closest_pair(self)
     }
     fn diagnostics(&self) -> Diagnostics {
         Simulation::diagnostics(self)
@@ -291,6 +296,7 @@ fn with_formulation<const D: usize, K: Kernel>(
         FormulationName::Conventional => start::<D, K, Conventional>(case, initial),
         FormulationName::MovingFrameForm1 => start::<D, K, MovingFrameForm1>(case, initial),
         FormulationName::MovingFrameForm2 => start::<D, K, MovingFrameForm2>(case, initial),
+        FormulationName::TotalLagrangian => start::<D, K, TotalLagrangian>(case, initial),
     }
 }
 
@@ -405,6 +411,11 @@ pub fn settings(case: &Case) -> Settings {
             .then_some(Conductivity { alpha: case.simulation.conductivity }),
         xsph: (case.simulation.xsph > 0.0).then_some(Xsph { epsilon: case.simulation.xsph }),
         skin_fraction: case.simulation.neighbour_skin.unwrap_or(Settings::default().skin_fraction),
+        rereference_strain: case
+            .simulation
+            .rereference_strain
+            .unwrap_or(crate::simulation::DEFAULT_REREFERENCE_STRAIN),
+        pairing_limit: (case.simulation.pairing_limit > 0.0).then_some(case.simulation.pairing_limit),
         viscosity_switch: (v.switch == ViscositySwitchName::MorrisMonaghan).then_some(MorrisMonaghan {
             alpha_min: v.alpha_min,
             alpha_max: v.alpha,
@@ -836,6 +847,7 @@ pub fn resume(case: &Case, state: &Restart) -> Result<Box<dyn Solver>, CaseError
             FormulationName::Conventional => go::<D, K, Conventional>(case, state),
             FormulationName::MovingFrameForm1 => go::<D, K, MovingFrameForm1>(case, state),
             FormulationName::MovingFrameForm2 => go::<D, K, MovingFrameForm2>(case, state),
+            FormulationName::TotalLagrangian => go::<D, K, TotalLagrangian>(case, state),
         }
     }
     fn go<const D: usize, K: Kernel, F: Discretisation>(

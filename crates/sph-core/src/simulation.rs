@@ -100,7 +100,16 @@ pub struct Settings {
     /// The viscosity switch of Morris and Monaghan, with Monaghan's viscosity; `None`: a fixed
     /// `alpha`.
     pub viscosity_switch: Option<MorrisMonaghan>,
+    /// The Green strain at which the total-Lagrangian scheme makes the current configuration its
+    /// reference ([`crate::scheme::total_lagrangian`]; unused by the others).
+    pub rereference_strain: Real,
+    /// `Some(f)`: stop the run as unstable once two particles are closer than `f` times their
+    /// local spacing ([`crate::pairing`]); `None`: off.
+    pub pairing_limit: Option<Real>,
 }
+
+/// The default of [`Settings::rereference_strain`]. (Its measurement is in docs/stability.md.)
+pub const DEFAULT_REREFERENCE_STRAIN: Real = 0.3;
 
 /// The default of [`Settings::energy_growth_limit`]: well above the few percent a conservative
 /// run drifts, well below what a step past the stability limit gains within a microsecond (the
@@ -139,6 +148,8 @@ impl Default for Settings {
             conductivity: None,
             xsph: None,
             viscosity_switch: None,
+            rereference_strain: DEFAULT_REREFERENCE_STRAIN,
+            pairing_limit: None,
         }
     }
 }
@@ -227,7 +238,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             .map(|(i, &h)| if i < active { MAX_SMOOTHING_GROWTH * h } else { h })
             .collect();
         let deviatoric = deviatoric.filter(|s| s.len() == n).unwrap_or_else(|| vec![Tensor::zeros(); n]);
-        let state = solid.then(|| SolidState { deviatoric, plastic_strain: vec![0.0; n] });
+        let state =
+            solid.then(|| SolidState { deviatoric, plastic_strain: vec![0.0; n], reference_density: vec![] });
         let reference = if solid { particles.position.clone() } else { vec![] };
         let scheme =
             build_scheme::<D, K, F>(&particles, materials, strength, contact, state, reference, &settings);
@@ -441,7 +453,13 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     pub fn diagnostics(&self) -> Diagnostics {
         let mut d = Diagnostics::of(&self.particles, &self.synchronised_velocity());
         d.internal_energy += self.held_internal_energy();
+        d.closest_pair = self.closest_pair().map_or(Real::INFINITY, |c| c.ratio);
         d
+    }
+
+    /// The closest pair of particles over their local spacing ([`crate::pairing`]).
+    pub fn closest_pair(&self) -> Option<crate::pairing::ClosestPair> {
+        crate::pairing::closest_pair(&self.particles, self.search.list(), self.scheme.contact())
     }
 
     /// Advances to exactly `t_end`.
@@ -649,6 +667,21 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 });
             }
         }
+        if let Some(limit) = self.settings.pairing_limit {
+            if let Some(c) = self.closest_pair().filter(|c| c.ratio < limit) {
+                return Err(Instability {
+                    step,
+                    time: self.time,
+                    particle: c.i,
+                    reason: format!(
+                        "particles {} and {} are {:.3} of their local spacing apart (the limit, \
+                         simulation.pairing_limit, is {limit}): the lattice has paired (the \
+                         tensile instability) or particles passed through each other",
+                        c.i, c.j, c.ratio
+                    ),
+                });
+            }
+        }
         if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
             let stable = self.scheme.stable_steps();
             let particle = (0..stable.len()).min_by(|&a, &b| stable[a].total_cmp(&stable[b])).unwrap_or(0);
@@ -711,6 +744,10 @@ fn build_scheme<const D: usize, K: Kernel, F: Discretisation>(
     settings: &Settings,
 ) -> Box<dyn Scheme<D>> {
     match state {
+        Some(state) if F::TOTAL_LAGRANGIAN => {
+            let setup = scheme::solid::SolidSetup { materials, strength, contact, state, reference };
+            scheme::total_lagrangian::build::<D, K>(setup, settings, particles)
+        }
         Some(state) => {
             let setup = scheme::solid::SolidSetup { materials, strength, contact, state, reference };
             scheme::solid::build::<D, K, F>(setup, settings, particles.len())

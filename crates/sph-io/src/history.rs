@@ -1,6 +1,7 @@
 //! `history.csv`: one row per output time of a run with its conserved quantities, `time, step,
-//! mass, momentum_x[, momentum_y[, momentum_z]], kinetic_energy, internal_energy, total_energy`,
-//! each number in the shortest form that reads back to the same `f64`. Rows are flushed as they
+//! mass, momentum_x[, momentum_y[, momentum_z]], kinetic_energy, internal_energy, total_energy,
+//! closest_pair` (the closest pair's distance over its local spacing, `inf` where there is no
+//! pair: see `sph_core::pairing`), each number in the shortest form that reads back to the same `f64`. Rows are flushed as they
 //! are written, so an interrupted run keeps its history; a restart cuts the file back to the
 //! restart time and appends.
 
@@ -24,6 +25,7 @@ struct Row<'a> {
     kinetic_energy: f64,
     internal_energy: f64,
     total_energy: f64,
+    closest_pair: f64,
 }
 
 /// An open `history.csv`, appending rows.
@@ -39,7 +41,8 @@ impl History {
         let momentum = ["momentum_x", "momentum_y", "momentum_z"];
         let mut columns: Vec<String> = ["time", "step", "mass"].map(String::from).to_vec();
         columns.extend(momentum[..dimension].iter().map(|m| m.to_string()));
-        columns.extend(["kinetic_energy", "internal_energy", "total_energy"].map(String::from));
+        columns
+            .extend(["kinetic_energy", "internal_energy", "total_energy", "closest_pair"].map(String::from));
         columns
     }
 
@@ -89,6 +92,7 @@ impl History {
             kinetic_energy: d.kinetic_energy,
             internal_energy: d.internal_energy,
             total_energy: d.total_energy(),
+            closest_pair: d.closest_pair,
         })?;
         self.writer.flush()
     }

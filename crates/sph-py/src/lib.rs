@@ -46,10 +46,16 @@ where
     })
 }
 
-/// The names of the SPH formulations, as `simulation.formulation` accepts them.
+/// The names of the SPH formulations, as `simulation.formulation` accepts them; with
+/// `fluids=True` only those that run fluids (all but total-Lagrangian, which is for solids).
 #[pyfunction]
-fn formulations() -> Vec<&'static str> {
-    sph_core::formulation::NAMES.to_vec()
+#[pyo3(signature = (fluids = false))]
+fn formulations(fluids: bool) -> Vec<&'static str> {
+    if fluids {
+        sph_core::formulation::FLUID_NAMES.to_vec()
+    } else {
+        sph_core::formulation::NAMES.to_vec()
+    }
 }
 
 /// The names of the smoothing kernels, as `simulation.kernel` accepts them.

@@ -16,7 +16,7 @@ use std::time::Instant;
 
 use sph_core::case::{Case, FormulationName, InitialDensityName, KernelName};
 use sph_core::exact::riemann::{Primitive, RiemannProblem, Solution};
-use sph_core::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2};
+use sph_core::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2, TotalLagrangian};
 use sph_core::kernel::{CubicSpline, Kernel};
 use sph_core::neighbours::NeighbourSearch;
 use sph_core::scene::{self, Solver, State};
@@ -32,6 +32,7 @@ pub fn short(formulation: &str) -> &'static str {
         "conventional" => "conventional",
         "moving-frame-form1" => "form 1",
         "moving-frame-form2" => "form 2",
+        "total-lagrangian" => "total-Lagrangian",
         _ => "?",
     }
 }
@@ -159,11 +160,13 @@ pub fn typed(case: &Case, options: &Typed) -> Result<Box<dyn Measured>, String> 
         (1, N::MovingFrameForm1, true) => typed_run::<1, WithoutTerm<MovingFrameForm1>>(case, options),
         (1, N::MovingFrameForm2, false) => typed_run::<1, MovingFrameForm2>(case, options),
         (1, N::MovingFrameForm2, true) => typed_run::<1, WithoutTerm<MovingFrameForm2>>(case, options),
+        (1, N::TotalLagrangian, _) => typed_run::<1, TotalLagrangian>(case, options),
         (2, N::Conventional, _) => typed_run::<2, Conventional>(case, options),
         (2, N::MovingFrameForm1, false) => typed_run::<2, MovingFrameForm1>(case, options),
         (2, N::MovingFrameForm1, true) => typed_run::<2, WithoutTerm<MovingFrameForm1>>(case, options),
         (2, N::MovingFrameForm2, false) => typed_run::<2, MovingFrameForm2>(case, options),
         (2, N::MovingFrameForm2, true) => typed_run::<2, WithoutTerm<MovingFrameForm2>>(case, options),
+        (2, N::TotalLagrangian, _) => typed_run::<2, TotalLagrangian>(case, options),
         (d, _, _) => Err(format!("the stability study's typed runs are 1D or 2D, not {d}D")),
     }
 }

@@ -17,10 +17,12 @@ use crate::types::Real;
 mod conventional;
 mod moving_frame_form1;
 mod moving_frame_form2;
+mod total_lagrangian;
 
 pub use conventional::Conventional;
 pub use moving_frame_form1::MovingFrameForm1;
 pub use moving_frame_form2::MovingFrameForm2;
+pub use total_lagrangian::TotalLagrangian;
 
 /// A spatial semi-discretisation of the conservation equations.
 pub trait Discretisation: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
@@ -29,6 +31,9 @@ pub trait Discretisation: Copy + Default + Send + Sync + std::fmt::Debug + 'stat
     /// Whether the momentum equation carries the moving-frame term
     /// `-sum_j (m_j / rho_j) v_ij (v_ij . gW)`.
     const MOVING_FRAME_TERM: bool;
+    /// Whether the formulation is total-Lagrangian: its kernel on the reference configuration,
+    /// in a scheme of its own ([`crate::scheme::total_lagrangian`]) rather than pair weights.
+    const TOTAL_LAGRANGIAN: bool = false;
 
     /// The pair weight `w_ij` of the velocity gradient and the continuity equation.
     fn gradient_weight(m_j: Real, rho_i: Real, rho_j: Real) -> Real;
@@ -38,4 +43,8 @@ pub trait Discretisation: Copy + Default + Send + Sync + std::fmt::Debug + 'stat
 }
 
 /// The formulations by name, for listing in help texts and error messages.
-pub const NAMES: [&str; 3] = [Conventional::NAME, MovingFrameForm1::NAME, MovingFrameForm2::NAME];
+pub const NAMES: [&str; 4] =
+    [Conventional::NAME, MovingFrameForm1::NAME, MovingFrameForm2::NAME, TotalLagrangian::NAME];
+
+/// The formulations that run fluids (total-Lagrangian is for solids only).
+pub const FLUID_NAMES: [&str; 3] = [Conventional::NAME, MovingFrameForm1::NAME, MovingFrameForm2::NAME];

@@ -15,8 +15,9 @@
 //! simulation holds it as a `Box<dyn Scheme<D>>` and calls one stage at a time, so nothing is
 //! asked per stage, and nothing per pair, about what kind of scene it is.
 //!
-//! A total-Lagrangian scheme would be a third implementation, with its own reference
-//! neighbours and deformation gradient ([`crate::reference`]).
+//! - [`total_lagrangian::TotalLagrangian`]: solids with the kernel on the reference
+//!   configuration; it shares the solid scheme's stress and energy update and has its own pair
+//!   loops on the reference pairs.
 
 use crate::neighbours::NeighbourList;
 use crate::pair::PairTerm;
@@ -27,6 +28,7 @@ use crate::viscosity::{Monaghan, SwitchedMonaghan};
 
 pub mod gas;
 pub mod solid;
+pub mod total_lagrangian;
 
 pub use solid::SolidState;
 
@@ -105,6 +107,11 @@ pub trait Scheme<const D: usize>: Send + Sync {
 
     /// The reference (initial) positions a solid scheme keeps (empty in a fluid).
     fn reference(&self) -> &[Vector<D>];
+
+    /// Which bodies meet through contact (`None` in a fluid: every pair is one continuum).
+    fn contact(&self) -> Option<&crate::contact::ContactPairs> {
+        None
+    }
 }
 
 /// A scheme shows its name only: its type, with every term, would fill a screen.

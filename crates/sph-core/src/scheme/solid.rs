@@ -42,6 +42,9 @@ pub struct SolidState {
     pub deviatoric: Vec<Tensor>,
     /// Equivalent plastic strain.
     pub plastic_strain: Vec<Real>,
+    /// The density in the reference configuration, `rho_0`, of the total-Lagrangian scheme
+    /// (empty in the others): `rho = rho_0 / det F`.
+    pub reference_density: Vec<Real>,
 }
 
 /// What a solid scheme is built from, besides the settings.
@@ -70,41 +73,42 @@ pub struct Solid<const D: usize, K, F, R, A> {
 
 /// What the solid scheme keeps whatever its terms: the stages that are not pair loops are
 /// methods of this, compiled once per dimension.
+/// (The total-Lagrangian scheme shares it: only its pair loops differ.)
 #[derive(Clone, Debug)]
-struct Core<const D: usize> {
-    setup: SolidSetup<D>,
-    settings: Settings,
-    kinematics: Vec<Kinematics>,
-    stable_dt: Vec<Real>,
-    scratch: Scratch<D>,
+pub(super) struct Core<const D: usize> {
+    pub(super) setup: SolidSetup<D>,
+    pub(super) settings: Settings,
+    pub(super) kinematics: Vec<Kinematics>,
+    pub(super) stable_dt: Vec<Real>,
+    pub(super) scratch: Scratch<D>,
 }
 
 /// The per-particle arrays of the solid pair loops, all particles long.
 #[derive(Clone, Debug)]
-struct Scratch<const D: usize> {
+pub(super) struct Scratch<const D: usize> {
     /// Velocity gradients `L_i`.
-    gradient: Vec<Matrix<D>>,
+    pub(super) gradient: Vec<Matrix<D>>,
     /// Gradient corrections `C_i` (the identity where the correction is off).
-    correction: Vec<Matrix<D>>,
+    pub(super) correction: Vec<Matrix<D>>,
     /// `sigma_i C_i`, the stress the momentum equation's pair loop reads.
-    pair_stress: Vec<Matrix<D>>,
+    pub(super) pair_stress: Vec<Matrix<D>>,
     /// Deviatoric power `(S^n + S^{n+1})/2 : D`.
-    deviatoric_work: Vec<Real>,
+    pub(super) deviatoric_work: Vec<Real>,
     /// The heating loop's `de_i/dt` (zero where no term heats there).
-    heating: Vec<Real>,
+    pub(super) heating: Vec<Real>,
     /// Monaghan's artificial stress tensors `R_i` (empty where that term is off).
-    artificial: Vec<Matrix<D>>,
+    pub(super) artificial: Vec<Matrix<D>>,
     /// The deformation gradients `F_i` from the reference positions (hourglass stiffness).
-    deformation: Vec<Matrix<D>>,
+    pub(super) deformation: Vec<Matrix<D>>,
     /// The hourglass stiffness's part of `a^n`.
-    hourglass_acceleration: Vec<Vector<D>>,
+    pub(super) hourglass_acceleration: Vec<Vector<D>>,
     /// Its work over the last kick, `-a_hg . (v^{n-1/2} + v^{n+1/2}) / 2 dt`, per unit mass: the
     /// internal energy it adds in this step.
-    kick_heating: Vec<Real>,
+    pub(super) kick_heating: Vec<Real>,
 }
 
 impl<const D: usize> Scratch<D> {
-    fn new(n: usize, artificial: bool) -> Self {
+    pub(super) fn new(n: usize, artificial: bool) -> Self {
         Self {
             gradient: vec![Matrix::<D>::zeros(); n],
             correction: vec![Matrix::<D>::identity(); n],
@@ -186,12 +190,12 @@ impl<const D: usize> Core<D> {
     }
 
     /// Adds the hourglass stiffness's accelerations to `out`.
-    fn add_hourglass_stiffness(&self, out: &mut [Vector<D>]) {
+    pub(super) fn add_hourglass_stiffness(&self, out: &mut [Vector<D>]) {
         let a_hg = &self.scratch.hourglass_acceleration;
         parallel::for_each_mut(out, |i, a| *a += a_hg[i]);
     }
 
-    fn before_kick(&mut self, particles: &Particles<D>, kick: Real) {
+    pub(super) fn before_kick(&mut self, particles: &Particles<D>, kick: Real) {
         if self.settings.hourglass_stiffness.is_none() {
             return;
         }
@@ -231,7 +235,7 @@ impl<const D: usize> Core<D> {
         };
     }
 
-    fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
+    pub(super) fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
         let evolving = self.kinematics.len();
         let vnr = self.settings.viscosity.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
@@ -243,7 +247,7 @@ impl<const D: usize> Core<D> {
         let (gradient, heating, kick_heating) = (&scratch.gradient, &scratch.heating, &scratch.kick_heating);
         let p = particles;
         let (h, material) = (&p.smoothing_length, &p.material);
-        let SolidState { deviatoric, plastic_strain } = &mut self.setup.state;
+        let SolidState { deviatoric, plastic_strain, .. } = &mut self.setup.state;
         // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
         let work = &mut scratch.deviatoric_work;
         parallel::for_each_mut3(
@@ -303,7 +307,7 @@ impl<const D: usize> Core<D> {
         });
     }
 
-    fn start_step(&mut self, particles: &Particles<D>, signal_factor: Real) -> Real {
+    pub(super) fn start_step(&mut self, particles: &Particles<D>, signal_factor: Real) -> Real {
         let (courant, viscosity) = (self.settings.courant, self.settings.viscosity);
         let stiffness = self.stiffness_factor();
         let (kin, p) = (&self.kinematics, particles);
@@ -407,5 +411,9 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
 
     fn reference(&self) -> &[Vector<D>] {
         &self.core.setup.reference
+    }
+
+    fn contact(&self) -> Option<&ContactPairs> {
+        Some(&self.core.setup.contact)
     }
 }

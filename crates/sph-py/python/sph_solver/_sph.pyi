@@ -230,8 +230,9 @@ class Simulation:
     def write_snapshot(self, path: _Path, compress: bool | None = None) -> None:
         """Writes an HDF5 snapshot in the layout of the CLI's ``snapshot_NNNN.h5``."""
 
-def formulations() -> list[str]:
-    """The names of the SPH formulations."""
+def formulations(fluids: bool = False) -> list[str]:
+    """The names of the SPH formulations; with ``fluids=True`` only those that run fluids
+    (all but ``total-lagrangian``, which is for solids)."""
 
 def kernels() -> list[str]:
     """The names of the smoothing kernels."""

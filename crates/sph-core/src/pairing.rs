@@ -1,0 +1,94 @@
+//! The closest pair of particles, the symptom of the tensile instability: on a lattice under
+//! uniform strain the distance between neighbours stays near their local spacing
+//! `((m_i / rho_i + m_j / rho_j) / 2)^(1/D)`; pairing (particles clumping in tension) or
+//! particles passing through each other drives it towards 0. `history.csv` records it at every
+//! output time (`closest_pair`), the command line warns once when it falls below
+//! [`PAIRING_WARNING`], and `simulation.pairing_limit` makes the instability detector stop there.
+//!
+//! Pairs of two bodies that meet through contact are left out: their gap is the contact
+//! force's business, not the lattice's.
+
+use crate::contact::ContactPairs;
+use crate::neighbours::NeighbourList;
+use crate::parallel;
+use crate::particles::Particles;
+use crate::types::Real;
+
+/// The fraction of the local spacing below which the command line warns that the lattice is
+/// pairing: the stability study's onset criterion (docs/stability.md, section 3), where every
+/// stable run it measured stays above 0.7 and every paired one falls below 0.1.
+pub const PAIRING_WARNING: Real = 0.5;
+
+/// Two particles and their distance over their local spacing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosestPair {
+    /// The distance over the local spacing.
+    pub ratio: Real,
+    /// The lower index.
+    pub i: usize,
+    /// The higher index.
+    pub j: usize,
+}
+
+/// The closest pair of the list (rows `0..list.rows()`, pairs of bodies in `contact` left out);
+/// `None` where the list has no pair. The same on any number of threads: ties go to the lowest
+/// `(i, j)`.
+pub fn closest_pair<const D: usize>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    contact: Option<&ContactPairs>,
+) -> Option<ClosestPair> {
+    let (x, m, th, body) = (&particles.position, &particles.mass, &particles.thermo, &particles.body);
+    let exponent = 1.0 / D as Real;
+    let mut rows = vec![(Real::INFINITY, 0u32); list.rows()];
+    parallel::for_each_mut(&mut rows, |i, best| {
+        let v_i = m[i] / th[i].density;
+        for &j in list.of(i) {
+            let k = j as usize;
+            if contact.is_some_and(|c| c.separates(body[i], body[k])) {
+                continue;
+            }
+            let spacing = (0.5 * (v_i + m[k] / th[k].density)).abs().powf(exponent);
+            let ratio = (x[i] - x[k]).norm() / spacing;
+            if ratio < best.0 || (ratio == best.0 && j < best.1) {
+                *best = (ratio, j);
+            }
+        }
+    });
+    let (i, &(ratio, j)) =
+        rows.iter().enumerate().filter(|(_, r)| r.0.is_finite()).min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))?;
+    let (i, j) = (i.min(j as usize), i.max(j as usize));
+    Some(ClosestPair { ratio, i, j })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::NeighbourSearch;
+    use crate::particles::Thermo;
+    use crate::types::Vector;
+
+    /// A unit lattice with one particle moved to a quarter spacing from its neighbour: that pair
+    /// is the closest, at 0.25 of the spacing (unit mass, unit density: unit local spacing).
+    #[test]
+    fn finds_the_pair_a_quarter_spacing_apart() {
+        let mut p = Particles::<1>::default();
+        for k in 0..10 {
+            p.position.push(Vector::<1>::new(k as Real));
+            p.velocity.push(Vector::<1>::zeros());
+            p.acceleration.push(Vector::<1>::zeros());
+            p.mass.push(1.0);
+            p.smoothing_length.push(1.3);
+            p.thermo.push(Thermo { density: 1.0, ..Thermo::default() });
+            p.body.push(0);
+            p.material.push(0);
+        }
+        p.active = 10;
+        p.position[6] = Vector::<1>::new(5.25);
+        let mut search = NeighbourSearch::new(2.6, 0.0);
+        search.build(&p.position, 10);
+        let c = closest_pair(&p, search.list(), None).unwrap();
+        assert_eq!((c.i, c.j), (5, 6));
+        assert!((c.ratio - 0.25).abs() < 1e-12, "{}", c.ratio);
+    }
+}
