@@ -457,6 +457,108 @@ fn every_case_in_the_repository_checks_and_takes_its_first_steps() {
     }
 }
 
+/// `--set simulation.formulation=total-lagrangian` runs every case whose bodies are all solids,
+/// and is refused, naming the key, by every case with a fluid body.
+#[test]
+fn total_lagrangian_runs_every_solid_case() {
+    let mut solids = vec![];
+    for entry in std::fs::read_dir(repo().join("cases")).unwrap() {
+        let case = entry.unwrap().path();
+        if case.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let dir = tempfile::tempdir().expect("tempdir");
+        let o = sph(&[
+            case.to_str().unwrap(),
+            "-o",
+            dir.path().to_str().unwrap(),
+            "-q",
+            "--set",
+            "simulation.formulation=total-lagrangian",
+            "--set",
+            "simulation.max_steps=5",
+        ]);
+        let name = case.file_stem().unwrap().to_string_lossy().to_string();
+        if o.status.success() {
+            solids.push(name);
+        } else {
+            assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+            assert!(
+                stderr(&o).contains("simulation.formulation") && stderr(&o).contains("is a fluid"),
+                "{name}: {}",
+                stderr(&o)
+            );
+        }
+    }
+    solids.sort();
+    let expected = [
+        "block",
+        "sphere_plate",
+        "stability_bar",
+        "stability_bar_1d",
+        "stability_plate",
+        "stability_square",
+        "taylor_bar",
+    ];
+    assert_eq!(solids, expected);
+}
+
+/// Pairing is reported: the bar stretched at 0.02 /us pairs (tests/stability_tension.rs), and the
+/// run says so once, `history.csv` ends with its closest pair, and `simulation.pairing_limit`
+/// stops it there with exit code 3, naming the pair.
+#[test]
+fn a_paired_lattice_is_reported_and_can_stop_the_run() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("bar");
+    let rate = "bodies.0.velocity_gradient=[[0.02,0.0],[0.0,0.0]]";
+    let o = sph(&[
+        "cases/stability_bar.toml",
+        "-o",
+        out.to_str().unwrap(),
+        "--set",
+        rate,
+        "--set",
+        "output.interval=2.0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o).matches("warning: at t =").count(), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains("of their local spacing apart"), "{}", stderr(&o));
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let header: Vec<&str> = history.lines().next().unwrap().split(',').collect();
+    let column = header.iter().position(|c| *c == "closest_pair").expect("a closest_pair column");
+    let pair = |row: &str| row.split(',').nth(column).unwrap().parse::<f64>().unwrap();
+    let rows: Vec<&str> = history.lines().skip(1).collect();
+    // The even lattice starts at 1 (to round-off); paired, it ends at 0.025 (measured).
+    assert!((pair(rows[0]) - 1.0).abs() < 1e-9 && pair(rows[rows.len() - 1]) < 0.1, "{history}");
+    let o = sph(&[
+        "cases/stability_bar.toml",
+        "-o",
+        dir.path().join("stopped").to_str().unwrap(),
+        "-q",
+        "--set",
+        rate,
+        "--set",
+        "simulation.pairing_limit=0.5",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("simulation.pairing_limit") && stderr(&o).contains("particles"),
+        "{}",
+        stderr(&o)
+    );
+    // In total-Lagrangian form the same bar keeps its lattice: no warning.
+    let o = sph(&[
+        "cases/stability_bar.toml",
+        "-o",
+        dir.path().join("tl").to_str().unwrap(),
+        "--set",
+        rate,
+        "--set",
+        "simulation.formulation=total-lagrangian",
+    ]);
+    assert!(o.status.success() && !stderr(&o).contains("warning"), "{}", stderr(&o));
+}
+
 #[test]
 fn check_writes_nothing_and_info_prints_the_fields() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -489,32 +591,33 @@ fn check_writes_nothing_and_info_prints_the_fields() {
 }
 
 /// The same for a solid scene (stress and plastic strain in the restart folder), also with the
-/// hourglass stiffness (its reference positions in the restart folder).
+/// hourglass stiffness (its reference positions in the restart folder), and in total-Lagrangian
+/// form with a re-referencing threshold the impact passes within the first steps (the
+/// reference positions and densities of the last re-referencing in the restart folder).
 #[test]
 fn restart_reproduces_the_uninterrupted_block_impact() {
-    for option in ["simulation.hourglass=0", "simulation.hourglass_stiffness=1.0"] {
-        restart_reproduces_the_block_impact_with(option);
+    let tl = "simulation.formulation=total-lagrangian";
+    for options in [
+        &["simulation.hourglass=0"][..],
+        &["simulation.hourglass_stiffness=1.0"],
+        &[tl, "simulation.hourglass_stiffness=1.0", "simulation.rereference_strain=1e-4"],
+    ] {
+        restart_reproduces_the_block_impact_with(options);
     }
 }
 
-fn restart_reproduces_the_block_impact_with(option: &str) {
+fn restart_reproduces_the_block_impact_with(options: &[&str]) {
     let dir = tempfile::tempdir().expect("tempdir");
     let (whole, split) = (dir.path().join("whole"), dir.path().join("split"));
-    let end = "simulation.end_time=0.5";
-    let o = sph(&["cases/block.toml", "-o", whole.to_str().unwrap(), "-q", "--set", end, "--set", option]);
+    let mut args = vec!["--set", "simulation.end_time=0.5"];
+    for option in options {
+        args.extend(["--set", option]);
+    }
+    let o = sph(&[&["cases/block.toml", "-o", whole.to_str().unwrap(), "-q"][..], &args].concat());
     assert!(o.status.success(), "{}", stderr(&o));
-    let o = sph(&[
-        "cases/block.toml",
-        "-o",
-        split.to_str().unwrap(),
-        "-q",
-        "--set",
-        end,
-        "--set",
-        option,
-        "--set",
-        "simulation.max_steps=9",
-    ]);
+    // Seven steps stop every variant short of the first output time, 0.1 us.
+    let cap = ["--set", "simulation.max_steps=7"];
+    let o = sph(&[&["cases/block.toml", "-o", split.to_str().unwrap(), "-q"][..], &args, &cap].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     let o = sph(&["restart", split.to_str().unwrap(), "-q", "--set", "simulation.max_steps=1000000"]);
     assert!(o.status.success(), "{}", stderr(&o));

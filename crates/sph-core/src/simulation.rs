@@ -109,7 +109,7 @@ pub struct Settings {
 }
 
 /// The default of [`Settings::rereference_strain`]. (Its measurement is in docs/stability.md.)
-pub const DEFAULT_REREFERENCE_STRAIN: Real = 0.3;
+pub const DEFAULT_REREFERENCE_STRAIN: Real = 1.0;
 
 /// The default of [`Settings::energy_growth_limit`]: well above the few percent a conservative
 /// run drifts, well below what a step past the stability limit gains within a microsecond (the

@@ -16,7 +16,9 @@ use std::time::Instant;
 
 use sph_core::case::{Case, FormulationName, InitialDensityName, KernelName};
 use sph_core::exact::riemann::{Primitive, RiemannProblem, Solution};
-use sph_core::formulation::{Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2, TotalLagrangian};
+use sph_core::formulation::{
+    Conventional, Discretisation, MovingFrameForm1, MovingFrameForm2, TotalLagrangian,
+};
 use sph_core::kernel::{CubicSpline, Kernel};
 use sph_core::neighbours::NeighbourSearch;
 use sph_core::scene::{self, Solver, State};
@@ -1052,7 +1054,8 @@ pub struct TensionRow {
     pub energy_change: Real,
 }
 
-fn tension_row(formulation: &str, label: String, artificial: bool, outcome: Outcome) -> TensionRow {
+/// The tension measurements of one run (`outcome`, sampled with pair distances).
+pub fn tension_row(formulation: &str, label: String, artificial: bool, outcome: Outcome) -> TensionRow {
     let min_local = outcome.samples.iter().map(|s| s.min_pair_local).fold(Real::INFINITY, Real::min);
     let min_dx = outcome.samples.iter().map(|s| s.min_pair).fold(Real::INFINITY, Real::min);
     let ke0 = outcome.first().kinetic;

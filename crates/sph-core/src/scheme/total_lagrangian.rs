@@ -23,9 +23,9 @@
 //!   pressure work as the other solid schemes.
 //!
 //! Large deformation: when a particle's Green strain `E = (F^T F - I) / 2` passes
-//! `simulation.rereference_strain` (Frobenius norm), the current configuration becomes the
-//! reference at the end of that step (`X = x`, `rho0 = rho`, `F = I`, the list rebuilt). The
-//! stress is the Cauchy stress, which a change of reference leaves as it is.
+//! `simulation.rereference_strain` (Frobenius norm), the configuration at the end of that step
+//! becomes the reference before the next one (`X = x`, `rho0 = rho`, `F = I`, the list
+//! rebuilt). The stress is the Cauchy stress, which a change of reference leaves as it is.
 //!
 //! What stays on the current configuration, through the simulation's neighbour list: contact
 //! between bodies, Monaghan's viscosity (with its heating) and XSPH, as in the other
@@ -318,6 +318,9 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
 
     fn before_kick(&mut self, particles: &Particles<D>, kick: Real) {
         self.core.before_kick(particles, kick);
+        // Here rather than at the end of the last step, so that a restart folder written after
+        // that step holds the reference its accelerations were computed on.
+        self.renew_reference_if_strained(particles);
     }
 
     fn drift(&mut self, particles: &Particles<D>, list: &NeighbourList, out: &mut [Vector<D>]) -> bool {
@@ -421,7 +424,6 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
             self.hourglass_stiffness(particles);
             self.core.add_hourglass_stiffness(out);
         }
-        self.renew_reference_if_strained(particles);
     }
 
     fn start_step(&mut self, particles: &Particles<D>) -> Real {

@@ -117,6 +117,7 @@ fn main() {
     perturbed(&mut body, &mut head);
     long_runs(&mut body, &mut head);
     time_step(&mut body, &mut head);
+    total_lagrangian(&mut body);
 
     let seconds = r.clock.elapsed().as_secs_f64();
     preamble(&mut r, &head, seconds);
@@ -1558,6 +1559,158 @@ fn time_step(r: &mut Report, head: &mut Headline) {
 
 // -------------------------------------------------------------------------------------------------
 
+/// Section 7: the total-Lagrangian formulation on the solids of sections 1, 3 and 5.
+fn total_lagrangian(r: &mut Report) {
+    const TL: &str = "total-lagrangian";
+    r.line("## 7. Total-Lagrangian SPH on the solids\n");
+    r.para(
+        "`simulation.formulation = \"total-lagrangian\"` (solids only; docs/theory.md, section 7) \
+         takes the kernel and its corrected gradient on the reference configuration, with each \
+         particle's reference neighbours fixed until a Green strain of \
+         `simulation.rereference_strain` (0.3) makes the current configuration the new reference. \
+         The same measurements as sections 1, 3 and 5, beside conventional SPH (the moving-frame \
+         forms behave as conventional there).",
+    );
+    r.progress("total-Lagrangian: tension");
+    let mut rows = vec![];
+    for rate in [0.02, 0.05, 0.12] {
+        for f in ["conventional", TL] {
+            let row = stretched_bar(f, rate, 20.0, 40, false);
+            rows.push(tension_table_row(
+                &row,
+                &format!("bar {rate} /us (strain ~{:.1}%)", 100.0 * rate / 0.602),
+            ));
+        }
+    }
+    for v in [0.05, 0.1] {
+        for f in ["conventional", TL] {
+            let row = rebound_tension(f, v, 5.0, false);
+            rows.push(tension_table_row(&row, &format!("block rebound, {v} cm/us")));
+        }
+    }
+    r.table(
+        &[
+            "case",
+            "formulation",
+            "",
+            "run",
+            "pairing onset (us)",
+            "closest pair in tension",
+            "closest pair",
+            "energy",
+        ],
+        &rows,
+    );
+    r.para(
+        "The reference neighbours cannot regroup, so the stretched bar keeps its lattice to a strain \
+         of 20% and its energy to 1e-4 of the kinetic energy, where every Eulerian-kernel formulation \
+         pairs from 3.3%; the block rebound holds at 0.05 and 0.1 cm/us, where the others pair from \
+         0.05. Re-referencing more often costs that: below, the same rebounds with the reference \
+         renewed at a Green strain of 0.3 instead of 1. The layers of the two blocks in contact are \
+         then squeezed past it every few steps, and a layer re-referenced that often is an \
+         updated-Lagrangian lattice again.",
+    );
+    let mut rows = vec![];
+    for v in [0.05, 0.1] {
+        let case = case(
+            "block",
+            &sets(&[
+                ("simulation.formulation", TL.into()),
+                ("simulation.end_time", "5.0".into()),
+                ("simulation.rereference_strain", "0.3".into()),
+                ("bodies.0.velocity", format!("[0.0,{:e}]", -v)),
+                ("bodies.1.velocity", format!("[0.0,{v:e}]")),
+            ]),
+        );
+        let outcome = run(&case, plain(&case).expect("builds"), &Plan::every(5.0, 50).pairs());
+        let row = tension_row(TL, format!("block rebound, {v} cm/us, re-referenced at 0.3"), false, outcome);
+        rows.push(tension_table_row(&row, &row.label));
+    }
+    r.table(
+        &[
+            "case",
+            "formulation",
+            "",
+            "run",
+            "pairing onset (us)",
+            "closest pair in tension",
+            "closest pair",
+            "energy",
+        ],
+        &rows,
+    );
+    r.progress("total-Lagrangian: rotation");
+    let mut rows = vec![];
+    for f in ["conventional", TL] {
+        let row = rigid_square(f, Motion::Rotation(0.05), 20.0, 20);
+        rows.push(vec![
+            short(f).into(),
+            status(&row.outcome),
+            pe(row.angular_momentum_change),
+            f3(row.velocity_error),
+            e2(row.energy_change),
+        ]);
+    }
+    r.table(
+        &[
+            "free square, rotation 0.05 /us to 20 us",
+            "run",
+            "angular momentum",
+            "velocity error / speed",
+            "energy / KE0",
+        ],
+        &rows,
+    );
+    r.progress("total-Lagrangian: plates");
+    let mut rows = vec![];
+    let clamped_reference = clamped_plate_theory() * timoshenko_factor(1.875);
+    let free_reference = free_plate_theory() * timoshenko_factor(4.730);
+    for (label, extra) in [
+        ("total-Lagrangian", vec![format!("simulation.formulation={TL}")]),
+        (
+            "total-Lagrangian, hourglass stiffness 1",
+            vec![format!("simulation.formulation={TL}"), "simulation.hourglass_stiffness=1.0".into()],
+        ),
+    ] {
+        for dx in [0.02, 0.01] {
+            let started = Instant::now();
+            let clamped = clamped_plate(dx, &extra, 520.0);
+            let free = free_plate(dx, &extra, 120.0);
+            let relative = |p: Option<Real>, reference: Real| {
+                p.map_or("-".into(), |p| format!("{p:.1} ({:+.1}%)", 100.0 * (p / reference - 1.0)))
+            };
+            rows.push(vec![
+                label.into(),
+                format!("{dx}"),
+                relative(clamped.period, clamped_reference),
+                e2(clamped.energy_change),
+                relative(free.period, free_reference),
+                e2(free.energy_change),
+                format!("{:.0}", started.elapsed().as_secs_f64()),
+            ]);
+        }
+    }
+    r.table(
+        &[
+            "formulation",
+            "dx (cm)",
+            &format!("clamped period (us; reference {clamped_reference:.1})"),
+            "energy / KE0",
+            &format!("free period (us; reference {free_reference:.1})"),
+            "energy / KE0",
+            "wall (s)",
+        ],
+        &rows,
+    );
+    r.para(
+        "The references are thin-plate theory with Timoshenko's factor for shear and rotary inertia. \
+         Conventional SPH with the gradient correction and the hourglass stiffness (beta = 1) gives \
+         241.7 and 233.3 us clamped at the two spacings (section 5): the total-Lagrangian form \
+         converges to the same periods, free of the hourglass viscosity the Eulerian form needs for \
+         the free plate, and its stiffness option leaves the clamped period where it is.",
+    );
+}
+
 fn preamble(r: &mut Report, head: &Headline, seconds: Real) {
     r.line("# Numerical stability: where each formulation holds and where it breaks\n");
     r.para(&format!(
@@ -1616,8 +1769,11 @@ fn preamble(r: &mut Report, head: &Headline, seconds: Real) {
          it can be the most accurate (Noh 1D at 200 particles per length, supersonic colliding \
          streams). At high impact speed all three run, but the particle \
          lattice fails first, and all three share the tensile instability, the free-surface error \
-         in rotation, the unstable square gas lattice and the soft plate. The details and every \
-         number are below; the defects found are listed at the end.",
+         in rotation, the unstable square gas lattice and the soft plate. The fourth formulation, \
+         total-Lagrangian SPH for solids (section 7), removes the first two of those: its \
+         stretched bar keeps its lattice to 20% strain and a free square turns with its angular \
+         momentum to round-off. The details and every number are below; the defects found are \
+         listed at the end.",
     );
 }
 
