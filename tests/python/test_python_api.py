@@ -97,6 +97,22 @@ def test_sod_from_python_equals_the_cli_bit_for_bit(cli_and_python):
     assert states[-1]["step"] > 50 and states[-1]["time"] == 0.2
 
 
+def test_a_total_lagrangian_bar_from_python_equals_the_cli_bit_for_bit(tmp_path):
+    # The fourth formulation, on a solid: the stretched bar to t = 4 us, its stress included.
+    bar = ROOT / "cases" / "stability_bar.toml"
+    settings = ["simulation.formulation=total-lagrangian", "simulation.end_time=4.0"]
+    run_cli(bar, "--output", tmp_path, "--quiet", *[a for s in settings for a in ("--set", s)])
+    sim = sph.Simulation(sph.Case.from_toml(bar, settings))
+    assert sim.formulation == "total-lagrangian"
+    sim.run()
+    last = sorted(tmp_path.glob("snapshot_*.h5"))[-1]
+    with h5py.File(last, "r") as f:
+        assert int(f.attrs["step"]) == sim.step_count
+        for name in ["position", "velocity", "density", "stress"]:
+            assert np.array_equal(f["particles"][name][()], getattr(sim, name)), name
+    assert 0.9 < sim.diagnostics()["closest_pair"] <= 1.0
+
+
 def test_write_snapshot_writes_the_cli_layout(cli_and_python, tmp_path):
     files, _, sim = cli_and_python
     mine = tmp_path / "python.h5"

@@ -502,7 +502,8 @@ impl PySimulation {
 
     /// Conserved quantities of the evolving particles (boundary particles left out), as in the
     /// CLI's `history.csv`: a dict with `mass`, `momentum` (float64 array D), `kinetic_energy`,
-    /// `internal_energy`, `total_energy`, and `time` and `step`.
+    /// `internal_energy`, `total_energy`, `closest_pair` (the closest two particles' distance over
+    /// their local spacing), and `time` and `step`.
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let (d, dimension, time, step) =
             self.with_solver(py, |s| (s.diagnostics(), s.dimension(), s.time(), s.steps()))?;
@@ -513,6 +514,7 @@ impl PySimulation {
         out.set_item("kinetic_energy", d.kinetic_energy)?;
         out.set_item("internal_energy", d.internal_energy)?;
         out.set_item("total_energy", d.total_energy())?;
+        out.set_item("closest_pair", d.closest_pair)?;
         out.set_item("time", time)?;
         out.set_item("step", step)?;
         Ok(out)

@@ -56,6 +56,7 @@ class _Diagnostics(TypedDict):
     kinetic_energy: float
     internal_energy: float
     total_energy: float
+    closest_pair: float
     time: float
     step: int
 
