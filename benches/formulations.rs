@@ -1,4 +1,5 @@
-//! Time per step of the three formulations side by side, one group per scene:
+//! Time per step of the formulations side by side, one group per scene (the three for fluids on
+//! the gas scenes, with total-Lagrangian SPH beside them on the solids):
 //!
 //! - `sod-1d-10k`: Sod's tube refined to 10,000 evolving particles (1,000 wall particles);
 //! - `tube-2d-6k`: the weak 2D shock tube, 400 x 16 particles;
@@ -15,7 +16,7 @@
 
 mod common;
 
-use common::{configure, FORMULATIONS};
+use common::{configure, FORMULATIONS, SOLID_FORMULATIONS};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use sph_core::case::Case;
 use sph_core::scene::{self, Solver};
@@ -27,6 +28,7 @@ use std::time::{Duration, Instant};
 struct Scene {
     name: &'static str,
     make: fn(&str) -> Case,
+    formulations: &'static [&'static str],
     settle: u64,
     window: u64,
     seconds: u64,
@@ -37,15 +39,25 @@ const SCENES: [Scene; 5] = [
     Scene {
         name: "sod-1d-10k",
         make: |f| common::sod(f, 10_000),
+        formulations: &FORMULATIONS,
         settle: 20,
         window: 200,
         seconds: 2,
         rounds: 60,
     },
-    Scene { name: "tube-2d-6k", make: common::tube_2d, settle: 20, window: 200, seconds: 2, rounds: 60 },
+    Scene {
+        name: "tube-2d-6k",
+        make: common::tube_2d,
+        formulations: &FORMULATIONS,
+        settle: 20,
+        window: 200,
+        seconds: 2,
+        rounds: 60,
+    },
     Scene {
         name: "block-2d-32k",
         make: |f| common::block(f, 0.005),
+        formulations: &SOLID_FORMULATIONS,
         settle: 10,
         window: 200,
         seconds: 3,
@@ -54,6 +66,7 @@ const SCENES: [Scene; 5] = [
     Scene {
         name: "block-2d-128k",
         make: |f| common::block(f, 0.0025),
+        formulations: &SOLID_FORMULATIONS,
         settle: 5,
         window: 200,
         seconds: 4,
@@ -62,6 +75,7 @@ const SCENES: [Scene; 5] = [
     Scene {
         name: "taylor-bar-3d-51k",
         make: common::taylor_bar,
+        formulations: &SOLID_FORMULATIONS,
         settle: 2,
         window: 200,
         seconds: 5,
@@ -82,10 +96,11 @@ fn settled(case: &Case, settle: u64) -> Box<dyn Solver> {
 /// medians and ratios to the conventional step.
 fn compare(scene: &Scene) {
     let mut solvers: Vec<Box<dyn Solver>> =
-        FORMULATIONS.iter().map(|f| settled(&(scene.make)(f), scene.settle)).collect();
+        scene.formulations.iter().map(|f| settled(&(scene.make)(f), scene.settle)).collect();
     let n = solvers[0].active();
     let medians = common::interleaved_steps(&mut solvers, scene.rounds);
-    let cells: Vec<String> = FORMULATIONS
+    let cells: Vec<String> = scene
+        .formulations
         .iter()
         .zip(&medians)
         .map(|(f, t)| {
@@ -100,7 +115,7 @@ fn steps(c: &mut Criterion) {
         compare(scene);
         let mut group = c.benchmark_group(format!("step/{}", scene.name));
         configure(&mut group, scene.seconds);
-        for f in FORMULATIONS {
+        for &f in scene.formulations {
             let case = (scene.make)(f);
             // Steps `settle` to `settle + window` of the run, over and over: the solver restarts
             // outside the timed region, so every sample sees the same stage of the flow.

@@ -10,6 +10,10 @@ use std::time::Duration;
 /// The three formulations, in the order the benches show them.
 pub const FORMULATIONS: [&str; 3] = ["conventional", "moving-frame-form1", "moving-frame-form2"];
 
+/// The formulations of the solid scenes: the three, and total-Lagrangian SPH.
+pub const SOLID_FORMULATIONS: [&str; 4] =
+    ["conventional", "moving-frame-form1", "moving-frame-form2", "total-lagrangian"];
+
 /// A case file of the repository with `--set`-style overrides.
 pub fn case(file: &str, sets: &[String]) -> Case {
     let path = format!("{}/cases/{file}", env!("CARGO_MANIFEST_DIR"));

@@ -1564,10 +1564,10 @@ fn total_lagrangian(r: &mut Report) {
     const TL: &str = "total-lagrangian";
     r.line("## 7. Total-Lagrangian SPH on the solids\n");
     r.para(
-        "`simulation.formulation = \"total-lagrangian\"` (solids only; docs/theory.md, section 7) \
+        "`simulation.formulation = \"total-lagrangian\"` (solids only; docs/theory.md, section 2.6) \
          takes the kernel and its corrected gradient on the reference configuration, with each \
          particle's reference neighbours fixed until a Green strain of \
-         `simulation.rereference_strain` (0.3) makes the current configuration the new reference. \
+         `simulation.rereference_strain` (default 1) makes the current configuration the new reference. \
          The same measurements as sections 1, 3 and 5, beside conventional SPH (the moving-frame \
          forms behave as conventional there).",
     );
@@ -1705,9 +1705,10 @@ fn total_lagrangian(r: &mut Report) {
     r.para(
         "The references are thin-plate theory with Timoshenko's factor for shear and rotary inertia. \
          Conventional SPH with the gradient correction and the hourglass stiffness (beta = 1) gives \
-         241.7 and 233.3 us clamped at the two spacings (section 5): the total-Lagrangian form \
-         converges to the same periods, free of the hourglass viscosity the Eulerian form needs for \
-         the free plate, and its stiffness option leaves the clamped period where it is.",
+         241.7 and 233.3 us clamped at the two spacings (section 5). The total-Lagrangian form \
+         converges to the same periods, and with the same stiffness it gives them exactly (within \
+         2% of the reference at dx = 0.01 cm); the free plate needs no hourglass viscosity in it \
+         (the Eulerian forms do, section 5).",
     );
 }
 
