@@ -95,9 +95,9 @@ fn moving_frame_form2_follows_conventional_sph_in_the_3d_taylor_bar() {
 }
 
 /// The total-Lagrangian form on the same coarse bar: the reference pairs, renewed as the foot
-/// spreads, carry it to 80 us. Measured (1,253 steps): length 21.96 mm (+2.4% of the finite
-/// elements' 21.45; conventional +1.1% here), face radius 7.02 mm (-1.4% of 7.12), energy
-/// +0.154% (conventional +0.89%), transverse momentum 4e-18. Bounds: the fine run's 3% and 5%
+/// spreads, carry it to 80 us. Measured (1,263 steps): length 21.97 mm (+2.4% of the finite
+/// elements' 21.45; conventional +1.1% here), face radius 7.03 mm (-1.3% of 7.12), energy
+/// +0.158% (conventional +0.89%), transverse momentum 5e-18. Bounds: the fine run's 3% and 5%
 /// (tests/validation_taylor_bar.rs), the energy within 10% of its measured change.
 #[test]
 fn total_lagrangian_runs_the_3d_taylor_bar() {
@@ -105,6 +105,6 @@ fn total_lagrangian_runs_the_3d_taylor_bar() {
     let length = tl.lengths[8];
     assert!((length / 21.45 - 1.0).abs() < 0.03, "final length {length:.2} mm");
     assert!((tl.radius / 7.12 - 1.0).abs() < 0.05, "face radius {:.2} mm", tl.radius);
-    assert!((tl.drift / 1.537e-3 - 1.0).abs() < 0.1, "energy {:+.4e}", tl.drift);
+    assert!((tl.drift / 1.579e-3 - 1.0).abs() < 0.1, "energy {:+.4e}", tl.drift);
     assert!(tl.transverse < 1e-12, "transverse momentum {:e}", tl.transverse);
 }

@@ -93,6 +93,10 @@ pub struct TotalLagrangian<const D: usize, K, R, A> {
     deformation: Deformation<D>,
     rates: R,
     forces: A,
+    /// Whether a term needs the current configuration's pairs (contact between bodies,
+    /// Monaghan's viscosity); without one the two loops over the simulation's list are skipped,
+    /// and the largest relative speed comes from the reference pairs alone.
+    current: bool,
     _kernel: PhantomData<K>,
 }
 
@@ -124,7 +128,8 @@ pub fn build<const D: usize, K: Kernel>(
     let contact = ContactForce { distance: core.setup.contact.distance };
     let deformation =
         Deformation { f: vec![Matrix::<D>::identity(); n], piola: vec![Matrix::<D>::zeros(); n] };
-    let done = Done::<D, K> { core, reference, deformation, _kernel: PhantomData };
+    let current = core.setup.contact.any() || monaghan.is_some() || switched.is_some();
+    let done = Done::<D, K> { core, reference, deformation, current, _kernel: PhantomData };
     let chain = AddBoth { term: monaghan, next: AddBoth { term: switched, next: done } };
     chain.finish((MaxSpeed,), (contact,))
 }
@@ -134,6 +139,7 @@ struct Done<const D: usize, K> {
     core: Core<D>,
     reference: Reference<D>,
     deformation: Deformation<D>,
+    current: bool,
     _kernel: PhantomData<K>,
 }
 
@@ -145,6 +151,7 @@ impl<const D: usize, K: Kernel> Finish<D> for Done<D, K> {
             deformation: self.deformation,
             rates,
             forces,
+            current: self.current,
             _kernel: PhantomData,
         })
     }
@@ -341,14 +348,12 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
                 gradient_gain: 1.0,
             };
         };
-        pair::rates::<D, K, _, _, _>(
-            &input,
-            list,
-            &core.setup.contact,
-            &self.rates,
-            &mut core.kinematics[..],
-            &collect,
-        );
+        if self.current {
+            let (contact, rows) = (&core.setup.contact, &mut core.kinematics[..]);
+            pair::rates::<D, K, _, _, _>(&input, list, contact, &self.rates, rows, &collect);
+        } else {
+            core.kinematics.fill(Kinematics::default());
+        }
         // The reference pairs: F at x^{n+1} and at the half step, dF/dt, L, and rho0 / det F.
         let (x0, contact) = (&core.setup.reference, &core.setup.contact);
         let rho0 = &core.setup.state.reference_density;
@@ -407,8 +412,12 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
             *t = first_piola(&sigma, &f[i]) * inverse[i].transpose();
         });
         // The current configuration's terms (contact, viscosity) ...
-        let input = Input::of(particles, half_dt);
-        pair::forces::<D, K, _, _>(&input, list, &self.core.setup.contact, &self.forces, out);
+        if self.current {
+            let input = Input::of(particles, half_dt);
+            pair::forces::<D, K, _, _>(&input, list, &self.core.setup.contact, &self.forces, out);
+        } else {
+            out.fill(Vector::<D>::zeros());
+        }
         // ... and the stress divergence on the reference pairs.
         let (x0, contact) = (&self.core.setup.reference, &self.core.setup.contact);
         let rho0 = &self.core.setup.state.reference_density;
