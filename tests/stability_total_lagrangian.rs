@@ -17,16 +17,7 @@ use sph_studies::stability::*;
 const TL: &str = "total-lagrangian";
 
 fn show(r: &TensionRow) {
-    println!(
-        "{}, {}: {}, onset {:?}, closest pair in tension {:.3} (any pair {:.3}) of the local spacing, energy {:+.2e}",
-        r.formulation,
-        r.label,
-        r.outcome.status(),
-        r.onset,
-        r.min_tension,
-        r.min_local,
-        r.energy_change
-    );
+    println!("{}", r.summary());
 }
 
 #[test]

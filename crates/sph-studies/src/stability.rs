@@ -1054,6 +1054,23 @@ pub struct TensionRow {
     pub energy_change: Real,
 }
 
+impl TensionRow {
+    /// One line for a test's output: the run, its pairing onset, closest pairs and energy.
+    pub fn summary(&self) -> String {
+        format!(
+            "{}, {}{}: {}, onset {:?}, closest pair in tension {:.3} (any pair {:.3}) of the local spacing, energy {:+.2e}",
+            self.formulation,
+            self.label,
+            if self.artificial { ", artificial stress" } else { "" },
+            self.outcome.status(),
+            self.onset,
+            self.min_tension,
+            self.min_local,
+            self.energy_change
+        )
+    }
+}
+
 /// The tension measurements of one run (`outcome`, sampled with pair distances).
 pub fn tension_row(formulation: &str, label: String, artificial: bool, outcome: Outcome) -> TensionRow {
     let min_local = outcome.samples.iter().map(|s| s.min_pair_local).fold(Real::INFINITY, Real::min);

@@ -10,7 +10,7 @@
 //! - Vignjevic R, Reveles J R, Campbell J, SPH in a total Lagrangian formalism, *CMES* 14 (2006)
 //!   181-198.
 
-use super::Discretisation;
+use super::{Conventional, Discretisation};
 use crate::types::Real;
 
 /// Total-Lagrangian SPH (see [`crate::scheme::total_lagrangian`]).
@@ -24,11 +24,11 @@ impl Discretisation for TotalLagrangian {
 
     #[inline(always)]
     fn gradient_weight(m_j: Real, rho_i: Real, rho_j: Real) -> Real {
-        rho_i * m_j / rho_j
+        Conventional::gradient_weight(m_j, rho_i, rho_j)
     }
 
     #[inline(always)]
     fn stress_weights(rho_i: Real, rho_j: Real) -> (Real, Real) {
-        (1.0 / (rho_i * rho_i), 1.0 / (rho_j * rho_j))
+        Conventional::stress_weights(rho_i, rho_j)
     }
 }
