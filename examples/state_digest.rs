@@ -57,6 +57,11 @@ const SCENES: &[(&str, &[&str], u64)] = &[
     ("stability_bar_1d", &["simulation.formulation=moving-frame-form2"], 60),
     ("stability_box", &[], 40),
     ("taylor_bar", &["simulation.spacing=0.08"], 25),
+    // Total-Lagrangian: with contact and a renewal of the reference within the steps, and on the
+    // 3D bar without contact (the loops over the current list skipped).
+    ("block", &["simulation.formulation=total-lagrangian", "simulation.rereference_strain=1e-3"], 60),
+    ("stability_bar", &["simulation.formulation=total-lagrangian", "simulation.hourglass_stiffness=1"], 60),
+    ("taylor_bar", &["simulation.spacing=0.08", "simulation.formulation=total-lagrangian"], 25),
     (
         "taylor_bar",
         &[
