@@ -22,7 +22,7 @@ use std::marker::PhantomData;
 use crate::formulation::Discretisation;
 use crate::kernel::Kernel;
 use crate::pair::{Input, Own, Pair, PairTerm, Rates};
-use crate::types::{Matrix, Real};
+use crate::types::{block, padded, Matrix, Real};
 
 /// Below this determinant the correction matrix `B_i` is not inverted. A lattice particle has 1
 /// in the interior, about 0.5 on a face, 0.25 on an edge and 0.13 at a corner (cubic spline,
@@ -47,19 +47,15 @@ impl<const D: usize, F: Discretisation> PairTerm<D> for BonetLok<F> {
 /// `b^-1` where `det b` exceeds [`MIN_CORRECTION_DET`], through the 3 x 3 matrix `diag(b, I)`
 /// (which has the same determinant and inverts block by block).
 pub fn regular_inverse<const D: usize>(b: &Matrix<D>) -> Option<Matrix<D>> {
-    let mut padded = nalgebra::Matrix3::<Real>::identity();
-    padded.fixed_view_mut::<D, D>(0, 0).copy_from(b);
+    let padded = padded(b);
     if !(padded.determinant() > MIN_CORRECTION_DET) {
         return None;
     }
-    let inverse = padded.try_inverse()?;
-    Some(inverse.fixed_view::<D, D>(0, 0).into_owned())
+    Some(block(&padded.try_inverse()?))
 }
 
 /// The spectral norm of `c` (its largest singular value; 1 for the identity), through the
 /// eigenvalues of the 3 x 3 matrix `diag(c^T c, 1)`.
 pub fn spectral_norm<const D: usize>(c: &Matrix<D>) -> Real {
-    let mut padded = nalgebra::Matrix3::<Real>::identity();
-    padded.fixed_view_mut::<D, D>(0, 0).copy_from(&(c.transpose() * c));
-    padded.symmetric_eigenvalues().iter().cloned().fold(0.0, Real::max).sqrt()
+    padded(&(c.transpose() * c)).symmetric_eigenvalues().iter().cloned().fold(0.0, Real::max).sqrt()
 }

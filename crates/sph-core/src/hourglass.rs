@@ -146,6 +146,12 @@ pub struct HourglassStiffness {
 }
 
 impl HourglassStiffness {
+    /// The pair's P-wave modulus `M_ij`, the mean of `rho c^2` of the two particles.
+    #[inline(always)]
+    pub fn modulus(ti: &crate::particles::Thermo, tj: &crate::particles::Thermo) -> Real {
+        0.5 * (ti.density * ti.sound_speed.powi(2) + tj.density * tj.sound_speed.powi(2))
+    }
+
     /// The force on `i` per `V_i V_j W(X_ij) / |X_ij|^2`, for the pair at `x_ij` (current) and
     /// `big_x_ij` (reference) with deformation gradients `f_i`, `f_j` and mean P-wave modulus
     /// `modulus`.

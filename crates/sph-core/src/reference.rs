@@ -88,7 +88,7 @@ pub fn hourglass_stiffness<const D: usize, K: Kernel>(
         let mut force = Vector::<D>::zeros();
         for_reference_pairs::<D, K>(particles, reference, list, contact, i, |j, big_x, r2, h_ij| {
             let tj = th[j];
-            let modulus = 0.5 * (ti.density * ti.sound_speed.powi(2) + tj.density * tj.sound_speed.powi(2));
+            let modulus = HourglassStiffness::modulus(&ti, &tj);
             let weight = v_i * m[j] / tj.density * K::value::<D>(r2.sqrt(), h_ij) / r2;
             force += model.force(&(x[i] - x[j]), &big_x, &gradient[i], &gradient[j], modulus) * weight;
         });

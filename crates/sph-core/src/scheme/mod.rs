@@ -60,7 +60,8 @@ pub trait Scheme<const D: usize>: Send + Sync {
     fn evolving(&self) -> usize;
 
     /// Called before the kick that takes `v^{n-1/2}` to `v^{n+1/2}` by `kick`, for work the
-    /// scheme accounts for itself (the hourglass stiffness's).
+    /// scheme accounts for itself (the hourglass stiffness's) and, in the total-Lagrangian
+    /// scheme, the renewal of the reference configuration.
     fn before_kick(&mut self, _particles: &Particles<D>, _kick: Real) {}
 
     /// The drift velocity corrections of the active particles (`out`), at the current positions

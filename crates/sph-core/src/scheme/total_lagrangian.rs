@@ -49,14 +49,16 @@ use super::solid::{Core, Scratch, SolidSetup, SolidState};
 use super::{AddBoth, Finish, Kinematics, Scheme};
 use crate::contact::{ContactForce, ContactPairs};
 use crate::gradient_correction::spectral_norm;
+use crate::hourglass::HourglassStiffness;
 use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, NeighbourSearch, PairSupport};
 use crate::pair::{self, Input, PairTerm, Rates};
 use crate::parallel;
 use crate::particles::Particles;
 use crate::simulation::Settings;
+use crate::strength::Tensor;
 use crate::terms::MaxSpeed;
-use crate::types::{Matrix, Real, Vector};
+use crate::types::{block, padded, Matrix, Real, Vector};
 
 /// The reference configuration: its pairs and what each particle keeps from it.
 #[derive(Clone, Debug)]
@@ -71,8 +73,9 @@ struct Reference<const D: usize> {
     inverse: Vec<Matrix<D>>,
     /// `V0_i = m_i / rho0_i`.
     volume: Vec<Real>,
-    /// How many times the reference was renewed.
-    renewals: u64,
+    /// How much `B_i^+` amplifies the kernel gradient (its spectral norm): the stable step
+    /// shrinks by its square root. Constant while the reference holds.
+    gain: Vec<Real>,
 }
 
 /// What the scheme keeps per particle between its stages.
@@ -171,8 +174,13 @@ impl<const D: usize> Reference<D> {
         search.build_per_pair(x0, x0.len(), PairSupport { h, support_factor: K::SUPPORT });
         let volume: Vec<Real> = particles.mass.iter().zip(rho0).map(|(m, rho)| m / rho).collect();
         let n = x0.len();
-        let mut reference =
-            Self { search, correction: vec![], inverse: vec![Matrix::<D>::zeros(); n], volume, renewals: 0 };
+        let mut reference = Self {
+            search,
+            correction: vec![],
+            inverse: vec![Matrix::<D>::zeros(); n],
+            volume,
+            gain: vec![1.0; n],
+        };
         let mut correction = vec![Matrix::<D>::zeros(); n];
         parallel::for_each_mut(&mut correction, |i, b| {
             reference.for_pairs::<K>(particles, x0, contact, i, |j, g| {
@@ -180,8 +188,37 @@ impl<const D: usize> Reference<D> {
             });
         });
         parallel::for_each_mut(&mut reference.inverse, |i, out| *out = pseudo_inverse(&correction[i]));
+        parallel::for_each_mut(&mut reference.gain, |i, g| *g = spectral_norm(&reference.inverse[i]));
         reference.correction = correction;
         reference
+    }
+
+    /// Particle `i`'s sums over its reference pairs at positions `x` and velocities `v`:
+    /// `sum_j V0_j (x_j - x_i) (x) g_ij`, `sum_j V0_j (v_j - v_i) (x) g_ij` and the largest
+    /// `|v_ij|^2`.
+    #[inline(always)]
+    fn sums<K: Kernel>(
+        &self,
+        particles: &Particles<D>,
+        x0: &[Vector<D>],
+        contact: &ContactPairs,
+        i: usize,
+    ) -> (Matrix<D>, Matrix<D>, Real) {
+        let (x, v) = (&particles.position, &particles.velocity);
+        let (mut a, mut rate, mut speed2) = (Matrix::<D>::zeros(), Matrix::<D>::zeros(), 0.0 as Real);
+        self.for_pairs::<K>(particles, x0, contact, i, |j, g| {
+            let v_ji = v[j] - v[i];
+            a += (x[j] - x[i]) * g.transpose() * self.volume[j];
+            rate += v_ji * g.transpose() * self.volume[j];
+            speed2 = speed2.max(v_ji.norm_squared());
+        });
+        (a, rate, speed2)
+    }
+
+    /// `F_i = I + (a - B_i) B_i^+` from the first of [`Reference::sums`].
+    #[inline(always)]
+    fn deformation(&self, i: usize, a: &Matrix<D>) -> Matrix<D> {
+        Matrix::<D>::identity() + (a - self.correction[i]) * self.inverse[i]
     }
 
     /// Calls `f(j, g_ij)` for each reference pair of `i` that is one continuum (not two bodies in
@@ -216,29 +253,15 @@ const SINGULAR_VALUE_FLOOR: Real = 1e-3;
 
 /// The Moore-Penrose pseudo-inverse of `b` (through its 3 x 3 padding with ones).
 fn pseudo_inverse<const D: usize>(b: &Matrix<D>) -> Matrix<D> {
-    let mut padded = nalgebra::Matrix3::<Real>::identity();
-    padded.fixed_view_mut::<D, D>(0, 0).copy_from(b);
-    let inverse = padded.pseudo_inverse(SINGULAR_VALUE_FLOOR).unwrap_or_else(|_| nalgebra::Matrix3::zeros());
-    inverse.fixed_view::<D, D>(0, 0).into_owned()
+    block(&padded(b).pseudo_inverse(SINGULAR_VALUE_FLOOR).unwrap_or_else(|_| nalgebra::Matrix3::zeros()))
 }
 
-/// `det F` of a `D x D` matrix (through its 3 x 3 padding with ones on the diagonal, as nalgebra
-/// has no determinant for a generic size).
+/// `J sigma F^-T` ([`crate::strength::first_piola`]) for the `D x D` block of the Cauchy stress
+/// `sigma` (3 x 3): plane and uniaxial strain keep `F_zz = 1`, so the block is all the momentum
+/// equation reads; `sigma`'s block itself where `F` is singular.
 #[inline]
-fn determinant<const D: usize>(f: &Matrix<D>) -> Real {
-    let mut padded = nalgebra::Matrix3::<Real>::identity();
-    padded.fixed_view_mut::<D, D>(0, 0).copy_from(f);
-    padded.determinant()
-}
-
-/// `J sigma F^-T` for the `D x D` block of the stress `sigma` (plane strain and uniaxial strain
-/// keep `F_zz = 1`, so the block is the whole of it); `sigma` itself where `F` is singular.
-#[inline]
-fn first_piola<const D: usize>(sigma: &Matrix<D>, f: &Matrix<D>) -> Matrix<D> {
-    match f.try_inverse() {
-        Some(inverse) => sigma * inverse.transpose() * determinant(f),
-        None => *sigma,
-    }
+fn first_piola<const D: usize>(sigma: &Tensor, f: &Matrix<D>) -> Matrix<D> {
+    block(&crate::strength::first_piola(sigma, &padded(f)).unwrap_or(*sigma))
 }
 
 /// The largest Frobenius norm of the Green strain `(F^T F - I) / 2` over `f`.
@@ -251,13 +274,8 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> TotalLagrangian<
     fn deformation_gradients(&mut self, particles: &Particles<D>) {
         let (x0, contact) = (&self.core.setup.reference, &self.core.setup.contact);
         let reference = &self.reference;
-        let x = &particles.position;
         parallel::for_each_mut(&mut self.deformation.f, |i, out| {
-            let mut a = Matrix::<D>::zeros();
-            reference.for_pairs::<K>(particles, x0, contact, i, |j, g| {
-                a += (x[j] - x[i]) * g.transpose() * reference.volume[j];
-            });
-            *out = Matrix::<D>::identity() + (a - reference.correction[i]) * reference.inverse[i];
+            *out = reference.deformation(i, &reference.sums::<K>(particles, x0, contact, i).0);
         });
     }
 
@@ -280,8 +298,7 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> TotalLagrangian<
                 let tj = th[j];
                 let big_x = x0[i] - x0[j];
                 let r2 = big_x.norm_squared();
-                let modulus =
-                    0.5 * (ti.density * ti.sound_speed.powi(2) + tj.density * tj.sound_speed.powi(2));
+                let modulus = HourglassStiffness::modulus(&ti, &tj);
                 let weight =
                     reference.volume[i] * reference.volume[j] * K::value::<D>(r2.sqrt(), 0.5 * (h[i] + h[j]))
                         / r2;
@@ -302,14 +319,12 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> TotalLagrangian<
         setup.reference.clone_from(&particles.position);
         setup.state.reference_density.clear();
         setup.state.reference_density.extend(particles.thermo.iter().map(|t| t.density));
-        let renewals = self.reference.renewals + 1;
         self.reference = Reference::build::<K>(
             particles,
             &setup.reference,
             &setup.state.reference_density,
             &setup.contact,
         );
-        self.reference.renewals = renewals;
         self.deformation.f.fill(Matrix::<D>::identity());
     }
 }
@@ -358,31 +373,25 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
         let (x0, contact) = (&core.setup.reference, &core.setup.contact);
         let rho0 = &core.setup.state.reference_density;
         let reference = &self.reference;
-        let (x, v, th) = (&particles.position, &particles.velocity, &particles.thermo);
+        let th = &particles.thermo;
         parallel::for_each_mut3(
             &mut core.kinematics[..],
             &mut core.scratch.gradient[..],
             &mut self.deformation.f[..],
             |i, k, l, f| {
-                let (mut a, mut rate, mut speed2) = (Matrix::<D>::zeros(), Matrix::<D>::zeros(), 0.0 as Real);
-                reference.for_pairs::<K>(particles, x0, contact, i, |j, g| {
-                    let v_ji = v[j] - v[i];
-                    a += (x[j] - x[i]) * g.transpose() * reference.volume[j];
-                    rate += v_ji * g.transpose() * reference.volume[j];
-                    speed2 = speed2.max(v_ji.norm_squared());
-                });
-                *f = Matrix::<D>::identity() + (a - reference.correction[i]) * reference.inverse[i];
+                let (a, rate, speed2) = reference.sums::<K>(particles, x0, contact, i);
+                *f = reference.deformation(i, &a);
                 let f_dot = rate * reference.inverse[i];
                 let f_half = *f - f_dot * half_dt;
                 *l = f_half.try_inverse().map_or(f_dot, |inverse| f_dot * inverse);
                 let rho = th[i].density;
                 k.density_rate = if half_dt > 0.0 {
-                    (rho0[i] / determinant(f) - rho) / (2.0 * half_dt)
+                    (rho0[i] / padded(f).determinant() - rho) / (2.0 * half_dt)
                 } else {
                     -rho * l.trace()
                 };
                 k.max_relative_speed = k.max_relative_speed.max(speed2.sqrt());
-                k.gradient_gain = spectral_norm(&reference.inverse[i]);
+                k.gradient_gain = reference.gain[i];
             },
         );
     }
@@ -407,8 +416,7 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
         let (th, s) = (&particles.thermo, &self.core.setup.state.deviatoric);
         let (f, inverse) = (&self.deformation.f, &self.reference.inverse);
         parallel::for_each_mut(&mut self.deformation.piola, |i, t| {
-            let sigma: Matrix<D> =
-                Matrix::<D>::from_fn(|r, c| s[i][(r, c)]) - Matrix::<D>::identity() * th[i].total_pressure();
+            let sigma = s[i] - Tensor::identity() * th[i].total_pressure();
             *t = first_piola(&sigma, &f[i]) * inverse[i].transpose();
         });
         // The current configuration's terms (contact, viscosity) ...
@@ -472,7 +480,7 @@ mod tests {
     #[test]
     fn the_first_piola_stress_of_a_plane_stretch() {
         let f = Matrix::<2>::new(2.0, 0.0, 0.0, 1.0);
-        let sigma = Matrix::<2>::new(3.0, 0.0, 0.0, 5.0);
+        let sigma = Tensor::from_diagonal(&nalgebra::Vector3::new(3.0, 5.0, 7.0));
         let p = first_piola(&sigma, &f);
         assert_eq!((p[(0, 0)], p[(1, 1)], p[(0, 1)]), (3.0, 10.0, 0.0));
     }

@@ -1163,6 +1163,18 @@ fn tension(r: &mut Report, head: &mut Headline) {
     r.image("pairing.png", "The bar stretched at 0.02 /us at t = 20 us (conventional), coloured by pressure: paired without artificial stress (top), intact with it (bottom)");
 }
 
+/// The columns of [`tension_table_row`].
+const TENSION_HEADER: [&str; 8] = [
+    "case",
+    "formulation",
+    "",
+    "run",
+    "pairing onset (us)",
+    "closest pair in tension",
+    "closest pair",
+    "energy",
+];
+
 fn tension_table_row(row: &TensionRow, label: &str) -> Vec<String> {
     vec![
         label.into(),
@@ -1588,19 +1600,7 @@ fn total_lagrangian(r: &mut Report) {
             rows.push(tension_table_row(&row, &format!("block rebound, {v} cm/us")));
         }
     }
-    r.table(
-        &[
-            "case",
-            "formulation",
-            "",
-            "run",
-            "pairing onset (us)",
-            "closest pair in tension",
-            "closest pair",
-            "energy",
-        ],
-        &rows,
-    );
+    r.table(&TENSION_HEADER, &rows);
     r.para(
         "The reference neighbours cannot regroup, so the stretched bar keeps its lattice to a strain \
          of 20% and its energy to 1e-4 of the kinetic energy, where every Eulerian-kernel formulation \
@@ -1626,19 +1626,7 @@ fn total_lagrangian(r: &mut Report) {
         let row = tension_row(TL, format!("block rebound, {v} cm/us, re-referenced at 0.3"), false, outcome);
         rows.push(tension_table_row(&row, &row.label));
     }
-    r.table(
-        &[
-            "case",
-            "formulation",
-            "",
-            "run",
-            "pairing onset (us)",
-            "closest pair in tension",
-            "closest pair",
-            "energy",
-        ],
-        &rows,
-    );
+    r.table(&TENSION_HEADER, &rows);
     r.progress("total-Lagrangian: rotation");
     let mut rows = vec![];
     for f in ["conventional", TL] {
