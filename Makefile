@@ -11,7 +11,7 @@ WHEELS := target/wheels
 # The PATH without the directories that hold cargo or rustc: installing the wheel must not need them.
 NO_RUST_PATH := $(shell echo "$$PATH" | tr ':' '\n' | while read -r d; do [ -x "$$d/cargo" ] || [ -x "$$d/rustc" ] || printf '%s:' "$$d"; done | sed 's/:$$//')
 
-.PHONY: test rust-test python-test python-module wheel venv sod stability convergence-docs scaling-docs clean
+.PHONY: test rust-test python-test python-module wheel venv sod stability convergence-docs solid-convergence-docs scaling-docs clean
 
 test: rust-test python-test
 
@@ -65,6 +65,10 @@ stability: venv
 # `sph convergence` and `sph scaling` without --docs write into out/ instead.
 convergence-docs:
 	$(CARGO) run --release -- convergence cases/sod.toml --docs
+
+# Run time against error for solids (the free plate, the Taylor bar): about 35 minutes on 2 cores.
+solid-convergence-docs:
+	$(CARGO) run --release -- solid-convergence --docs
 
 scaling-docs:
 	$(CARGO) run --release -- scaling --docs

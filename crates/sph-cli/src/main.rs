@@ -69,6 +69,16 @@ enum Command {
         #[command(flatten)]
         common: Common,
     },
+    /// Run time against error for solids: the free plate's bending period and the Taylor bar's
+    /// length and face radius per formulation and spacing, writing
+    /// out/solid-convergence/solid_convergence.{csv,svg}, taylor_foot.svg and a section of
+    /// out/solid-convergence.md (with --docs: docs/performance/ and docs/performance.md).
+    SolidConvergence {
+        #[command(flatten)]
+        args: sph_studies::solid_convergence::SolidConvergenceArgs,
+        #[command(flatten)]
+        common: Common,
+    },
     /// Particle-steps per second against particle count and threads: refine a case (the 2D
     /// block impact by default) to each size, measure each size and thread count in a process of
     /// its own, writing out/scaling/scaling.csv and a section of out/scaling.md (with --docs:
@@ -101,6 +111,7 @@ fn main() -> ExitCode {
         "info",
         "restart",
         "convergence",
+        "solid-convergence",
         "scaling",
         "help",
         "-h",
@@ -121,6 +132,9 @@ fn main() -> ExitCode {
         Command::Convergence { args, common } => {
             with_threads(&common, || sph_studies::convergence::command(&args, &common.set, common.quiet))
         }
+        Command::SolidConvergence { args, common } => with_threads(&common, || {
+            sph_studies::solid_convergence::command(&args, &common.set, common.quiet)
+        }),
         Command::Scaling { args } => sph_studies::scaling::command(&args),
     }
 }

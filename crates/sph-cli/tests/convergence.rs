@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 mod common;
-use common::{repo, sph, stderr};
+use common::{balanced, repo, sph, stderr};
 
 /// The small sweep of the tests, into `out`.
 fn small_sweep(out: &Path) -> Output {
@@ -39,31 +39,6 @@ fn csv_rows(text: &str) -> Vec<std::collections::HashMap<String, String>> {
             row
         })
         .collect()
-}
-
-/// Whether every element of `svg` closes in order (a small XML well-formedness check: tags,
-/// self-closing tags and text; the plot has no comments, CDATA or processing instructions).
-fn balanced(svg: &str) -> Result<(), String> {
-    let mut stack: Vec<String> = Vec::new();
-    let mut rest = svg;
-    while let Some(start) = rest.find('<') {
-        let end = rest[start..].find('>').ok_or("an unclosed `<`")? + start;
-        let tag = &rest[start + 1..end];
-        if let Some(name) = tag.strip_prefix('/') {
-            match stack.pop() {
-                Some(open) if open == name.trim() => {}
-                other => return Err(format!("</{name}> closes {other:?}")),
-            }
-        } else if !tag.ends_with('/') {
-            stack.push(tag.split_whitespace().next().unwrap_or("").to_string());
-        }
-        rest = &rest[end + 1..];
-    }
-    if stack.is_empty() {
-        Ok(())
-    } else {
-        Err(format!("unclosed: {stack:?}"))
-    }
 }
 
 #[test]

@@ -1832,14 +1832,27 @@ pub struct FreePlate {
 /// The free plate (the clamp removed) started with `v_y = w ((x - 1)^2 - 1/3)`, near its first
 /// symmetric bending mode, at spacing `dx` with the overrides `extra`, for `t_end` us.
 pub fn free_plate(dx: Real, extra: &[String], t_end: Real) -> FreePlate {
-    let mut o = vec![
+    let mut o = free_plate_overrides(dx, t_end);
+    o.extend_from_slice(extra);
+    free_plate_of(case("stability_plate", &o))
+}
+
+/// The overrides that make the free plate of `cases/stability_plate.toml` at spacing `dx`,
+/// run for `t_end` us, before [`free_plate_of`] removes the clamp and sets the swing.
+pub fn free_plate_overrides(dx: Real, t_end: Real) -> Vec<String> {
+    vec![
         format!("simulation.spacing={dx}"),
         format!("simulation.end_time={t_end:e}"),
         "bodies.0.velocity=[0.0,0.0]".into(),
         "bodies.0.velocity_gradient=[[0.0,0.0],[0.0,0.0]]".into(),
-    ];
-    o.extend_from_slice(extra);
-    let mut case = case("stability_plate", &o);
+    ]
+}
+
+/// [`free_plate`] of a plate `case` (`cases/stability_plate.toml` with
+/// [`free_plate_overrides`] and any others): its first body alone, started in the mode, run to
+/// the case's end time.
+pub fn free_plate_of(mut case: Case) -> FreePlate {
+    let t_end = case.simulation.end_time;
     case.bodies.truncate(1);
     let w = 0.002;
     let field = move |x: &[Real], _body: i32| Some(vec![0.0, w * ((x[0] - 1.0).powi(2) - 1.0 / 3.0)]);
