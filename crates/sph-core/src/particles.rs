@@ -98,19 +98,27 @@ impl<const D: usize> Particles<D> {
         let mut order: Vec<usize> = (0..self.len()).filter(|&i| !is_boundary[i]).collect();
         self.active = order.len();
         order.extend((0..self.len()).filter(|&i| is_boundary[i]));
+        self.permute(&order);
+    }
+
+    /// Reorders the particles so that particle `k` becomes the one that was `order[k]`
+    /// (`order` a permutation of `0..len`); `active` is kept, so a permutation must keep the
+    /// evolving particles first.
+    pub fn permute(&mut self, order: &[usize]) {
+        assert_eq!(order.len(), self.len());
         fn permute<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
             *v = order.iter().map(|&i| v[i].clone()).collect();
         }
-        permute(&mut self.position, &order);
-        permute(&mut self.velocity, &order);
-        permute(&mut self.acceleration, &order);
-        permute(&mut self.mass, &order);
-        permute(&mut self.thermo, &order);
-        permute(&mut self.smoothing_length, &order);
-        permute(&mut self.body, &order);
-        permute(&mut self.material, &order);
+        permute(&mut self.position, order);
+        permute(&mut self.velocity, order);
+        permute(&mut self.acceleration, order);
+        permute(&mut self.mass, order);
+        permute(&mut self.thermo, order);
+        permute(&mut self.smoothing_length, order);
+        permute(&mut self.body, order);
+        permute(&mut self.material, order);
         if !self.viscosity_alpha.is_empty() {
-            permute(&mut self.viscosity_alpha, &order);
+            permute(&mut self.viscosity_alpha, order);
         }
     }
 }

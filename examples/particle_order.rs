@@ -1,0 +1,152 @@
+//! Experiment (issue 19): does a space-filling-curve particle order make a step faster?
+//!
+//! `cargo run --release --example particle_order -- [ROUNDS]` builds each scene four times: in
+//! the lattice order the geometry makes, shuffled at random, shuffled and sorted again by cell
+//! of one spacing in row order (x fastest), and sorted along a Morton curve over cells of one
+//! kernel support (`CELL=f`: cells of f h instead of 2 h), and steps the two in turn, a few steps each per round; it prints the median
+//! step time of each order and its ratio to the lattice order's.
+
+use std::time::Instant;
+
+use sph_core::case::Case;
+use sph_core::formulation::Conventional;
+use sph_core::kernel::CubicSpline;
+use sph_core::scene;
+use sph_core::Simulation;
+
+fn case(file: &str, sets: &[&str]) -> Case {
+    let path = format!("{}/cases/{file}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    Case::from_toml_str(&text, &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap()
+}
+
+/// The bits of `v` spread to every `D`-th place.
+fn spread(v: u64, d: usize) -> u64 {
+    let mut out = 0u64;
+    let bits = 64 / d;
+    for b in 0..bits {
+        out |= ((v >> b) & 1) << (b * d);
+    }
+    out
+}
+
+/// How the particles are ordered.
+#[derive(Clone, Copy, PartialEq)]
+enum Order {
+    Lattice,
+    Morton,
+    Shuffled,
+    /// Shuffled, then sorted by cell in row order (x fastest) over cells of one spacing.
+    Resorted,
+}
+
+fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, Conventional> {
+    let (mut p, materials) = scene::particles::<D>(case).unwrap();
+    if how == Order::Shuffled || how == Order::Resorted {
+        // Fisher-Yates within the evolving and within the boundary particles.
+        let mut rng = sph_core::random::SplitMix64::new(7, 0);
+        let mut order: Vec<usize> = (0..p.len()).collect();
+        for (lo, hi) in [(0, p.active), (p.active, p.len())] {
+            for k in (lo + 1..hi).rev() {
+                let j = lo + rng.below(k - lo + 1);
+                order.swap(k, j);
+            }
+        }
+        p.permute(&order);
+    }
+    if how == Order::Resorted {
+        let cell = p.smoothing_length.iter().cloned().fold(0.0, f64::max) / case.simulation.smoothing_length_factor;
+        let mut lo = [f64::INFINITY; D];
+        for x in &p.position {
+            for a in 0..D {
+                lo[a] = lo[a].min(x[a]);
+            }
+        }
+        let key = |i: usize| {
+            let x = &p.position[i];
+            let mut k = [0i64; D];
+            for a in 0..D {
+                k[D - 1 - a] = ((x[a] - lo[a]) / cell + 0.5).floor() as i64;
+            }
+            k
+        };
+        let mut order: Vec<usize> = (0..p.active).collect();
+        order.sort_by_key(|&i| key(i));
+        let mut rest: Vec<usize> = (p.active..p.len()).collect();
+        rest.sort_by_key(|&i| key(i));
+        order.extend(rest);
+        p.permute(&order);
+    }
+    if how == Order::Morton {
+        let factor: f64 = std::env::var("CELL").ok().and_then(|v| v.parse().ok()).unwrap_or(2.0);
+        let cell = factor * p.smoothing_length.iter().cloned().fold(0.0, f64::max);
+        let mut lo = [f64::INFINITY; D];
+        for x in &p.position {
+            for a in 0..D {
+                lo[a] = lo[a].min(x[a]);
+            }
+        }
+        let key = |i: usize| {
+            let x = &p.position[i];
+            (0..D).map(|a| spread(((x[a] - lo[a]) / cell) as u64, D) << a).fold(0, |k, b| k | b)
+        };
+        let mut order: Vec<usize> = (0..p.active).collect();
+        order.sort_by_key(|&i| key(i));
+        let mut rest: Vec<usize> = (p.active..p.len()).collect();
+        rest.sort_by_key(|&i| key(i));
+        order.extend(rest);
+        p.permute(&order);
+    }
+    Simulation::<D, CubicSpline, Conventional>::with_strength(
+        p,
+        materials,
+        scene::strengths(case),
+        scene::contact_pairs(case),
+        scene::walls::<D>(case),
+        scene::settings(case),
+    )
+    .unwrap()
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize) {
+    let mut sims = [
+        build::<D>(case, Order::Lattice),
+        build::<D>(case, Order::Morton),
+        build::<D>(case, Order::Shuffled),
+        build::<D>(case, Order::Resorted),
+    ];
+    let mut times = [vec![], vec![], vec![], vec![]];
+    for _ in 0..rounds {
+        for (k, sim) in sims.iter_mut().enumerate() {
+            let t = Instant::now();
+            for _ in 0..steps {
+                sim.step().unwrap();
+            }
+            times[k].push(t.elapsed().as_secs_f64() / steps as f64);
+        }
+    }
+    let m: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
+    println!(
+        "{name}: lattice order {:.2} ms/step, Morton {:.2} ({:.3}), shuffled {:.2} ({:.3}), shuffled and re-sorted by rows {:.2} ({:.3})",
+        1e3 * m[0],
+        1e3 * m[1],
+        m[1] / m[0],
+        1e3 * m[2],
+        m[2] / m[0],
+        1e3 * m[3],
+        m[3] / m[0]
+    );
+}
+
+fn main() {
+    let rounds: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(7);
+    let taylor = case("taylor_bar.toml", &["simulation.spacing=0.0275", "simulation.gradient_correction=none"]);
+    compare::<3>("taylor-bar-3d-51k", &taylor, rounds, 3);
+    let block = case("block.toml", &["simulation.spacing=0.0025"]);
+    compare::<2>("block-2d-128k", &block, rounds, 10);
+}
