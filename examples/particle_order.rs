@@ -55,7 +55,8 @@ fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, 
         p.permute(&order);
     }
     if how == Order::Resorted {
-        let cell = p.smoothing_length.iter().cloned().fold(0.0, f64::max) / case.simulation.smoothing_length_factor;
+        let cell =
+            p.smoothing_length.iter().cloned().fold(0.0, f64::max) / case.simulation.smoothing_length_factor;
         let mut lo = [f64::INFINITY; D];
         for x in &p.position {
             for a in 0..D {
@@ -145,7 +146,8 @@ fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize)
 
 fn main() {
     let rounds: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(7);
-    let taylor = case("taylor_bar.toml", &["simulation.spacing=0.0275", "simulation.gradient_correction=none"]);
+    let taylor =
+        case("taylor_bar.toml", &["simulation.spacing=0.0275", "simulation.gradient_correction=none"]);
     compare::<3>("taylor-bar-3d-51k", &taylor, rounds, 3);
     let block = case("block.toml", &["simulation.spacing=0.0025"]);
     compare::<2>("block-2d-128k", &block, rounds, 10);
