@@ -30,6 +30,29 @@ fn spread(v: u64, d: usize) -> u64 {
     out
 }
 
+/// Sorts the evolving and the boundary particles apart by `key` of their cell (integer
+/// coordinates over cells of side `cell`, centred on the lattice sites from the lower corner),
+/// stably.
+fn sort_by_cell<const D: usize, K: Ord>(
+    p: &mut sph_core::particles::Particles<D>,
+    cell: f64,
+    key: impl Fn([u64; D]) -> K,
+) {
+    let mut lo = [f64::INFINITY; D];
+    for x in &p.position {
+        for a in 0..D {
+            lo[a] = lo[a].min(x[a]);
+        }
+    }
+    let key_of = |i: usize| key(std::array::from_fn(|a| ((p.position[i][a] - lo[a]) / cell + 0.5) as u64));
+    let mut order: Vec<usize> = (0..p.active).collect();
+    order.sort_by_key(|&i| key_of(i));
+    let mut rest: Vec<usize> = (p.active..p.len()).collect();
+    rest.sort_by_key(|&i| key_of(i));
+    order.extend(rest);
+    p.permute(&order);
+}
+
 /// How the particles are ordered.
 #[derive(Clone, Copy, PartialEq)]
 enum Order {
@@ -54,49 +77,21 @@ fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, 
         }
         p.permute(&order);
     }
+    let h_max = p.smoothing_length.iter().cloned().fold(0.0, f64::max);
     if how == Order::Resorted {
-        let cell =
-            p.smoothing_length.iter().cloned().fold(0.0, f64::max) / case.simulation.smoothing_length_factor;
-        let mut lo = [f64::INFINITY; D];
-        for x in &p.position {
-            for a in 0..D {
-                lo[a] = lo[a].min(x[a]);
-            }
-        }
-        let key = |i: usize| {
-            let x = &p.position[i];
-            let mut k = [0i64; D];
-            for a in 0..D {
-                k[D - 1 - a] = ((x[a] - lo[a]) / cell + 0.5).floor() as i64;
-            }
+        // Cells of one spacing, in row order: the last axis slowest, x fastest.
+        let cell = h_max / case.simulation.smoothing_length_factor;
+        sort_by_cell(&mut p, cell, |c: [u64; D]| {
+            let mut k = c;
+            k.reverse();
             k
-        };
-        let mut order: Vec<usize> = (0..p.active).collect();
-        order.sort_by_key(|&i| key(i));
-        let mut rest: Vec<usize> = (p.active..p.len()).collect();
-        rest.sort_by_key(|&i| key(i));
-        order.extend(rest);
-        p.permute(&order);
+        });
     }
     if how == Order::Morton {
         let factor: f64 = std::env::var("CELL").ok().and_then(|v| v.parse().ok()).unwrap_or(2.0);
-        let cell = factor * p.smoothing_length.iter().cloned().fold(0.0, f64::max);
-        let mut lo = [f64::INFINITY; D];
-        for x in &p.position {
-            for a in 0..D {
-                lo[a] = lo[a].min(x[a]);
-            }
-        }
-        let key = |i: usize| {
-            let x = &p.position[i];
-            (0..D).map(|a| spread(((x[a] - lo[a]) / cell) as u64, D) << a).fold(0, |k, b| k | b)
-        };
-        let mut order: Vec<usize> = (0..p.active).collect();
-        order.sort_by_key(|&i| key(i));
-        let mut rest: Vec<usize> = (p.active..p.len()).collect();
-        rest.sort_by_key(|&i| key(i));
-        order.extend(rest);
-        p.permute(&order);
+        sort_by_cell(&mut p, factor * h_max, |c: [u64; D]| {
+            (0..D).map(|a| spread(c[a], D) << a).fold(0, |k, b| k | b)
+        });
     }
     Simulation::<D, CubicSpline, Conventional>::with_strength(
         p,
