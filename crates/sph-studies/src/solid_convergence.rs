@@ -41,7 +41,7 @@ use crate::taylor::{self, Gap, FE_LENGTH_MM, FE_RADIUS_MM};
 pub const BEGIN_MARKER: &str = "<!-- solid-convergence:begin -->";
 /// Closes the generated section of the markdown page.
 pub const END_MARKER: &str = "<!-- solid-convergence:end -->";
-/// How long the free plate swings [us]: two of its 37.3 us periods and a little more, so that
+/// How long the free plate swings (us): two of its 37.3 us periods and a little more, so that
 /// the period is measured over two upward crossings of the tip.
 pub const PLATE_END_TIME: Real = 80.0;
 /// The solid formulations.
@@ -57,10 +57,10 @@ pub struct SolidConvergenceArgs {
     /// The Taylor bar case.
     #[arg(long, default_value = "cases/taylor_bar.toml")]
     pub taylor: PathBuf,
-    /// Particle spacings of the plate [cm], comma-separated; `none` skips the plate.
+    /// Particle spacings of the plate (cm), comma-separated; `none` skips the plate.
     #[arg(long, value_delimiter = ',', default_value = "0.04,0.02,0.01,0.005")]
     pub plate_spacings: Vec<String>,
-    /// Particle spacings of the Taylor bar [cm], comma-separated; `none` skips the bar.
+    /// Particle spacings of the Taylor bar (cm), comma-separated; `none` skips the bar.
     #[arg(long, value_delimiter = ',', default_value = "0.08,0.057,0.04")]
     pub taylor_spacings: Vec<String>,
     /// Formulations, comma-separated.
@@ -103,24 +103,24 @@ impl Problem {
 pub enum Measured {
     /// The free plate.
     Plate {
-        /// Its period [us], if it swung through two upward crossings.
+        /// Its period (us), if it swung through two upward crossings.
         period: Option<Real>,
         /// Largest change of the total energy over the initial kinetic energy.
         energy: Real,
     },
     /// The Taylor bar.
     Taylor {
-        /// Final length [mm].
+        /// Final length (mm).
         length: Real,
-        /// Final face radius [mm].
+        /// Final face radius (mm).
         radius: Real,
-        /// The foot's radius profile [mm], layer by layer from the wall.
+        /// The foot's radius profile (mm), layer by layer from the wall.
         profile: Vec<Real>,
         /// The largest gap inside the foot.
         gap: Gap,
         /// Total energy change over the initial total energy.
         energy: Real,
-        /// The slice |y| < dx of the foot (x, z) [mm], for the picture: the two rows of the
+        /// The slice |y| < dx of the foot (x, z) (mm), for the picture: the two rows of the
         /// lattice nearest the axis.
         slice: Vec<(Real, Real)>,
     },
@@ -133,13 +133,13 @@ pub struct Run {
     pub problem: Problem,
     /// The formulation.
     pub formulation: String,
-    /// Particle spacing [cm].
+    /// Particle spacing (cm).
     pub spacing: Real,
     /// Evolving particles.
     pub particles: usize,
     /// Steps taken.
     pub steps: u64,
-    /// Wall time of the solver [s].
+    /// Wall time of the solver (s).
     pub wall_seconds: Real,
     /// What it measured, or why it stopped.
     pub outcome: Result<Measured, String>,
@@ -162,7 +162,7 @@ impl Run {
     }
 }
 
-/// The free plate's reference period [us]: thin-plate theory times Timoshenko's factor.
+/// The free plate's reference period (us): thin-plate theory times Timoshenko's factor.
 pub fn plate_reference() -> Real {
     free_plate_theory() * timoshenko_factor(4.730)
 }

@@ -22,15 +22,15 @@ use sph_core::case::Case;
 use sph_core::scene::{self, State};
 use sph_core::Real;
 
-/// The bar's initial length [mm].
+/// The bar's initial length (mm).
 pub const LENGTH0_MM: Real = 32.4;
-/// The bar's initial radius [mm].
+/// The bar's initial radius (mm).
 pub const RADIUS0_MM: Real = 3.2;
-/// The finite-element final length [mm]: the references quote 21.42 to 21.48 mm.
+/// The finite-element final length (mm): the references quote 21.42 to 21.48 mm.
 pub const FE_LENGTH_MM: Real = 21.45;
-/// The finite-element final radius of the impact face [mm].
+/// The finite-element final radius of the impact face (mm).
 pub const FE_RADIUS_MM: Real = 7.12;
-/// The height above the wall [cm] of the foot searched for gaps (2.4 mm: the six layers of the
+/// The height above the wall (cm) of the foot searched for gaps (2.4 mm: the six layers of the
 /// case's 0.4 mm lattice over which the foot is wider than the shank).
 pub const FOOT_HEIGHT: Real = 0.24;
 /// The gap (in dx) from which a point counts as inside a hole: a ball of 1.5 dx holds about 14
@@ -38,13 +38,13 @@ pub const FOOT_HEIGHT: Real = 0.24;
 /// stretched 2 x 1 x 0.5).
 pub const HOLE_GAP: Real = 1.5;
 
-/// Length [mm] of the bar in `s`, particle spacing `dx` [cm].
+/// Length (mm) of the bar in `s`, particle spacing `dx` (cm).
 pub fn length_mm(s: &State, dx: Real) -> Real {
     let top = (0..s.active).map(|i| s.position()[3 * i + 2]).fold(Real::NEG_INFINITY, Real::max);
     10.0 * (top + 0.5 * dx)
 }
 
-/// The largest distance from the axis of a particle in the face layer [cm].
+/// The largest distance from the axis of a particle in the face layer (cm).
 pub fn face_reach(s: &State, dx: Real) -> Real {
     let z = |i: usize| s.position()[3 * i + 2];
     let bottom = (0..s.active).map(z).fold(Real::INFINITY, Real::min);
@@ -54,9 +54,9 @@ pub fn face_reach(s: &State, dx: Real) -> Real {
         .fold(0.0, Real::max)
 }
 
-/// The radius profile [mm] of the particles at `positions` (x, y, z of each, flat): the largest
+/// The radius profile (mm) of the particles at `positions` (x, y, z of each, flat): the largest
 /// distance from the axis of the particle centres in each layer `[k dx, (k + 1) dx)` above the
-/// wall, for the layers below `height` [cm].
+/// wall, for the layers below `height` (cm).
 pub fn profile_mm(positions: &[Real], dx: Real, height: Real) -> Vec<Real> {
     let layers = (height / dx).round().max(1.0) as usize;
     let mut r = vec![0.0; layers];
@@ -74,9 +74,9 @@ pub fn profile_mm(positions: &[Real], dx: Real, height: Real) -> Vec<Real> {
 pub struct Gap {
     /// Distance from the point to the nearest particle centre, over dx.
     pub size: Real,
-    /// The point's distance from the axis [mm].
+    /// The point's distance from the axis (mm).
     pub radius_mm: Real,
-    /// The point's height above the wall [mm].
+    /// The point's height above the wall (mm).
     pub height_mm: Real,
     /// The fraction of the sampled foot volume farther than [`HOLE_GAP`] dx from every particle.
     pub hole_fraction: Real,
@@ -161,9 +161,9 @@ pub struct TaylorRun {
     pub particles: usize,
     /// Steps taken.
     pub steps: u64,
-    /// Wall time of the solver alone (build and advance) [s].
+    /// Wall time of the solver alone (build and advance) (s).
     pub wall_seconds: Real,
-    /// (time [us], length [mm], face radius [mm]) at t = 0 and every sampling interval.
+    /// (time in us, length in mm, face radius in mm) at t = 0 and every sampling interval.
     pub history: Vec<(Real, Real, Real)>,
     /// Largest plastic strain at the end.
     pub max_plastic_strain: Real,
@@ -171,22 +171,22 @@ pub struct TaylorRun {
     pub energy: (Real, Real),
     /// Mean axial velocity at the end [cm/us].
     pub final_axial_velocity: Real,
-    /// The particle spacing [cm].
+    /// The particle spacing (cm).
     pub spacing: Real,
     /// The state at the end.
     pub last: State,
 }
 
 impl TaylorRun {
-    /// The final length [mm].
+    /// The final length (mm).
     pub fn length(&self) -> Real {
         self.history.last().map_or(Real::NAN, |h| h.1)
     }
-    /// The final face radius [mm].
+    /// The final face radius (mm).
     pub fn radius(&self) -> Real {
         self.history.last().map_or(Real::NAN, |h| h.2)
     }
-    /// The foot's final radius profile [mm], layer by layer from the wall (see [`profile_mm`]).
+    /// The foot's final radius profile (mm), layer by layer from the wall (see [`profile_mm`]).
     pub fn profile(&self) -> Vec<Real> {
         profile_mm(self.evolving_positions(), self.spacing, FOOT_HEIGHT)
     }
