@@ -34,15 +34,7 @@ use std::time::{Duration, Instant};
 fn simulation<const D: usize, K: Kernel, F: Discretisation>(case: &Case) -> Simulation<D, K, F> {
     assert_eq!(case.simulation.dimension, D);
     let (particles, materials) = scene::particles::<D>(case).expect("particles");
-    Simulation::with_strength(
-        particles,
-        materials,
-        scene::strengths(case),
-        scene::contact_pairs(case),
-        scene::walls::<D>(case),
-        scene::settings(case),
-    )
-    .expect("a physical initial state")
+    scene::simulation_of::<D, K, F>(case, particles, materials).expect("a physical initial state")
 }
 
 /// `settle` steps, so that the flow has formed.

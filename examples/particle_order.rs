@@ -93,15 +93,7 @@ fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, 
             (0..D).map(|a| spread(c[a], D) << a).fold(0, |k, b| k | b)
         });
     }
-    Simulation::<D, CubicSpline, Conventional>::with_strength(
-        p,
-        materials,
-        scene::strengths(case),
-        scene::contact_pairs(case),
-        scene::walls::<D>(case),
-        scene::settings(case),
-    )
-    .unwrap()
+    scene::simulation_of::<D, CubicSpline, Conventional>(case, p, materials).unwrap()
 }
 
 fn median(v: &mut [f64]) -> f64 {

@@ -24,7 +24,6 @@ use sph_core::case::Case;
 use sph_core::formulation::Conventional;
 use sph_core::kernel::{CubicSpline, Kernel};
 use sph_core::scene;
-use sph_core::Simulation;
 
 const N: usize = 1 << 25;
 
@@ -89,15 +88,8 @@ fn case(file: &str, sets: &[&str]) -> Case {
 /// Seconds per step (median of 5 after 3), listed pairs and pairs within the support.
 fn pair_cost<const D: usize>(case: &Case) -> (f64, usize, usize) {
     let (particles, materials) = scene::particles::<D>(case).expect("particles");
-    let mut sim = Simulation::<D, CubicSpline, Conventional>::with_strength(
-        particles,
-        materials,
-        scene::strengths(case),
-        scene::contact_pairs(case),
-        scene::walls::<D>(case),
-        scene::settings(case),
-    )
-    .expect("a physical start");
+    let mut sim = scene::simulation_of::<D, CubicSpline, Conventional>(case, particles, materials)
+        .expect("a physical start");
     for _ in 0..3 {
         sim.step().expect("stable");
     }

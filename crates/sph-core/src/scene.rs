@@ -330,6 +330,25 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(
     Ok(Box::new(sim))
 }
 
+/// A concrete simulation of `case`'s materials, strength, contact, walls and settings from
+/// `particles` built (and perhaps changed) by the caller: what [`build`] does after its
+/// particles, for code that needs the typed simulation (the studies, benches, experiments on
+/// particle order). The caller validates the case and applies any summation start.
+pub fn simulation_of<const D: usize, K: Kernel, F: Discretisation>(
+    case: &Case,
+    particles: Particles<D>,
+    materials: Vec<Eos>,
+) -> Result<Simulation<D, K, F>, Instability> {
+    Simulation::with_strength(
+        particles,
+        materials,
+        strengths(case),
+        contact_pairs(case),
+        walls::<D>(case),
+        settings(case),
+    )
+}
+
 /// Replaces the active particles' densities by their summation densities, keeping each body's
 /// given pressure (or internal energy); in a body with a smoothed interface, each particle's own
 /// pressure; in a listed body, each particle's own internal energy or pressure where the list

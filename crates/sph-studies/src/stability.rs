@@ -149,7 +149,7 @@ pub struct Typed<'a> {
 
 /// Builds `case` as a concrete simulation, so that the moving-frame term can be measured (and
 /// switched off), and with an optional velocity field. Without options it equals
-/// [`scene::build`] bit for bit (`tests/stability_riemann.rs` checks).
+/// [`scene::build`] bit for bit (`tests/stability_shocks.rs` checks).
 pub fn typed(case: &Case, options: &Typed) -> Result<Box<dyn Measured>, String> {
     case.validate().map_err(|e| e.to_string())?;
     if case.simulation.kernel != KernelName::CubicSpline {
@@ -196,15 +196,8 @@ fn typed_run<const D: usize, F: Discretisation>(
         scene::start_from_summation_density::<D, CubicSpline>(case, &mut particles, &materials);
     }
     let contact = scene::contact_pairs(case);
-    let sim = Simulation::<D, CubicSpline, F>::with_strength(
-        particles,
-        materials,
-        scene::strengths(case),
-        contact.clone(),
-        scene::walls::<D>(case),
-        scene::settings(case),
-    )
-    .map_err(|e| format!("the initial state is not physical: {e}"))?;
+    let sim = scene::simulation_of::<D, CubicSpline, F>(case, particles, materials)
+        .map_err(|e| format!("the initial state is not physical: {e}"))?;
     let solid = case.materials.iter().any(|m| m.strength.is_some());
     Ok(Box::new(TypedRun { sim, solid, contact }))
 }
