@@ -76,6 +76,9 @@ pub struct Summary {
     pub snapshots: Vec<PathBuf>,
     /// Wall-clock seconds spent writing snapshots (with the XDMF index) and restart folders.
     pub output_seconds: f64,
+    /// Neighbour-list rebuilds during this invocation's steps (the build at its start not
+    /// counted).
+    pub list_builds: u64,
 }
 
 impl Summary {
@@ -220,6 +223,7 @@ fn drive(
 ) -> Result<Summary, RunError> {
     let start = Instant::now();
     let first_step = solver.steps();
+    let first_builds = solver.list_builds();
     let initial = solver.diagnostics();
     let end = case.simulation.end_time;
     let max_steps = case.simulation.max_steps.unwrap_or(u64::MAX);
@@ -277,6 +281,7 @@ fn drive(
         energy: (initial.total_energy(), last.total_energy()),
         snapshots: output.written.clone(),
         output_seconds: output.seconds,
+        list_builds: solver.list_builds() - first_builds,
     })
 }
 

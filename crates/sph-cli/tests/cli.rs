@@ -458,10 +458,11 @@ fn every_case_in_the_repository_checks_and_takes_its_first_steps() {
 }
 
 /// `--set simulation.formulation=total-lagrangian` runs every case whose bodies are all solids,
-/// and is refused, naming the key, by every case with a fluid body.
+/// and is refused, naming the key, by every case with a fluid body, and by the solid case with
+/// Monaghan's artificial stress (which a total-Lagrangian kernel does not need), naming that.
 #[test]
 fn total_lagrangian_runs_every_solid_case() {
-    let mut solids = vec![];
+    let (mut solids, mut with_artificial_stress) = (vec![], vec![]);
     for entry in std::fs::read_dir(repo().join("cases")).unwrap() {
         let case = entry.unwrap().path();
         if case.extension().is_none_or(|e| e != "toml") {
@@ -481,6 +482,9 @@ fn total_lagrangian_runs_every_solid_case() {
         let name = case.file_stem().unwrap().to_string_lossy().to_string();
         if o.status.success() {
             solids.push(name);
+        } else if stderr(&o).contains("remove [artificial_stress]") {
+            assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+            with_artificial_stress.push(name);
         } else {
             assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
             assert!(
@@ -501,6 +505,7 @@ fn total_lagrangian_runs_every_solid_case() {
         "taylor_bar",
     ];
     assert_eq!(solids, expected);
+    assert_eq!(with_artificial_stress, ["impact3d"]);
 }
 
 /// Pairing is reported: the bar stretched at 0.02 /us pairs (tests/stability_tension.rs), and the

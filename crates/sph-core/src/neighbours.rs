@@ -12,7 +12,11 @@
 //! rather than the support of the largest `h` in the scene. Where `h` varies (an equal-mass shock
 //! tube, h eight times larger in the light gas) the dense side then lists a fraction of the
 //! pairs; the pair loops skip the pairs beyond `K h_ij` anyway, so the sums are the same bit for
-//! bit. The list is rebuilt when `K max_i (h_i - h_i^build) + 2 max displacement` exceeds the skin.
+//! bit. The skin is one length for all, a fraction of the largest initial support. The list is
+//! rebuilt when `2 max_i (d_i + K (h_i - h_i^build) / 2)` exceeds it, `d_i` a particle's
+//! displacement since the build. (A skin proportional to each particle's own support was tried
+//! and measured: it lists fewer pairs where `h` is small, but the fast gas behind a shock has the
+//! smallest `h`, so its share ran out every step; docs/performance.md has the numbers.)
 //!
 //! # References
 //! - Hockney R W, Eastwood J W, *Computer Simulation Using Particles*, McGraw-Hill (1981):
@@ -56,6 +60,7 @@ pub struct NeighbourSearch<const D: usize> {
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
     counts: Vec<usize>,
+    rows: parallel::RowBuffers<u32>,
     reference: Vec<Vector<D>>,
     /// The smoothing lengths at the last build, when the list was built per pair.
     h_reference: Vec<Real>,
@@ -120,9 +125,13 @@ impl<const D: usize> NeighbourSearch<D> {
 
     /// As [`NeighbourSearch::update`], for a list of each pair's own support (see
     /// [`NeighbourSearch::build_per_pair`]). A pair missing from the list was at least
-    /// `K h_ij + skin` apart at the last build (`h` then); it is still beyond `K h_ij` now while
-    /// `K max_i (h_i - h_i^build) + 2 max displacement <= skin`, the test here. The grid's cells
-    /// are sized for the largest pair radius, `K max h + skin`. Returns whether it rebuilt.
+    /// `K h_ij + skin` apart at the last build (`h` then); it is closer now by at most
+    /// `d_i + d_j` (the displacements since), and its support has grown by `K (dh_i + dh_j) / 2`,
+    /// so it is still beyond its support while `a_i + a_j <= skin`, `a_i = d_i + K dh_i / 2`.
+    /// The test here is `2 max_i a_i <= skin`, per particle: a fast particle whose `h` shrinks
+    /// (gas behind a shock) and a slow one whose `h` grows (a rarefaction) no longer add up as if
+    /// they were the same particle, as `2 max d + K max dh` had them. The grid's cells are sized
+    /// for the largest pair radius, `K max h + skin`. Returns whether it rebuilt.
     pub fn update_per_pair(
         &mut self,
         positions: &[Vector<D>],
@@ -133,11 +142,12 @@ impl<const D: usize> NeighbourSearch<D> {
             || self.h_reference.len() != positions.len()
             || self.list.rows() != active
             || {
-                let (reference, h0, h) = (&self.reference, &self.h_reference, support.h);
-                let moved =
-                    parallel::max_of(positions.len(), |i| (positions[i] - reference[i]).norm_squared());
-                let grown = parallel::max_of(positions.len(), |i| h[i] - h0[i]).max(0.0);
-                support.support_factor * grown + 2.0 * moved.sqrt() > self.skin
+                let (reference, h0, h, k) =
+                    (&self.reference, &self.h_reference, support.h, support.support_factor);
+                let reach = parallel::max_of(positions.len(), |i| {
+                    (positions[i] - reference[i]).norm() + 0.5 * k * (h[i] - h0[i])
+                });
+                2.0 * reach > self.skin
             };
         if stale {
             self.build_per_pair(positions, active, support);
@@ -199,54 +209,39 @@ impl<const D: usize> NeighbourSearch<D> {
             self.counts[c] += 1;
         }
 
-        // Two passes over the candidates: count, then fill, each row written by one iteration.
+        // One pass over the candidates, each row written by one iteration.
         let r2 = self.radius * self.radius;
         let skin = self.skin;
         let (cell_start, sorted) = (&self.cell_start, &self.sorted);
-        let visit = |i: usize, found: &mut dyn FnMut(u32)| {
-            let xi = &positions[i];
-            grid.for_each_cell_around(xi, |cell| {
-                for &j in &sorted[cell_start[cell]..cell_start[cell + 1]] {
-                    let d2 = (xi - positions[j as usize]).norm_squared();
-                    let within = match per_pair {
-                        None => d2 < r2,
-                        Some(s) => {
-                            let reach = s.support_factor * 0.5 * (s.h[i] + s.h[j as usize]) + skin;
-                            d2 < reach * reach
+        parallel::collect_rows(
+            active,
+            &mut self.rows,
+            &mut self.list.offsets,
+            &mut self.list.indices,
+            |i, out| {
+                let start = out.len();
+                let xi = &positions[i];
+                grid.for_each_cell_around(xi, |cell| {
+                    for &j in &sorted[cell_start[cell]..cell_start[cell + 1]] {
+                        let d2 = (xi - positions[j as usize]).norm_squared();
+                        let within = match per_pair {
+                            None => d2 < r2,
+                            Some(s) => {
+                                let reach = s.support_factor * 0.5 * (s.h[i] + s.h[j as usize]) + skin;
+                                d2 < reach * reach
+                            }
+                        };
+                        if j as usize != i && within {
+                            out.push(j);
                         }
-                    };
-                    if j as usize != i && within {
-                        found(j);
                     }
-                }
-            });
-        };
-        self.counts.resize(active, 0);
-        parallel::for_each_mut(&mut self.counts[..active], |i, count| {
-            let mut c = 0;
-            visit(i, &mut |_| c += 1);
-            *count = c;
-        });
-        self.list.offsets.clear();
-        self.list.offsets.reserve(active + 1);
-        self.list.offsets.push(0);
-        let mut total = 0;
-        for &c in &self.counts[..active] {
-            total += c;
-            self.list.offsets.push(total);
-        }
-        self.list.indices.resize(total, 0);
-        parallel::fill_rows(&mut self.list.indices, &self.list.offsets, |i, row| {
-            let mut k = 0;
-            visit(i, &mut |j| {
-                row[k] = j;
-                k += 1;
-            });
-            // Rows in index order: the pair sums then add the same terms in the same order
-            // whenever the list was built, so a restarted run repeats the uninterrupted one bit
-            // for bit (pairs in the skin contribute nothing).
-            row.sort_unstable();
-        });
+                });
+                // Rows in index order: the pair sums then add the same terms in the same order
+                // whenever the list was built, so a restarted run repeats the uninterrupted one bit
+                // for bit (pairs in the skin contribute nothing).
+                out[start..].sort_unstable();
+            },
+        );
     }
 }
 
@@ -471,5 +466,54 @@ mod tests {
         // By more: a rebuild, though the largest h (which sets the uniform radius) is unchanged.
         h[small] += 0.7 * skin / k;
         assert!(search.update_per_pair(&x, active, support(&h)));
+    }
+
+    /// The per-particle rebuild test never keeps a list that misses a pair within its current
+    /// support: particles drift and their `h` grows or shrinks at random, and whenever the test
+    /// keeps the list, every pair closer than `K h_ij` now is in it. And it keeps the list where
+    /// the old test, `2 max d + K max dh`, rebuilt: one particle moving fast while its `h` shrinks
+    /// and another standing still while its `h` grows.
+    #[test]
+    fn the_per_particle_rebuild_test_keeps_only_lists_that_hold_every_pair() {
+        let (k, skin, n) = (2.0, 0.02, 1500);
+        let mut seed = 5;
+        let x0: Vec<Vector<2>> = (0..n).map(|_| Vector::<2>::from_fn(|_, _| lcg(&mut seed))).collect();
+        let h0: Vec<Real> = x0.iter().map(|p| 0.02 + 0.03 * p[1]).collect();
+        let (mut kept, mut rebuilt) = (0, 0);
+        for trial in 0..200 {
+            let mut search = NeighbourSearch::<2>::new(k * 0.05, skin);
+            search.build_per_pair(&x0, n, PairSupport { h: &h0, support_factor: k });
+            // Motion and growth in turn dominate, each up to about the skin's worth.
+            let (moves, grows) = (0.15 * skin * (trial % 4) as Real, 0.6 * skin / k * (trial % 3) as Real);
+            let x: Vec<Vector<2>> = x0
+                .iter()
+                .map(|p| p + Vector::<2>::from_fn(|_, _| moves * (2.0 * lcg(&mut seed) - 1.0)))
+                .collect();
+            let h: Vec<Real> = h0.iter().map(|&h| h + grows * (2.0 * lcg(&mut seed) - 0.5)).collect();
+            if search.update_per_pair(&x, n, PairSupport { h: &h, support_factor: k }) {
+                rebuilt += 1;
+                continue;
+            }
+            kept += 1;
+            for i in 0..n {
+                for j in (0..n).filter(|&j| j != i && (x[i] - x[j]).norm() < k * 0.5 * (h[i] + h[j])) {
+                    assert!(
+                        search.list().of(i).contains(&(j as u32)),
+                        "trial {trial}: pair ({i}, {j}) missing"
+                    );
+                }
+            }
+        }
+        assert!(kept > 20 && rebuilt > 20, "both outcomes tested: {kept} kept, {rebuilt} rebuilt");
+        // Particle 0 moves 0.3 skin while its h shrinks by 0.3 skin / K; particle 1 stands while
+        // its h grows by 0.3 skin / K. Per particle: 2 max(0.3 - 0.15, 0.15) = 0.3 skin, kept; the
+        // old test: 2 x 0.3 + 0.3 = 0.9 skin, kept too, so push each to 0.45: 0.45 kept, 1.35 not.
+        let mut search = NeighbourSearch::<2>::new(k * 0.05, skin);
+        search.build_per_pair(&x0, n, PairSupport { h: &h0, support_factor: k });
+        let (mut x, mut h) = (x0.clone(), h0.clone());
+        x[0][0] += 0.45 * skin;
+        h[0] -= 0.45 * skin / k;
+        h[1] += 0.45 * skin / k;
+        assert!(!search.update_per_pair(&x, n, PairSupport { h: &h, support_factor: k }));
     }
 }

@@ -196,26 +196,51 @@ where
     partial.into_iter().fold(0.0, Real::max)
 }
 
-/// Fills the rows of a compressed-sparse-row array in parallel: row `i` occupies
-/// `values[offsets[i]..offsets[i + 1]]` and is written by `fill(i, row)` alone.
-pub fn fill_rows<T, F>(values: &mut [T], offsets: &[usize], fill: F)
-where
-    T: Send + Sync,
-    F: Fn(usize, &mut [T]) + Sync + Send,
+/// The per-task buffers of [`collect_rows`], kept between calls so that a rebuild allocates
+/// nothing once they have grown to the largest list seen.
+#[derive(Clone, Debug, Default)]
+pub struct RowBuffers<T> {
+    /// Each task's values and row lengths, in row order.
+    parts: Vec<(Vec<T>, Vec<usize>)>,
+}
+
+/// Builds a compressed-sparse-row array in one parallel pass: `fill(i, out)` pushes row `i`'s
+/// values onto `out` (a task's buffer, rows `i` in increasing order), then the tasks' buffers
+/// are joined into `values`, with `offsets[i]..offsets[i + 1]` row `i`. Each row is computed
+/// once, by one iteration, so the result does not depend on the thread count. (The two-pass
+/// way, counting the rows, then filling them in place, visits every candidate twice; joining
+/// the buffers costs one copy of the values instead.)
+pub fn collect_rows<T, F>(
+    rows: usize,
+    buffers: &mut RowBuffers<T>,
+    offsets: &mut Vec<usize>,
+    values: &mut Vec<T>,
+    fill: F,
+) where
+    T: Copy + Send + Sync,
+    F: Fn(usize, &mut Vec<T>) + Sync + Send,
 {
-    let rows = offsets.len().saturating_sub(1);
-    assert!(offsets.windows(2).all(|w| w[0] <= w[1]) && offsets.last().is_none_or(|&e| e <= values.len()));
-    let base = SharedMut(values.as_mut_ptr(), values.len());
-    run(rows, &|range| {
-        for i in range {
-            let (start, end) = (offsets[i], offsets[i + 1]);
-            // SAFETY: the offsets are non-decreasing and bounded by `values.len()` (asserted
-            // above), so the rows are disjoint, in-bounds ranges and each is handed to exactly
-            // one iteration; `values` is mutably borrowed for the whole call.
-            let row = unsafe { std::slice::from_raw_parts_mut(base.ptr().add(start), end - start) };
-            fill(i, row);
+    let (tasks, size) = split(rows);
+    buffers.parts.resize_with(tasks, Default::default);
+    for_each_mut(&mut buffers.parts[..tasks], |t, (part, lengths)| {
+        part.clear();
+        lengths.clear();
+        for i in t * size..((t + 1) * size).min(rows) {
+            let before = part.len();
+            fill(i, part);
+            lengths.push(part.len() - before);
         }
     });
+    offsets.clear();
+    offsets.reserve(rows + 1);
+    offsets.push(0);
+    values.clear();
+    for (part, lengths) in &buffers.parts[..tasks] {
+        for &n in lengths {
+            offsets.push(offsets[offsets.len() - 1] + n);
+        }
+        values.extend_from_slice(part);
+    }
 }
 
 /// A slice's pointer and length that may cross threads, for loops whose iterations touch
@@ -231,12 +256,6 @@ impl<T> Clone for SharedMut<T> {
 impl<T> Copy for SharedMut<T> {}
 
 impl<T> SharedMut<T> {
-    /// The pointer (a method, so that closures capture the whole, `Sync` value).
-    #[inline(always)]
-    fn ptr(self) -> *mut T {
-        self.0
-    }
-
     /// Element `i`.
     ///
     /// # Safety
@@ -258,12 +277,21 @@ unsafe impl<T: Send> Sync for SharedMut<T> {}
 mod tests {
     use super::*;
 
+    /// Rows of every length (empty ones too) land in order, whatever the row count and so the
+    /// task count, and the buffers are reused by a second, shorter call.
     #[test]
-    fn fill_rows_writes_each_row_once() {
-        let offsets = [0usize, 0, 3, 4, 10];
-        let mut v = vec![usize::MAX; 10];
-        fill_rows(&mut v, &offsets, |i, row| row.iter_mut().for_each(|x| *x = i));
-        assert_eq!(v, vec![1, 1, 1, 2, 3, 3, 3, 3, 3, 3]);
+    fn collect_rows_joins_each_row_once_in_order() {
+        let (mut buffers, mut offsets, mut values) = (RowBuffers::default(), Vec::new(), Vec::new());
+        for rows in [5000, 0, 1, 513, 4] {
+            collect_rows(rows, &mut buffers, &mut offsets, &mut values, |i, out| {
+                out.extend((0..i % 4).map(|_| i))
+            });
+            assert_eq!(offsets.len(), rows + 1);
+            assert_eq!(*offsets.last().unwrap(), values.len());
+            for i in 0..rows {
+                assert_eq!(&values[offsets[i]..offsets[i + 1]], &vec![i; i % 4][..], "{rows} rows, row {i}");
+            }
+        }
     }
 
     #[test]

@@ -54,6 +54,9 @@ pub trait Solver: Send {
     fn active(&self) -> usize;
     /// Directed neighbour pairs in the current list.
     fn pairs(&self) -> usize;
+    /// How many times the neighbour list has been built since the solver was made (the first
+    /// build included): the skin's trade of rebuilds against listed pairs, as a run sees it.
+    fn list_builds(&self) -> u64;
     /// One step of the stable size.
     fn step(&mut self) -> Result<(), Instability>;
     /// One step towards `t_end`, landing on it exactly; whether `t_end` is still ahead.
@@ -104,6 +107,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
     }
     fn pairs(&self) -> usize {
         self.neighbours().list().pairs()
+    }
+    fn list_builds(&self) -> u64 {
+        self.neighbours().builds()
     }
     fn step(&mut self) -> Result<(), Instability> {
         Simulation::step(self)

@@ -506,8 +506,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             pair_support::<D, K>(&self.particles),
         );
         self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
-        self.adapt_smoothing_lengths(dt);
-        self.next_dt = self.scheme.update(&mut self.particles, dt);
+        self.next_dt = self.scheme.update(&mut self.particles, dt, &self.h_cap);
         self.step_viscosity_switch(dt);
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
@@ -592,19 +591,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// The rigid walls.
     pub fn walls(&self) -> &[Wall<D>] {
         &self.walls
-    }
-
-    /// With adaptive smoothing, `h^{n+1} = eta (m / rho^{n+1})^(1/D)`, capped.
-    fn adapt_smoothing_lengths(&mut self, dt: Real) {
-        let Some(eta) = self.settings.adaptive_smoothing else { return };
-        let active = self.particles.active;
-        let kin = self.scheme.kinematics();
-        let p = &mut self.particles;
-        let (thermo, mass, cap) = (&p.thermo, &p.mass, &self.h_cap);
-        parallel::for_each_mut(&mut p.smoothing_length[..active], |i, h| {
-            let rho = thermo[i].density + dt * kin[i].density_rate;
-            *h = (eta * (mass[i] / rho).abs().powf(1.0 / D as Real)).min(cap[i]);
-        });
     }
 
     /// The deviatoric stress and plastic strain of a solid scene.

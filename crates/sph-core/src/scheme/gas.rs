@@ -100,8 +100,17 @@ impl<const D: usize> Core<D> {
         };
     }
 
-    fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
+    /// The one loop after the kinematics: `h^{n+1}` (with adaptive smoothing), density, energy,
+    /// pressure, sound speed and the stable step, particle by particle.
+    fn update(
+        &mut self,
+        particles: &mut Particles<D>,
+        dt: Real,
+        signal_factor: Real,
+        h_cap: &[Real],
+    ) -> Real {
         let active = self.active;
+        let adaptive = self.settings.adaptive_smoothing;
         let vnr = self.settings.viscosity.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
         let symmetric = self.settings.energy == EnergyForm::Symmetric;
@@ -109,15 +118,20 @@ impl<const D: usize> Core<D> {
         let materials = &self.materials;
         let kin = &self.kinematics;
         let p = particles;
-        let (h, material) = (&p.smoothing_length, &p.material);
-        parallel::for_each_mut2(&mut p.thermo[..active], &mut self.stable_dt, |i, th, stable| {
+        let (mass, material) = (&p.mass, &p.material);
+        let rows = (&mut p.thermo[..active], &mut self.stable_dt[..], &mut p.smoothing_length[..active]);
+        parallel::for_each_row(rows, |i, (th, stable, h)| {
             let eos = &materials[material[i] as usize];
             let k = &kin[i];
             let rho_old = th.density;
             let rho = rho_old + dt * k.density_rate;
+            if let Some(eta) = adaptive {
+                *h = super::adapted_smoothing_length::<D>(eta, mass[i], rho, h_cap[i]);
+            }
+            let h = *h;
             let rho_mid = 0.5 * (rho_old + rho);
             let div_v = -k.density_rate / rho_old;
-            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
+            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h));
             let e = if symmetric {
                 // The symmetric pair sum already holds the (lagged) pressure work.
                 th.internal_energy + dt * k.pair_energy_rate
@@ -131,7 +145,7 @@ impl<const D: usize> Core<D> {
             let c = eos.sound_speed(rho, e, pressure);
             *th = Thermo { density: rho, internal_energy: e, pressure, sound_speed: c, viscous_pressure: q };
             let speed = k.max_relative_speed + signal_factor * c;
-            *stable = stable_step(courant, h[i], c, speed, div_v, &viscosity);
+            *stable = stable_step(courant, h, c, speed, div_v, &viscosity);
         });
         self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
     }
@@ -176,9 +190,9 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         &self.core.kinematics
     }
 
-    fn update(&mut self, particles: &mut Particles<D>, dt: Real) -> Real {
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real, h_cap: &[Real]) -> Real {
         let factor = self.rates.signal_factor() + self.forces.signal_factor();
-        self.core.update(particles, dt, factor)
+        self.core.update(particles, dt, factor, h_cap)
     }
 
     fn forces(

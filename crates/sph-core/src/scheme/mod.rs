@@ -21,6 +21,7 @@
 
 use crate::neighbours::NeighbourList;
 use crate::pair::PairTerm;
+use crate::parallel;
 use crate::particles::Particles;
 use crate::simulation::Settings;
 use crate::types::{Real, Vector};
@@ -79,8 +80,11 @@ pub trait Scheme<const D: usize>: Send + Sync {
     fn kinematics(&self) -> &[Kinematics];
 
     /// The state at `t^{n+1}` from the rates (density, energy, pressure, sound speed, and the
-    /// stress of a solid), and each evolving particle's stable step; returns the smallest.
-    fn update(&mut self, particles: &mut Particles<D>, dt: Real) -> Real;
+    /// stress of a solid), and each evolving particle's stable step; returns the smallest. With
+    /// adaptive smoothing (the settings' `adaptive_smoothing`), each evolving particle's
+    /// `h^{n+1}` first, from `rho^{n+1}` ([`adapted_smoothing_length`], capped at `h_cap`), which
+    /// the viscosity and the stable step then use.
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real, h_cap: &[Real]) -> Real;
 
     /// The accelerations of the active particles (`out`) at the current positions; `half_dt`
     /// places the half step at which the rates were taken.
@@ -210,6 +214,33 @@ pub fn with_shear(c: Real, shear_modulus: Real, rho: Real) -> Real {
     } else {
         c
     }
+}
+
+/// The smoothing length that keeps a particle's neighbour count as the density changes,
+/// `h = eta (m / rho)^(1/D)`, capped at `cap` (against a particle alone in a void, whose `rho`
+/// falls towards zero).
+#[inline(always)]
+pub fn adapted_smoothing_length<const D: usize>(eta: Real, mass: Real, rho: Real, cap: Real) -> Real {
+    (eta * (mass / rho).abs().powf(1.0 / D as Real)).min(cap)
+}
+
+/// With adaptive smoothing, `h^{n+1}` of the evolving particles `0..kin.len()` from
+/// `rho^{n+1} = rho^n + dt d rho/dt` (the schemes whose update is several loops call it first;
+/// the fluid's folds it into its one loop).
+pub(crate) fn adapt_smoothing_lengths<const D: usize>(
+    settings: &Settings,
+    particles: &mut Particles<D>,
+    kin: &[Kinematics],
+    dt: Real,
+    h_cap: &[Real],
+) {
+    let Some(eta) = settings.adaptive_smoothing else { return };
+    let p = particles;
+    let (thermo, mass) = (&p.thermo, &p.mass);
+    parallel::for_each_mut(&mut p.smoothing_length[..kin.len()], |i, h| {
+        let rho = thermo[i].density + dt * kin[i].density_rate;
+        *h = adapted_smoothing_length::<D>(eta, mass[i], rho, h_cap[i]);
+    });
 }
 
 /// The stable step of one particle, `C h / (signal speed)`: with von Neumann-Richtmyer's

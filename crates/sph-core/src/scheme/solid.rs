@@ -235,7 +235,14 @@ impl<const D: usize> Core<D> {
         };
     }
 
-    pub(super) fn update(&mut self, particles: &mut Particles<D>, dt: Real, signal_factor: Real) -> Real {
+    pub(super) fn update(
+        &mut self,
+        particles: &mut Particles<D>,
+        dt: Real,
+        signal_factor: Real,
+        h_cap: &[Real],
+    ) -> Real {
+        super::adapt_smoothing_lengths(&self.settings, particles, &self.kinematics, dt, h_cap);
         let evolving = self.kinematics.len();
         let vnr = self.settings.viscosity.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
@@ -364,9 +371,9 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         &self.core.kinematics
     }
 
-    fn update(&mut self, particles: &mut Particles<D>, dt: Real) -> Real {
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real, h_cap: &[Real]) -> Real {
         let factor = self.rates.signal_factor() + self.forces.signal_factor();
-        self.core.update(particles, dt, factor)
+        self.core.update(particles, dt, factor, h_cap)
     }
 
     fn forces(

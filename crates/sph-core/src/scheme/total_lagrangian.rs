@@ -400,9 +400,9 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
         &self.core.kinematics
     }
 
-    fn update(&mut self, particles: &mut Particles<D>, dt: Real) -> Real {
+    fn update(&mut self, particles: &mut Particles<D>, dt: Real, h_cap: &[Real]) -> Real {
         let factor = self.rates.signal_factor() + self.forces.signal_factor();
-        self.core.update(particles, dt, factor)
+        self.core.update(particles, dt, factor, h_cap)
     }
 
     fn forces(
