@@ -1,11 +1,13 @@
-"""Draws the von Mises stress of `cases/sphere_plate.toml` with ParaView, cut through the
-sphere's axis: the picture in docs/cases.md.
+"""Draws the von Mises stress of a sphere-onto-plate impact with ParaView, cut through the
+sphere's path: the pictures of `cases/sphere_plate.toml` and `cases/impact3d.toml` in the README.
 
     sph cases/sphere_plate.toml
     xvfb-run -a -s "-screen 0 1280x1024x24" pvpython scripts/render_sphere_plate.py
+    sph cases/impact3d.toml
+    xvfb-run -a -s "-screen 0 1280x1024x24" pvpython scripts/render_sphere_plate.py --scene impact3d
 
-reads out/sphere_plate/sphere_plate.xdmf and writes docs/images/sphere_plate.png (the times
-given, default 4 and 12 us, side by side). The XDMF index is what ParaView opens directly.
+reads out/<scene>/<scene>.xdmf and writes docs/images/<scene>.png (the scene's times side by
+side, or those of --times). The XDMF index is what ParaView opens directly.
 """
 
 import argparse
@@ -17,9 +19,22 @@ from paraview.simple import (Calculator, Clip, ColorBy, ConvertToPointCloud, Cre
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
+# Per scene: the times drawn (us), the cut (the half on the normal's side is kept, its cut face
+# towards the camera), the camera, and the colour range (GPa).
+SCENES = {
+    # Along -z onto the plate; cut at y = 0, seen from -y.
+    "sphere_plate": dict(times=[4.0, 12.0], normal=[0.0, 1.0, 0.0], position=[0.0, -7.0, 0.1],
+                         focus=[0.0, 0.0, 0.1], up=[0.0, 0.0, 1.0], scale=1.1, range=2.0,
+                         bar=("Horizontal", "Lower Center")),
+    # Along +x (to the right) through the plate; cut at z = 0, seen from +z.
+    "impact3d": dict(times=[2.0, 8.0], normal=[0.0, 0.0, -1.0], position=[1.0, 0.0, 8.0],
+                     focus=[1.0, 0.0, 0.0], up=[0.0, 1.0, 0.0], scale=2.3, range=1.0,
+                     bar=("Vertical", "Lower Right Corner")),
+}
 
-def panel(reader, time, size):
-    """A render view of the half y > 0 at `time`, seen from -y (its cut face nearest), coloured by von Mises stress in GPa."""
+
+def panel(reader, time, size, scene):
+    """A render view of the half on the side of `scene`'s normal at `time`, its cut face towards the camera, coloured by von Mises stress in GPa."""
     view = CreateView("RenderView")
     view.ViewSize = size
     view.ViewTime = time
@@ -32,7 +47,7 @@ def panel(reader, time, size):
     gpa = Calculator(Input=points, ResultArrayName="von_mises_GPa", Function="von_mises*100")
     half = Clip(Input=gpa, ClipType="Plane")
     half.ClipType.Origin = [0.0, 0.0, 0.0]
-    half.ClipType.Normal = [0.0, 1.0, 0.0]
+    half.ClipType.Normal = scene["normal"]
     half.Crinkleclip = 1
     half.Invert = 0
     shown = Show(half, view)
@@ -41,13 +56,12 @@ def panel(reader, time, size):
     ColorBy(shown, ("POINTS", "von_mises_GPa"))
     lut = GetColorTransferFunction("von_mises_GPa")
     lut.ApplyPreset("Viridis (matplotlib)", True)
-    lut.RescaleTransferFunction(0.0, 2.0)
+    lut.RescaleTransferFunction(0.0, scene["range"])
     bar = GetScalarBar(lut, view)
     bar.Title = "von Mises (GPa)"
     bar.ComponentTitle = ""
     bar.TitleColor = bar.LabelColor = [0, 0, 0]
-    bar.Orientation = "Horizontal"
-    bar.WindowLocation = "Lower Center"
+    bar.Orientation, bar.WindowLocation = scene["bar"]
     bar.Visibility = 1
     label = Text(Text=f"t = {time:g} us")
     text = Show(label, view)
@@ -55,26 +69,31 @@ def panel(reader, time, size):
     text.WindowLocation = "Upper Left Corner"
     Render(view)
     # After the first render, which places the camera around the data.
-    view.CameraPosition = [0.0, -7.0, 0.1]
-    view.CameraFocalPoint = [0.0, 0.0, 0.1]
-    view.CameraViewUp = [0.0, 0.0, 1.0]
+    view.CameraPosition = scene["position"]
+    view.CameraFocalPoint = scene["focus"]
+    view.CameraViewUp = scene["up"]
     view.CameraParallelProjection = 1
-    view.CameraParallelScale = 1.1
+    view.CameraParallelScale = scene["scale"]
     Render(view)
     return view
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--input", default=ROOT / "out" / "sphere_plate" / "sphere_plate.xdmf", type=pathlib.Path)
-    parser.add_argument("--output", default=ROOT / "docs" / "images" / "sphere_plate.png", type=pathlib.Path)
-    parser.add_argument("--times", default=[4.0, 12.0], type=float, nargs="+")
+    parser.add_argument("--scene", default="sphere_plate", choices=sorted(SCENES))
+    parser.add_argument("--input", type=pathlib.Path, help="default out/<scene>/<scene>.xdmf")
+    parser.add_argument("--output", type=pathlib.Path, help="default docs/images/<scene>.png")
+    parser.add_argument("--times", type=float, nargs="+", help="default: the scene's")
     args = parser.parse_args()
+    scene = SCENES[args.scene]
+    args.input = args.input or ROOT / "out" / args.scene / f"{args.scene}.xdmf"
+    args.output = args.output or ROOT / "docs" / "images" / f"{args.scene}.png"
+    args.times = args.times or scene["times"]
     reader = OpenDataFile(str(args.input))
     reader.UpdatePipelineInformation()
     size = [900, 600]
     for k, time in enumerate(args.times):
-        view = panel(reader, time, size)
+        view = panel(reader, time, size, scene)
         SaveScreenshot(str(args.output.with_suffix(f".{k}.png")), view, ImageResolution=size)
     # Side by side, stitched with VTK's own image classes.
     from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter

@@ -292,6 +292,10 @@ pub struct Plan {
     pub pairs: bool,
     /// Keep the state at each sample.
     pub keep: bool,
+    /// Leave out the moving-frame term's momentum and share ([`Outcome::term_share`]): a serial
+    /// pair loop after every step, which a study that does not report them need not pay (the
+    /// free plate's period: 0.3 of form 1's wall time at dx 0.01).
+    pub skip_term: bool,
 }
 
 impl Plan {
@@ -307,6 +311,11 @@ impl Plan {
     /// Keeping the states.
     pub fn keep(mut self) -> Self {
         self.keep = true;
+        self
+    }
+    /// Without the moving-frame term's measures.
+    pub fn skip_term(mut self) -> Self {
+        self.skip_term = true;
         self
     }
 }
@@ -392,7 +401,8 @@ pub fn run(case: &Case, mut run: Box<dyn Measured>, plan: &Plan) -> Outcome {
     let mut states = if plan.keep { vec![initial.clone()] } else { Vec::new() };
     let mut failure = None;
     let mut dt_range = (0.0, Real::INFINITY);
-    let mut last_term = run.term();
+    let term = |run: &dyn Measured| if plan.skip_term { None } else { run.term() };
+    let mut last_term = term(&*run);
     'times: for &t in &plan.times {
         loop {
             let before = run.solver().time();
@@ -413,7 +423,7 @@ pub fn run(case: &Case, mut run: Box<dyn Measured>, plan: &Plan) -> Outcome {
             match result {
                 Ok(more) => {
                     dt_range = (Real::max(dt_range.0, dt), Real::min(dt_range.1, dt));
-                    last_term = run.term();
+                    last_term = term(&*run);
                     if let Some(term) = &last_term {
                         term_share = term_share.max(term.share);
                     }
@@ -1850,7 +1860,7 @@ pub fn free_plate_of(mut case: Case) -> FreePlate {
     let w = 0.002;
     let field = move |x: &[Real], _body: i32| Some(vec![0.0, w * ((x[0] - 1.0).powi(2) - 1.0 / 3.0)]);
     let built = typed(&case, &Typed { velocity: Some(&field), without_term: false }).expect("builds");
-    let out = run(&case, built, &Plan::every(t_end, (2.0 * t_end) as usize).keep());
+    let out = run(&case, built, &Plan::every(t_end, (2.0 * t_end) as usize).keep().skip_term());
     let s0 = &out.initial;
     let (tip, tip0) = tip_of(s0, 0.1);
     let mid = (0..s0.active)
