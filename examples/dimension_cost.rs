@@ -10,11 +10,13 @@
 //! prints the step time per pair within the support and per listed pair, per core. The gas is
 //! free at its surfaces, so it starts to expand; over these few steps the pair counts hold.
 
+mod common;
+
 use std::time::Instant;
 
 use sph_core::case::Case;
 use sph_core::formulation::Conventional;
-use sph_core::kernel::{CubicSpline, Kernel};
+use sph_core::kernel::CubicSpline;
 use sph_core::scene;
 use sph_core::simulation::Simulation;
 
@@ -32,21 +34,6 @@ fn case(dimension: usize, n: usize, factor: f64) -> Case {
         corner(1.0)
     );
     Case::from_toml_str(&text, &[]).expect("the box case")
-}
-
-/// Pairs within the support and listed.
-fn pairs<const D: usize>(sim: &Simulation<D, CubicSpline, Conventional>) -> (usize, usize) {
-    let (p, list) = (sim.particles(), sim.neighbours().list());
-    let (mut listed, mut within) = (0, 0);
-    for i in 0..p.active {
-        for &j in list.of(i) {
-            let j = j as usize;
-            let reach = CubicSpline::SUPPORT * 0.5 * (p.smoothing_length[i] + p.smoothing_length[j]);
-            listed += 1;
-            within += usize::from((p.position[i] - p.position[j]).norm_squared() < reach * reach);
-        }
-    }
-    (within, listed)
 }
 
 fn build<const D: usize>(case: &Case) -> Simulation<D, CubicSpline, Conventional> {
@@ -77,11 +64,6 @@ fn time<const D: usize>(sim: &mut Simulation<D, CubicSpline, Conventional>) -> (
     (step, t.elapsed().as_secs_f64() / 3.0)
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() {
     let rounds: usize = std::env::args().nth(1).map_or(5, |a| a.parse().expect("rounds: a number"));
     let threads = rayon::current_num_threads();
@@ -98,14 +80,15 @@ fn main() {
     }
     let builds = [one.neighbours().builds(), two.neighbours().builds(), three.neighbours().builds()];
     let counts = [
-        (one.particles().active, pairs(&one)),
-        (two.particles().active, pairs(&two)),
-        (three.particles().active, pairs(&three)),
+        (one.particles().active, common::pair_counts(&one)),
+        (two.particles().active, common::pair_counts(&two)),
+        (three.particles().active, common::pair_counts(&three)),
     ];
     let steps = (3 * rounds) as f64;
     println!("threads: {threads}; medians of {rounds} rounds of 3 steps");
-    let loops: Vec<f64> = l.iter_mut().map(|v| median(v)).collect();
-    for (d, (step, (n, (within, listed)))) in t.iter_mut().map(|v| median(v)).zip(counts).enumerate() {
+    let loops: Vec<f64> = l.iter_mut().map(|v| common::median(v)).collect();
+    for (d, (step, (n, (within, listed)))) in t.iter_mut().map(|v| common::median(v)).zip(counts).enumerate()
+    {
         let core = step * threads as f64;
         let pair_loops = loops[d] * threads as f64;
         println!(

@@ -6,6 +6,8 @@
 //! kernel support (`CELL=f`: cells of f h instead of 2 h), and steps the two in turn, a few steps each per round; it prints the median
 //! step time of each order and its ratio to the lattice order's.
 
+mod common;
+
 use std::time::Instant;
 
 use sph_core::case::Case;
@@ -96,11 +98,6 @@ fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, 
     scene::simulation_of::<D, CubicSpline, Conventional>(case, p, materials).unwrap()
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize) {
     let mut sims = [
         build::<D>(case, Order::Lattice),
@@ -118,7 +115,7 @@ fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize)
             times[k].push(t.elapsed().as_secs_f64() / steps as f64);
         }
     }
-    let m: Vec<f64> = times.iter_mut().map(|t| median(t)).collect();
+    let m: Vec<f64> = times.iter_mut().map(|t| common::median(t)).collect();
     println!(
         "{name}: lattice order {:.2} ms/step, Morton {:.2} ({:.3}), shuffled {:.2} ({:.3}), shuffled and re-sorted by rows {:.2} ({:.3})",
         1e3 * m[0],

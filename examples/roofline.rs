@@ -16,13 +16,15 @@
 //!   floor (the neighbour indices streamed, 4 bytes per listed pair per loop, over the triad
 //!   bandwidth) would be.
 
+mod common;
+
 use std::hint::black_box;
 use std::time::Instant;
 
 use rayon::prelude::*;
 use sph_core::case::Case;
 use sph_core::formulation::Conventional;
-use sph_core::kernel::{CubicSpline, Kernel};
+use sph_core::kernel::CubicSpline;
 use sph_core::scene;
 
 const N: usize = 1 << 25;
@@ -100,18 +102,8 @@ fn pair_cost<const D: usize>(case: &Case) -> (f64, usize, usize) {
             t.elapsed().as_secs_f64()
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    let (p, list) = (sim.particles(), sim.neighbours().list());
-    let (mut listed, mut within) = (0, 0);
-    for i in 0..p.active {
-        for &j in list.of(i) {
-            let j = j as usize;
-            let reach = CubicSpline::SUPPORT * 0.5 * (p.smoothing_length[i] + p.smoothing_length[j]);
-            listed += 1;
-            within += usize::from((p.position[i] - p.position[j]).norm_squared() < reach * reach);
-        }
-    }
-    (times[2], listed, within)
+    let (within, listed) = common::pair_counts(&sim);
+    (common::median(&mut times), listed, within)
 }
 
 /// Flops per second of one thread: 24 independent multiply-then-add chains in registers

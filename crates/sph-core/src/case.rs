@@ -121,8 +121,9 @@ pub struct SimulationSection {
     pub hourglass_stiffness: Real,
     /// The neighbour list's skin, a fraction of the largest initial kernel support: pairs up to
     /// their own support plus the skin are listed, so that the list is rebuilt only when a
-    /// particle has moved half the skin (less half the growth of its support; default 0.2). It changes the run time only, never the results: the
-    /// pair loops skip the pairs beyond their support.
+    /// particle has moved half the skin (less half the growth of its support; default 0.2). It
+    /// changes the run time only, never the results: the pair loops skip the pairs beyond their
+    /// support.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub neighbour_skin: Option<Real>,
     /// The artificial conductivity's coefficient `alpha_u` (fluid scenes; `0` turns it off).

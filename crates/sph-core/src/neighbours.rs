@@ -505,9 +505,9 @@ mod tests {
             }
         }
         assert!(kept > 20 && rebuilt > 20, "both outcomes tested: {kept} kept, {rebuilt} rebuilt");
-        // Particle 0 moves 0.3 skin while its h shrinks by 0.3 skin / K; particle 1 stands while
-        // its h grows by 0.3 skin / K. Per particle: 2 max(0.3 - 0.15, 0.15) = 0.3 skin, kept; the
-        // old test: 2 x 0.3 + 0.3 = 0.9 skin, kept too, so push each to 0.45: 0.45 kept, 1.35 not.
+        // Particle 0 moves 0.45 skin while its h shrinks by 0.45 skin / K; particle 1 stands while
+        // its h grows by 0.45 skin / K. Per particle: 2 max(0.45 - 0.225, 0.225) = 0.45 skin,
+        // kept; the old test, 2 x 0.45 + 0.45 = 1.35 skin, would have rebuilt.
         let mut search = NeighbourSearch::<2>::new(k * 0.05, skin);
         search.build_per_pair(&x0, n, PairSupport { h: &h0, support_factor: k });
         let (mut x, mut h) = (x0.clone(), h0.clone());
