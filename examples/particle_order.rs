@@ -1,10 +1,12 @@
 //! Experiment (issue 19): does a space-filling-curve particle order make a step faster?
 //!
 //! `cargo run --release --example particle_order -- [ROUNDS]` builds each scene four times: in
-//! the lattice order the geometry makes, shuffled at random, shuffled and sorted again by cell
-//! of one spacing in row order (x fastest), and sorted along a Morton curve over cells of one
-//! kernel support (`CELL=f`: cells of f h instead of 2 h), and steps the two in turn, a few steps each per round; it prints the median
-//! step time of each order and its ratio to the lattice order's.
+//! the lattice order the geometry makes, sorted along a Morton curve over cells of two kernel
+//! supports (`CELL=f`: cells of f h instead), shuffled at random, and shuffled and then left to
+//! the solver, which re-sorts by cell rows when the order has decayed (`sph_core::particle_order`,
+//! the default `simulation.reorder_threshold`). The first three are built with re-sorting off.
+//! It steps the four in turn, a few steps each per round, and prints the median step time of
+//! each order and its ratio to the lattice order's, and the time the solver's sort took.
 
 mod common;
 
@@ -61,7 +63,7 @@ enum Order {
     Lattice,
     Morton,
     Shuffled,
-    /// Shuffled, then sorted by cell in row order (x fastest) over cells of one spacing.
+    /// Shuffled, then re-sorted by the solver.
     Resorted,
 }
 
@@ -80,22 +82,17 @@ fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, 
         p.permute(&order);
     }
     let h_max = p.smoothing_length.iter().cloned().fold(0.0, f64::max);
-    if how == Order::Resorted {
-        // Cells of one spacing, in row order: the last axis slowest, x fastest.
-        let cell = h_max / case.simulation.smoothing_length_factor;
-        sort_by_cell(&mut p, cell, |c: [u64; D]| {
-            let mut k = c;
-            k.reverse();
-            k
-        });
-    }
     if how == Order::Morton {
         let factor: f64 = std::env::var("CELL").ok().and_then(|v| v.parse().ok()).unwrap_or(2.0);
         sort_by_cell(&mut p, factor * h_max, |c: [u64; D]| {
             (0..D).map(|a| spread(c[a], D) << a).fold(0, |k, b| k | b)
         });
     }
-    scene::simulation_of::<D, CubicSpline, Conventional>(case, p, materials).unwrap()
+    let mut case = case.clone();
+    if how != Order::Resorted {
+        case.simulation.reorder_threshold = Some(1.0);
+    }
+    scene::simulation_of::<D, CubicSpline, Conventional>(&case, p, materials).unwrap()
 }
 
 fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize) {
@@ -103,8 +100,29 @@ fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize)
         build::<D>(case, Order::Lattice),
         build::<D>(case, Order::Morton),
         build::<D>(case, Order::Shuffled),
-        build::<D>(case, Order::Resorted),
+        {
+            let t = Instant::now();
+            let sim = build::<D>(case, Order::Resorted);
+            eprintln!(
+                "{name}: built (shuffled, then sorted by the solver) in {:.3} s",
+                t.elapsed().as_secs_f64()
+            );
+            sim
+        },
     ];
+    assert_eq!(sims[3].order().sorts(), 1, "the solver did not re-sort the shuffled particles");
+    {
+        // What a sort costs: the keys, the disorder count, the stable sort and the permutation of
+        // the particle arrays (a solid's scheme permutes as many arrays again).
+        let mut p = sims[2].particles().clone();
+        let cell = case.simulation.spacing;
+        let t = Instant::now();
+        let mut order = sph_core::particle_order::ParticleOrder::new(cell, 0.1);
+        let o = order.resort(&p.position, p.active).expect("shuffled");
+        p.permute(&o);
+        eprintln!("{name}: a sort of {} particles took {:.1} ms", p.len(), 1e3 * t.elapsed().as_secs_f64());
+    }
+    assert_eq!(sims[2].order().sorts(), 0);
     let mut times = [vec![], vec![], vec![], vec![]];
     for _ in 0..rounds {
         for (k, sim) in sims.iter_mut().enumerate() {
@@ -117,7 +135,7 @@ fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize)
     }
     let m: Vec<f64> = times.iter_mut().map(|t| common::median(t)).collect();
     println!(
-        "{name}: lattice order {:.2} ms/step, Morton {:.2} ({:.3}), shuffled {:.2} ({:.3}), shuffled and re-sorted by rows {:.2} ({:.3})",
+        "{name}: lattice order {:.2} ms/step, Morton {:.2} ({:.3}), shuffled {:.2} ({:.3}), shuffled and re-sorted by the solver {:.2} ({:.3})",
         1e3 * m[0],
         1e3 * m[1],
         m[1] / m[0],

@@ -5,7 +5,9 @@
 //! `diff` the two: each line is one scene (a case from `cases/` with `--set`-style overrides, run
 //! for a fixed number of steps) and the FNV-1a hash of the bits of every field of its final state,
 //! field by field, so a differing line names the scene and the first fields that changed. Runs in
-//! about a minute.
+//! about a minute. Arguments are `--set`-style overrides for every scene:
+//! `-- simulation.reorder_threshold=0` re-sorts the particles at every rebuild that finds any
+//! out of order, which must change nothing.
 
 use sph_core::case::Case;
 use sph_core::fields::Field;
@@ -111,10 +113,12 @@ fn fields(st: &State) -> Vec<(&'static str, u64)> {
 
 fn main() {
     let root = env!("CARGO_MANIFEST_DIR");
+    let extra: Vec<String> = std::env::args().skip(1).collect();
     for (name, overrides, steps) in SCENES {
         let text = std::fs::read_to_string(format!("{root}/cases/{name}.toml")).expect("case");
         let mut o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
         o.push(format!("simulation.max_steps={steps}"));
+        o.extend(extra.iter().cloned());
         let case = Case::from_toml_str(&text, &o).expect("valid case");
         let mut solver = scene::build(&case).expect("build");
         let mut status = "ok".to_string();
@@ -133,5 +137,6 @@ fn main() {
             solver.time(),
             hashes.join(" ")
         );
+        eprintln!("{name} [{}]: particles re-sorted {} times", overrides.join(" "), solver.particle_sorts());
     }
 }

@@ -221,6 +221,32 @@ def test_state_arrays_have_the_right_shapes_and_dtypes():
     assert tube.diagnostics()["momentum"].shape == (2,)
 
 
+def test_arrays_are_in_id_order_after_the_solver_re_sorts(tmp_path):
+    # The 2D tube's two bodies interleave in the cell rows, so the solver re-sorts them as it is
+    # made; every array, and the snapshot the CLI writes, stays in the order they were made in.
+    case = sph.Case.from_toml(ROOT / "cases" / "shock_tube_2d.toml")
+    case.set("simulation.reorder_threshold", 0.0)
+    sim = sph.Simulation(case)
+    n = len(sim)
+    assert np.array_equal(sim.id, np.arange(n, dtype=np.int32)) and sim.id.dtype == np.int32
+    body0, x0 = sim.body, sim.position
+    # Built in order: the left body first, lattice rows inside each.
+    assert np.all(np.diff(body0) >= 0)
+    sim.run(until=0.02)
+    assert np.array_equal(sim.body, body0)
+    kept_case = sph.Case.from_toml(ROOT / "cases" / "shock_tube_2d.toml")
+    kept_case.set("simulation.reorder_threshold", 1.0)
+    kept = sph.Simulation(kept_case)
+    kept.run(until=0.02)
+    assert np.array_equal(sim.position, kept.position) and not np.array_equal(sim.position, x0)
+    run_cli(ROOT / "cases" / "shock_tube_2d.toml", "--output", tmp_path, "--quiet", "--force",
+            "--set", "simulation.end_time=0.02", "--set", "output.fields=[]")
+    last = sorted(tmp_path.glob("snapshot_*.h5"))[-1]
+    with h5py.File(last) as f:
+        assert np.array_equal(f["particles/id"][:], np.arange(n))
+        assert np.array_equal(f["particles/body"][:], body0)
+
+
 def test_solid_scenes_carry_stress_equal_to_the_cli(tmp_path):
     # The paper's block impact (cases/block.toml, steel with strength), shortened.
     out = tmp_path / "block"

@@ -203,7 +203,7 @@ fn report(
             if !quiet {
                 let files = summary.snapshots.len().max(1) as f64;
                 println!(
-                    "{name}: {} steps, {} particles, {:.3} s ({:.3} s of it writing {} snapshots and the restart folders, {:.0} ns a particle a snapshot), {:.3e} particle-steps/s, the neighbour list rebuilt {} times, energy drift {:+.3e}, output in {}",
+                    "{name}: {} steps, {} particles, {:.3} s ({:.3} s of it writing {} snapshots and the restart folders, {:.0} ns a particle a snapshot), {:.3e} particle-steps/s, the neighbour list rebuilt {} times (the particles re-sorted {} times), energy drift {:+.3e}, output in {}",
                     summary.steps,
                     summary.particles,
                     summary.wall_seconds,
@@ -212,6 +212,7 @@ fn report(
                     1e9 * summary.output_seconds / files / summary.particles.max(1) as f64,
                     summary.particle_steps_per_second(),
                     summary.list_builds,
+                    summary.particle_sorts,
                     summary.energy_drift(),
                     dir.display()
                 );

@@ -79,6 +79,8 @@ pub struct Summary {
     /// Neighbour-list rebuilds during this invocation's steps (the build at its start not
     /// counted).
     pub list_builds: u64,
+    /// Re-sorts of the particles by cell during this invocation's steps.
+    pub particle_sorts: u64,
 }
 
 impl Summary {
@@ -223,7 +225,7 @@ fn drive(
 ) -> Result<Summary, RunError> {
     let start = Instant::now();
     let first_step = solver.steps();
-    let first_builds = solver.list_builds();
+    let (first_builds, first_sorts) = (solver.list_builds(), solver.particle_sorts());
     let initial = solver.diagnostics();
     let end = case.simulation.end_time;
     let max_steps = case.simulation.max_steps.unwrap_or(u64::MAX);
@@ -282,6 +284,7 @@ fn drive(
         snapshots: output.written.clone(),
         output_seconds: output.seconds,
         list_builds: solver.list_builds() - first_builds,
+        particle_sorts: solver.particle_sorts() - first_sorts,
     })
 }
 

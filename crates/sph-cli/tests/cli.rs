@@ -664,6 +664,7 @@ fn output_fields_choose_the_optional_datasets_and_restart_when_to_write_the_fold
         [
             "body",
             "density",
+            "id",
             "internal_energy",
             "mass",
             "position",
@@ -671,7 +672,7 @@ fn output_fields_choose_the_optional_datasets_and_restart_when_to_write_the_fold
             "smoothing_length",
             "velocity"
         ],
-        "the required fields and the velocity; no stress, von_mises or plastic_strain"
+        "the required fields, the id and the velocity; no stress, von_mises or plastic_strain"
     );
     assert!(!out.join("restart").exists(), "a completed run writes no restart folder");
     run("end");

@@ -126,6 +126,11 @@ pub struct SimulationSection {
     /// support.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub neighbour_skin: Option<Real>,
+    /// At a neighbour rebuild, re-sort the evolving particles by cell when more than this
+    /// fraction of them are out of order (default 0.1; `1` never re-sorts). It changes the run
+    /// time only, never the results, and outputs stay in each particle's original order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reorder_threshold: Option<Real>,
     /// The artificial conductivity's coefficient `alpha_u` (fluid scenes; `0` turns it off).
     #[serde(default)]
     pub conductivity: Real,
@@ -902,6 +907,14 @@ impl Case {
                 return Err(CaseError::at(
                     "simulation.neighbour_skin",
                     format!("must be between 0 and 2 (a fraction of the kernel support), not {skin}"),
+                ));
+            }
+        }
+        if let Some(threshold) = self.simulation.reorder_threshold {
+            if !(0.0..=1.0).contains(&threshold) {
+                return Err(CaseError::at(
+                    "simulation.reorder_threshold",
+                    format!("must be a fraction from 0 (re-sort whenever out of order) to 1 (never), not {threshold}"),
                 ));
             }
         }

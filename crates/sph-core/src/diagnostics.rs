@@ -22,12 +22,18 @@ pub struct Diagnostics {
 }
 
 impl Diagnostics {
-    /// The totals of `particles` with velocities `velocity` (synchronised to the current time).
-    /// Summed serially in particle order, so the figures do not depend on the thread count.
-    pub fn of<const D: usize>(particles: &Particles<D>, velocity: &[Vector<D>]) -> Self {
+    /// The totals over the particles at `slots` of `particles`, with velocities `velocity`
+    /// (synchronised to the current time). Summed serially in the order of `slots` (the
+    /// simulation passes the evolving particles in id order), so the figures depend neither on
+    /// the thread count nor on how the particles are stored.
+    pub fn of<const D: usize>(
+        particles: &Particles<D>,
+        velocity: &[Vector<D>],
+        slots: impl Iterator<Item = usize>,
+    ) -> Self {
         let mut d = Self { closest_pair: Real::INFINITY, ..Self::default() };
-        for ((&m, v), th) in particles.mass.iter().zip(velocity).zip(&particles.thermo).take(particles.active)
-        {
+        for i in slots {
+            let (m, v, th) = (particles.mass[i], &velocity[i], &particles.thermo[i]);
             d.mass += m;
             for (total, component) in d.momentum.iter_mut().zip(v.iter()) {
                 *total += m * component;

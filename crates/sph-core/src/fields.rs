@@ -8,6 +8,7 @@
 //! schemes' arrays); an entry's `read` copies a field out of it and its `restore` puts a restart
 //! field back into a [`Checkpoint`].
 
+use crate::particle_order::in_id_order;
 use crate::particles::Thermo;
 use crate::scheme::SolidState;
 use crate::simulation::Checkpoint;
@@ -141,9 +142,37 @@ pub struct View<'a, const D: usize> {
     pub reference: &'a [Vector<D>],
     /// The caps of the adaptive smoothing lengths.
     pub smoothing_length_cap: &'a [Real],
+    /// Where each particle is stored, by id ([`crate::particle_order::ParticleOrder::slots`]):
+    /// the arrays above are in storage order, and a field is read out in id order. Empty while
+    /// the two orders are the same.
+    pub slots: &'a [u32],
 }
 
 impl<const D: usize> View<'_, D> {
+    /// `data` (one entry per stored particle) in id order.
+    fn in_id_order(&self, data: FieldData) -> FieldData {
+        let n = self.particles.len();
+        if self.slots.is_empty() || n == 0 || self.slots.len() != n {
+            return data;
+        }
+        match data {
+            FieldData::Real(v) => FieldData::Real(in_id_order(v, self.slots)),
+            FieldData::Integer(v) => FieldData::Integer(in_id_order(v, self.slots)),
+        }
+    }
+
+    /// Each stored particle's id.
+    fn ids(&self) -> FieldData {
+        let mut ids = vec![0i32; self.particles.len()];
+        for (id, &slot) in self.slots.iter().enumerate() {
+            ids[slot as usize] = id as i32;
+        }
+        if self.slots.is_empty() {
+            ids.iter_mut().enumerate().for_each(|(k, id)| *id = k as i32);
+        }
+        FieldData::Integer(ids)
+    }
+
     /// Velocities at the current time, `v^n = v^{n-1/2} + dt^{n-1/2} / 2 a^n` (boundary particles
     /// keep their own).
     pub fn synchronised_velocity(&self) -> Vec<Vector<D>> {
@@ -253,11 +282,13 @@ macro_rules! registry {
                 }
             }
 
-            /// Copies this field out of a run; `None` where the scene has no such field.
+            /// Copies this field out of a run, in id order
+            /// ([`crate::particle_order`]); `None` where the scene has no such field.
             pub fn read<const D: usize>(self, view: &View<'_, D>) -> Option<FieldData> {
-                match self {
+                let data = match self {
                     $(Field::$variant => { let $s = view; $read },)+
-                }
+                };
+                Some(view.in_id_order(data?))
             }
 
             /// Puts restart data back into a checkpoint; `v` has been checked against the spec.
@@ -324,6 +355,12 @@ registry! {
     SmoothingLengthCap(smoothing_length_cap), Scalar, Real, "length", All, snapshot: false,
         read: |s| Some(FieldData::Real(s.smoothing_length_cap.to_vec())),
         restore: (|c, v| c.smoothing_length_cap = v.reals().to_vec());
+    /// The particle's stable id: its index when the run started, which snapshots, restart
+    /// folders and Python arrays are ordered by, however the solver stores the particles
+    /// ([`crate::particle_order`]); so `id[k] = k` in every output.
+    Id(id), Scalar, Integer, "", All, snapshot: true,
+        read: |s| Some(s.ids()),
+        restore: ();
     /// Body id (the index of the body in the case).
     Body(body), Scalar, Integer, "", All, snapshot: true,
         read: |s| Some(FieldData::Integer(s.particles.body.clone())),

@@ -24,6 +24,7 @@ pub mod neighbours;
 pub mod pair;
 pub mod pairing;
 pub mod parallel;
+pub mod particle_order;
 pub mod particle_table;
 pub mod particles;
 pub mod random;

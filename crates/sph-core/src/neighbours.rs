@@ -78,6 +78,10 @@ pub struct PairSupport<'a> {
     pub h: &'a [Real],
     /// The kernel's support in units of `h` (`Kernel::SUPPORT`).
     pub support_factor: Real,
+    /// Each particle's stable id ([`crate::particle_order`]), by which every row is ordered, so
+    /// that a pair sum adds its terms in the same order however the particles are stored; empty
+    /// while the storage order is the id order (rows then in index order, the same thing).
+    pub ids: &'a [u32],
 }
 
 impl<const D: usize> NeighbourSearch<D> {
@@ -138,7 +142,22 @@ impl<const D: usize> NeighbourSearch<D> {
         active: usize,
         support: PairSupport<'_>,
     ) -> bool {
-        let stale = self.reference.len() != positions.len()
+        let stale = self.is_stale_per_pair(positions, active, support);
+        if stale {
+            self.build_per_pair(positions, active, support);
+        }
+        stale
+    }
+
+    /// Whether [`NeighbourSearch::update_per_pair`] would rebuild the list (the test alone, so
+    /// that the caller can reorder the particles before the build).
+    pub fn is_stale_per_pair(
+        &self,
+        positions: &[Vector<D>],
+        active: usize,
+        support: PairSupport<'_>,
+    ) -> bool {
+        self.reference.len() != positions.len()
             || self.h_reference.len() != positions.len()
             || self.list.rows() != active
             || {
@@ -148,11 +167,7 @@ impl<const D: usize> NeighbourSearch<D> {
                     (positions[i] - reference[i]).norm() + 0.5 * k * (h[i] - h0[i])
                 });
                 2.0 * reach > self.skin
-            };
-        if stale {
-            self.build_per_pair(positions, active, support);
-        }
-        stale
+            }
     }
 
     /// Builds the list of the pairs closer than their own radius `K h_ij + skin`, `h_ij` the mean
@@ -213,6 +228,7 @@ impl<const D: usize> NeighbourSearch<D> {
         let r2 = self.radius * self.radius;
         let skin = self.skin;
         let (cell_start, sorted) = (&self.cell_start, &self.sorted);
+        let ids = per_pair.map_or(&[][..], |s| s.ids);
         parallel::collect_rows(
             active,
             &mut self.rows,
@@ -236,10 +252,14 @@ impl<const D: usize> NeighbourSearch<D> {
                         }
                     }
                 });
-                // Rows in index order: the pair sums then add the same terms in the same order
-                // whenever the list was built, so a restarted run repeats the uninterrupted one bit
-                // for bit (pairs in the skin contribute nothing).
-                out[start..].sort_unstable();
+                // Rows in id order (index order while the two are the same): the pair sums then
+                // add the same terms in the same order whenever the list was built and however
+                // the particles are stored, so a restarted or re-sorted run repeats the
+                // uninterrupted one bit for bit (pairs in the skin contribute nothing).
+                match ids {
+                    [] => out[start..].sort_unstable(),
+                    ids => out[start..].sort_unstable_by_key(|&j| ids[j as usize]),
+                }
             },
         );
     }
@@ -401,6 +421,27 @@ mod tests {
     }
 
     #[test]
+    fn rows_are_in_index_order_or_in_the_order_of_the_ids_given() {
+        let mut s = 5;
+        let n = 300;
+        let x: Vec<Vector<2>> = (0..n).map(|_| Vector::<2>::from_fn(|_, _| lcg(&mut s))).collect();
+        let h = vec![0.05; n];
+        // Ids that reverse the storage order: rows then run from the largest index down.
+        let reversed: Vec<u32> = (0..n as u32).rev().collect();
+        let mut by_index = NeighbourSearch::<2>::new(0.1, 0.02);
+        by_index.build_per_pair(&x, n, PairSupport { h: &h, support_factor: 2.0, ids: &[] });
+        let mut by_id = NeighbourSearch::<2>::new(0.1, 0.02);
+        by_id.build_per_pair(&x, n, PairSupport { h: &h, support_factor: 2.0, ids: &reversed });
+        for i in 0..n {
+            let (a, b) = (by_index.list().of(i), by_id.list().of(i));
+            assert!(a.windows(2).all(|w| w[0] < w[1]), "row {i} not in index order");
+            let mut reversed_row = b.to_vec();
+            reversed_row.reverse();
+            assert_eq!(a, &reversed_row[..], "row {i} not in id order");
+        }
+    }
+
+    #[test]
     fn matches_brute_force_when_the_grid_is_capped() {
         // Two far-apart clusters: the cell count would be huge without the cap.
         let mut x: Vec<Vector<2>> = (0..50).map(|i| Vector::<2>::new(i as Real * 0.01, 0.0)).collect();
@@ -443,7 +484,7 @@ mod tests {
         let mut h: Vec<Real> = x.iter().map(|p| 0.02 + 0.07 * p[0]).collect();
         let (k, skin, active) = (2.0, 0.01, n - 50);
         let mut search = NeighbourSearch::<2>::new(k * 0.16, skin);
-        search.build_per_pair(&x, active, PairSupport { h: &h, support_factor: k });
+        search.build_per_pair(&x, active, PairSupport { h: &h, support_factor: k, ids: &[] });
         let mut listed = 0;
         for i in 0..active {
             let want: Vec<u32> = (0..n)
@@ -456,7 +497,7 @@ mod tests {
         let uniform: usize = brute_force(&x, active, search.radius()).iter().map(Vec::len).sum();
         assert!(2 * listed < uniform, "{listed} pairs against {uniform} at the uniform radius");
         fn support(h: &[Real]) -> PairSupport<'_> {
-            PairSupport { h, support_factor: 2.0 }
+            PairSupport { h, support_factor: 2.0, ids: &[] }
         }
         assert!(!search.update_per_pair(&x, active, support(&h)));
         // The smallest particle's h grows by less than the skin over K: the list still holds.
@@ -482,7 +523,7 @@ mod tests {
         let (mut kept, mut rebuilt) = (0, 0);
         for trial in 0..200 {
             let mut search = NeighbourSearch::<2>::new(k * 0.05, skin);
-            search.build_per_pair(&x0, n, PairSupport { h: &h0, support_factor: k });
+            search.build_per_pair(&x0, n, PairSupport { h: &h0, support_factor: k, ids: &[] });
             // Motion and growth in turn dominate, each up to about the skin's worth.
             let (moves, grows) = (0.15 * skin * (trial % 4) as Real, 0.6 * skin / k * (trial % 3) as Real);
             let x: Vec<Vector<2>> = x0
@@ -490,7 +531,7 @@ mod tests {
                 .map(|p| p + Vector::<2>::from_fn(|_, _| moves * (2.0 * lcg(&mut seed) - 1.0)))
                 .collect();
             let h: Vec<Real> = h0.iter().map(|&h| h + grows * (2.0 * lcg(&mut seed) - 0.5)).collect();
-            if search.update_per_pair(&x, n, PairSupport { h: &h, support_factor: k }) {
+            if search.update_per_pair(&x, n, PairSupport { h: &h, support_factor: k, ids: &[] }) {
                 rebuilt += 1;
                 continue;
             }
@@ -509,11 +550,11 @@ mod tests {
         // its h grows by 0.45 skin / K. Per particle: 2 max(0.45 - 0.225, 0.225) = 0.45 skin,
         // kept; the old test, 2 x 0.45 + 0.45 = 1.35 skin, would have rebuilt.
         let mut search = NeighbourSearch::<2>::new(k * 0.05, skin);
-        search.build_per_pair(&x0, n, PairSupport { h: &h0, support_factor: k });
+        search.build_per_pair(&x0, n, PairSupport { h: &h0, support_factor: k, ids: &[] });
         let (mut x, mut h) = (x0.clone(), h0.clone());
         x[0][0] += 0.45 * skin;
         h[0] -= 0.45 * skin / k;
         h[1] += 0.45 * skin / k;
-        assert!(!search.update_per_pair(&x, n, PairSupport { h: &h, support_factor: k }));
+        assert!(!search.update_per_pair(&x, n, PairSupport { h: &h, support_factor: k, ids: &[] }));
     }
 }

@@ -3,7 +3,8 @@
 //! Every parallel loop of the solver is gather-style: iteration `i` computes and writes only the
 //! values of particle `i`, reading whatever it likes. The result therefore does not depend on
 //! how many threads run the loop, or in which order; a test pins that 1 and N threads give
-//! bit-identical runs. The only reductions are `min` and `max`, which are exact in any order.
+//! bit-identical runs. The only reductions are `min`, `max` and integer counts, which are exact
+//! in any order.
 //!
 //! All loops go through one driver, `run`, which hands disjoint index ranges to rayon through
 //! a trait object. A loop is then compiled as its own body over a range, and rayon's machinery
@@ -194,6 +195,27 @@ where
         *m = (start..(start + size).min(n)).map(&f).fold(0.0, Real::max);
     });
     partial.into_iter().fold(0.0, Real::max)
+}
+
+/// How many of `0..n` satisfy `f`, in parallel (an integer count, exact in any order).
+#[inline]
+pub fn count<F>(n: usize, f: F) -> usize
+where
+    F: Fn(usize) -> bool + Sync + Send,
+{
+    let (tasks, size) = split(n);
+    let mut partial = vec![0usize; tasks];
+    for_each_mut(&mut partial, |t, c| {
+        let start = t * size;
+        *c = (start..(start + size).min(n)).filter(|&i| f(i)).count();
+    });
+    partial.into_iter().sum()
+}
+
+/// Sorts `v` by `key`, stably (equal keys keep their order), in parallel: the result is the one
+/// order a stable sort gives, whatever the thread count.
+pub fn stable_sort_by_key<T: Send, K: Ord>(v: &mut [T], key: impl Fn(&T) -> K + Sync) {
+    v.par_sort_by_key(key);
 }
 
 /// The per-task buffers of [`collect_rows`], kept between calls so that a rebuild allocates

@@ -106,9 +106,6 @@ impl<const D: usize> Particles<D> {
     /// evolving particles first.
     pub fn permute(&mut self, order: &[usize]) {
         assert_eq!(order.len(), self.len());
-        fn permute<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
-            *v = order.iter().map(|&i| v[i].clone()).collect();
-        }
         permute(&mut self.position, order);
         permute(&mut self.velocity, order);
         permute(&mut self.acceleration, order);
@@ -117,8 +114,16 @@ impl<const D: usize> Particles<D> {
         permute(&mut self.smoothing_length, order);
         permute(&mut self.body, order);
         permute(&mut self.material, order);
-        if !self.viscosity_alpha.is_empty() {
-            permute(&mut self.viscosity_alpha, order);
-        }
+        permute(&mut self.viscosity_alpha, order);
     }
+}
+
+/// Reorders `v` so that `v[k]` becomes the value that was `v[order[k]]`, over the first
+/// `min(v.len(), order.len())` values: an array of the evolving particles only is permuted by
+/// the part of `order` that maps them among themselves. An empty array (a field a scene does not
+/// have) stays empty.
+pub fn permute<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
+    let n = v.len().min(order.len());
+    let head: Vec<T> = order[..n].iter().map(|&i| v[i].clone()).collect();
+    v.splice(..n, head);
 }

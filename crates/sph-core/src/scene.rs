@@ -57,6 +57,9 @@ pub trait Solver: Send {
     /// How many times the neighbour list has been built since the solver was made (the first
     /// build included): the skin's trade of rebuilds against listed pairs, as a run sees it.
     fn list_builds(&self) -> u64;
+    /// How many times the particles were re-sorted by cell since the solver was made (the sort
+    /// at its start included; [`crate::particle_order`]).
+    fn particle_sorts(&self) -> u64;
     /// One step of the stable size.
     fn step(&mut self) -> Result<(), Instability>;
     /// One step towards `t_end`, landing on it exactly; whether `t_end` is still ahead.
@@ -110,6 +113,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
     }
     fn list_builds(&self) -> u64 {
         self.neighbours().builds()
+    }
+    fn particle_sorts(&self) -> u64 {
+        self.order().sorts()
     }
     fn step(&mut self) -> Result<(), Instability> {
         Simulation::step(self)
@@ -436,6 +442,10 @@ pub fn settings(case: &Case) -> Settings {
             .then_some(Conductivity { alpha: case.simulation.conductivity }),
         xsph: (case.simulation.xsph > 0.0).then_some(Xsph { epsilon: case.simulation.xsph }),
         skin_fraction: case.simulation.neighbour_skin.unwrap_or(Settings::default().skin_fraction),
+        reorder_threshold: case
+            .simulation
+            .reorder_threshold
+            .unwrap_or(crate::simulation::DEFAULT_REORDER_THRESHOLD),
         rereference_strain: case
             .simulation
             .rereference_strain

@@ -41,6 +41,7 @@ use crate::hourglass::{Hourglass, HourglassStiffness};
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourSearch;
 use crate::parallel;
+use crate::particle_order::ParticleOrder;
 use crate::particles::Particles;
 use crate::scheme::{self, with_shear, Scheme};
 use crate::strength::{Strength, Tensor};
@@ -106,7 +107,14 @@ pub struct Settings {
     /// `Some(f)`: stop the run as unstable once two particles are closer than `f` times their
     /// local spacing ([`crate::pairing`]); `None`: off.
     pub pairing_limit: Option<Real>,
+    /// At a neighbour rebuild, re-sort the evolving particles by cell when more than this fraction
+    /// of them are out of order ([`crate::particle_order`]); 1 or more: never. Only the run time
+    /// depends on it: the sums are the same bit for bit in any storage order.
+    pub reorder_threshold: Real,
 }
+
+/// The default of [`Settings::reorder_threshold`] (its measurement is in docs/performance.md).
+pub const DEFAULT_REORDER_THRESHOLD: Real = 0.1;
 
 /// The default of [`Settings::rereference_strain`]. (Its measurement is in docs/stability.md.)
 pub const DEFAULT_REREFERENCE_STRAIN: Real = 1.0;
@@ -150,6 +158,7 @@ impl Default for Settings {
             viscosity_switch: None,
             rereference_strain: DEFAULT_REREFERENCE_STRAIN,
             pairing_limit: None,
+            reorder_threshold: DEFAULT_REORDER_THRESHOLD,
         }
     }
 }
@@ -179,6 +188,8 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     walls: Vec<Wall<D>>,
     /// The drift velocity corrections of the active particles (XSPH; empty where it is off).
     drift: Vec<Vector<D>>,
+    /// The storage order of the particles and the id each keeps.
+    order: ParticleOrder,
     _scheme: PhantomData<(K, F)>,
 }
 
@@ -274,10 +285,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         // The skin only decides when the list is rebuilt, never what the sums add.
-        let mut search =
-            NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
-        search.build_per_pair(&particles.position, scheme.evolving(), pair_support::<D, K>(&particles));
-        Self {
+        let search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        let order = ParticleOrder::new(smallest_spacing(&particles), settings.reorder_threshold);
+        let mut sim = Self {
             particles,
             settings,
             search,
@@ -291,27 +301,69 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             scheme,
             walls,
             drift: Vec::new(),
+            order,
             _scheme: PhantomData,
+        };
+        sim.resort();
+        let support = pair_support::<D, K>(&sim.particles, sim.order.ids());
+        sim.search.build_per_pair(&sim.particles.position, sim.scheme.evolving(), support);
+        sim
+    }
+
+    /// Re-sorts the particles by cell where the order has decayed and the scheme allows it
+    /// ([`crate::particle_order`]); before a neighbour build, which the new order needs.
+    fn resort(&mut self) {
+        let Some(order) = self.order.resort(&self.particles.position, self.particles.active) else {
+            return;
+        };
+        if self.scheme.permute(&order) {
+            self.particles.permute(&order);
+            crate::particles::permute(&mut self.h_cap, &order);
+            self.order.permuted(&order);
+        }
+    }
+
+    /// The neighbour list's update after the drift: where it must be rebuilt, the particles are
+    /// re-sorted first if their order has decayed.
+    fn update_list(&mut self) {
+        let support = pair_support::<D, K>(&self.particles, self.order.ids());
+        if self.search.is_stale_per_pair(&self.particles.position, self.scheme.evolving(), support) {
+            self.resort();
+            let support = pair_support::<D, K>(&self.particles, self.order.ids());
+            self.search.build_per_pair(&self.particles.position, self.scheme.evolving(), support);
         }
     }
 
     /// Everything needed to continue this run bit for bit (see [`Simulation::resume`]).
+    /// It is in id order ([`crate::particle_order`]), as the restart folders are.
     pub fn checkpoint(&self) -> Checkpoint<D> {
+        let by_id: Vec<usize> = self.order.slots_in_id_order(self.particles.len()).collect();
+        let mut particles = self.particles.clone();
+        particles.permute(&by_id);
+        let mut h_cap = self.h_cap.clone();
+        crate::particles::permute(&mut h_cap, &by_id);
+        let mut solid = self.scheme.solid().cloned();
+        if let Some(s) = &mut solid {
+            s.permute(&by_id);
+        }
+        let mut reference = self.scheme.reference().to_vec();
+        crate::particles::permute(&mut reference, &by_id);
         Checkpoint {
-            particles: self.particles.clone(),
-            smoothing_length_cap: self.h_cap.clone(),
+            particles,
+            smoothing_length_cap: h_cap,
             time: self.time,
             steps: self.steps,
             last_dt: self.last_dt,
             next_dt: self.next_dt,
             initial_dt: self.initial_dt,
-            solid: self.scheme.solid().cloned(),
-            reference: self.scheme.reference().to_vec(),
+            solid,
+            reference,
         }
     }
 
-    /// Continues a run from a checkpoint. The neighbour list is rebuilt; its rows are in index
-    /// order whenever built, so the run repeats the uninterrupted one exactly.
+    /// Continues a run from a checkpoint (in id order). The neighbour list is rebuilt; its rows
+    /// are in id order whenever built, so the run repeats the uninterrupted one exactly, however
+    /// either stores its particles.
     pub fn resume(
         checkpoint: Checkpoint<D>,
         materials: Vec<Eos>,
@@ -356,7 +408,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let half = 0.5 * self.last_dt;
         let held = self.held_internal_energy();
         let (mut initial, mut scale) = (held, held.abs());
-        for i in 0..p.active {
+        for i in self.order.slots_in_id_order(p.active) {
             let kinetic = 0.5 * p.mass[i] * (p.velocity[i] + p.acceleration[i] * half).norm_squared();
             let internal = p.mass[i] * p.thermo[i].internal_energy;
             initial += kinetic + internal;
@@ -377,12 +429,19 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.energy_guard
     }
 
-    /// The particles.
+    /// The particles, in storage order: particle `k` here is the one of id
+    /// `self.order().id(k)` ([`crate::particle_order`]); the fields, snapshots and restarts
+    /// are in id order.
     pub fn particles(&self) -> &Particles<D> {
         &self.particles
     }
 
-    /// The particles, for changing the state before (or between) steps.
+    /// The storage order of the particles and their ids.
+    pub fn order(&self) -> &ParticleOrder {
+        &self.order
+    }
+
+    /// The particles, for changing the state before (or between) steps (in storage order).
     pub fn particles_mut(&mut self) -> &mut Particles<D> {
         &mut self.particles
     }
@@ -423,17 +482,19 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     }
 
     /// Sets the velocities at the current time (the leapfrog's half-step velocities are
-    /// derived from them and the current accelerations); boundary particles included.
+    /// derived from them and the current accelerations); boundary particles included, in id
+    /// order.
     pub fn set_synchronised_velocity(&mut self, velocity: &[Vector<D>]) {
         let p = &mut self.particles;
         let half = 0.5 * self.last_dt;
-        for (i, v) in velocity.iter().enumerate().take(p.len()) {
+        for (id, v) in velocity.iter().enumerate().take(p.len()) {
+            let i = self.order.slot(id);
             p.velocity[i] = if i < p.active { v - p.acceleration[i] * half } else { *v };
         }
     }
 
     /// Velocities at the current time, `v^n = v^{n-1/2} + dt^{n-1/2} / 2 a^n` (boundary particles
-    /// keep their own).
+    /// keep their own), in storage order.
     pub fn synchronised_velocity(&self) -> Vec<Vector<D>> {
         self.view().synchronised_velocity()
     }
@@ -446,20 +507,25 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             solid: self.scheme.solid(),
             reference: self.scheme.reference(),
             smoothing_length_cap: &self.h_cap,
+            slots: self.order.slots(),
         }
     }
 
     /// Conserved quantities of the active particles at the current time.
     pub fn diagnostics(&self) -> Diagnostics {
-        let mut d = Diagnostics::of(&self.particles, &self.synchronised_velocity());
+        let velocity = self.synchronised_velocity();
+        let mut d =
+            Diagnostics::of(&self.particles, &velocity, self.order.slots_in_id_order(self.particles.active));
         d.internal_energy += self.held_internal_energy();
         d.closest_pair = self.closest_pair().map_or(Real::INFINITY, |c| c.ratio);
         d
     }
 
     /// The closest pair of particles over their local spacing ([`crate::pairing`]).
+    /// The pair is named by the particles' ids.
     pub fn closest_pair(&self) -> Option<crate::pairing::ClosestPair> {
-        crate::pairing::closest_pair(&self.particles, self.search.list(), self.scheme.contact())
+        let c = crate::pairing::closest_pair(&self.particles, self.search.list(), self.scheme.contact())?;
+        Some(crate::pairing::ClosestPair { i: self.order.id(c.i), j: self.order.id(c.j), ..c })
     }
 
     /// Advances to exactly `t_end`.
@@ -500,21 +566,14 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let kick = 0.5 * (self.last_dt + dt);
         self.scheme.before_kick(&self.particles, kick);
         self.kick_and_drift(kick, dt);
-        self.search.update_per_pair(
-            &self.particles.position,
-            self.scheme.evolving(),
-            pair_support::<D, K>(&self.particles),
-        );
+        self.update_list();
         self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
         self.next_dt = self.scheme.update(&mut self.particles, dt, &self.h_cap);
         self.step_viscosity_switch(dt);
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
-            self.search.update_per_pair(
-                &self.particles.position,
-                self.scheme.evolving(),
-                pair_support::<D, K>(&self.particles),
-            );
+            let support = pair_support::<D, K>(&self.particles, self.order.ids());
+            self.search.update_per_pair(&self.particles.position, self.scheme.evolving(), support);
         }
         self.forces(0.5 * dt);
         self.last_dt = dt;
@@ -600,7 +659,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// Stops the run at the first particle whose state is not physical.
     fn check(&self, step: u64) -> Result<(), Instability> {
         let p = &self.particles;
-        let bad = (0..p.active).find(|&i| {
+        // The bad particle of smallest id, whatever the storage order.
+        let bad = self.order.slots_in_id_order(p.active).find(|&i| {
             let th = &p.thermo[i];
             !(th.density > 0.0)
                 || !th.internal_energy.is_finite()
@@ -613,7 +673,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             return Err(Instability {
                 step,
                 time: self.time,
-                particle: i,
+                particle: self.order.id(i),
                 reason: format!(
                     "density {:e}, internal energy {:e}, pressure {:e}, position {:?}",
                     th.density,
@@ -626,12 +686,13 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         if let Some(guard) = self.energy_guard {
             // Serial, in particle order: the step it stops at does not depend on the threads.
             let half = 0.5 * self.last_dt;
+            // In id order, so that neither does the storage order.
             let (mut energy, mut fastest, mut top) = (self.held_internal_energy(), 0, -1.0);
-            for i in 0..p.active {
+            for (id, i) in self.order.slots_in_id_order(p.active).enumerate() {
                 let v2 = (p.velocity[i] + p.acceleration[i] * half).norm_squared();
                 energy += p.mass[i] * (0.5 * v2 + p.thermo[i].internal_energy);
                 if v2 > top {
-                    (fastest, top) = (i, v2);
+                    (fastest, top) = (id, v2);
                 }
             }
             let growth = (energy - guard.initial) / guard.scale;
@@ -670,7 +731,9 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
         if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
             let stable = self.scheme.stable_steps();
-            let particle = (0..stable.len()).min_by(|&a, &b| stable[a].total_cmp(&stable[b])).unwrap_or(0);
+            let particle = (self.order.slots_in_id_order(stable.len()))
+                .min_by(|&a, &b| stable[a].total_cmp(&stable[b]))
+                .map_or(0, |slot| self.order.id(slot));
             return Err(Instability {
                 step,
                 time: self.time,
@@ -743,6 +806,24 @@ fn build_scheme<const D: usize, K: Kernel, F: Discretisation>(
 }
 
 /// The pair radii of the neighbour list: each pair's kernel support `K h_ij` (plus the skin).
-fn pair_support<const D: usize, K: Kernel>(particles: &Particles<D>) -> crate::neighbours::PairSupport<'_> {
-    crate::neighbours::PairSupport { h: &particles.smoothing_length, support_factor: K::SUPPORT }
+/// Rows in the order of `ids` ([`crate::particle_order`]).
+fn pair_support<'a, const D: usize, K: Kernel>(
+    particles: &'a Particles<D>,
+    ids: &'a [u32],
+) -> crate::neighbours::PairSupport<'a> {
+    crate::neighbours::PairSupport { h: &particles.smoothing_length, support_factor: K::SUPPORT, ids }
+}
+
+/// The smallest spacing `(m / rho)^(1/D)` of the evolving particles: the side of the cells the
+/// particles are sorted by (0 where there is none to measure, which turns the sorting off).
+fn smallest_spacing<const D: usize>(particles: &Particles<D>) -> Real {
+    let spacing = (0..particles.active)
+        .map(|i| (particles.mass[i] / particles.thermo[i].density).abs().powf(1.0 / D as Real))
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .fold(Real::INFINITY, Real::min);
+    if spacing.is_finite() {
+        spacing
+    } else {
+        0.0
+    }
 }

@@ -45,7 +45,8 @@ pub fn snapshot_contents<'a>(solver: &dyn Solver, state: &'a State) -> (Header, 
 }
 
 /// As [`snapshot_contents`], writing of the optional fields only those named in `fields` (the
-/// fields of [`crate::snapshot::REQUIRED_FIELDS`] are always written); `None` writes them all.
+/// fields of [`crate::snapshot::REQUIRED_FIELDS`] and [`crate::snapshot::ID_FIELD`] are always
+/// written); `None` writes them all.
 pub fn chosen_contents<'a>(
     solver: &dyn Solver,
     state: &'a State,
@@ -53,7 +54,9 @@ pub fn chosen_contents<'a>(
 ) -> (Header, Vec<Field<'a>>) {
     let keep = |c: &Column| {
         let name = c.spec().name;
-        fields.is_none_or(|f| f.iter().any(|n| n == name)) || crate::snapshot::REQUIRED_FIELDS.contains(&name)
+        fields.is_none_or(|f| f.iter().any(|n| n == name))
+            || crate::snapshot::REQUIRED_FIELDS.contains(&name)
+            || name == crate::snapshot::ID_FIELD
     };
     (header(solver), datasets(solver.len(), state.dimension, state.fields().filter(|(c, _)| keep(c))))
 }

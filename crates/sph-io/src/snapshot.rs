@@ -17,6 +17,7 @@
 //!   position, velocity             f64 [N, D]      vectors
 //!   stress                         f64 [N, D, D]   tensors
 //!   body                           i32 [N]         body index
+//!   id                             i32 [N]         the particle's stable id, its row: 0..N
 //! /xdmf/position_xyz     f64 [N, 3]  only when D = 1 (see below)
 //! ```
 //!
@@ -118,6 +119,11 @@ const DEFLATE_LEVEL: u8 = 4;
 /// without one of them.
 pub const REQUIRED_FIELDS: [&str; 7] =
     ["position", "density", "pressure", "internal_energy", "mass", "smoothing_length", "body"];
+
+/// The particles' stable ids, written in every snapshot (whatever `output.fields` chooses) but
+/// not required of a file: snapshots written before it existed have none. Particle `i` of every
+/// dataset is the particle of id `i`, whatever order the solver stores them in.
+pub const ID_FIELD: &str = "id";
 
 /// The scalar fields of the layout: reals of shape `[N]`.
 const SCALAR_FIELDS: [&str; 7] =

@@ -452,6 +452,14 @@ impl PySimulation {
         self.field_of_all(py, Field::Body)
     }
 
+    /// Each particle's stable id, int32 array N (a copy): `id[k] == k`, since every array is in
+    /// the order the particles had when the simulation was made, however the solver stores them
+    /// (it re-sorts them by cell when their order decays).
+    #[getter]
+    fn id<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.field_of_all(py, Field::Id)
+    }
+
     /// Cauchy stress `-p I + S`, float64 array N x D x D (a copy), in scenes with a material
     /// that has strength; None in gas scenes, which carry no stress.
     #[getter]

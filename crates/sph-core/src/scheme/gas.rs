@@ -19,7 +19,7 @@ use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::pair::{self, Continuum, Input, PairTerm, Rates};
 use crate::parallel;
-use crate::particles::{Particles, Thermo};
+use crate::particles::{permute, Particles, Thermo};
 use crate::simulation::{EnergyForm, Settings};
 use crate::terms::{Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
 use crate::types::{Real, Vector};
@@ -168,6 +168,12 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
 {
     fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
         Box::new(self.clone())
+    }
+
+    fn permute(&mut self, order: &[usize]) -> bool {
+        permute(&mut self.core.kinematics, order);
+        permute(&mut self.core.stable_dt, order);
+        true
     }
 
     fn evolving(&self) -> usize {

@@ -103,6 +103,12 @@ pub trait Scheme<const D: usize>: Send + Sync {
     /// The stable step of each evolving particle, as last computed.
     fn stable_steps(&self) -> &[Real];
 
+    /// Reorders every per-particle array the scheme keeps as the simulation reorders its
+    /// particles ([`crate::particles::Particles::permute`] with the same `order`, which maps the
+    /// evolving particles among themselves), and returns true; or returns false, changing
+    /// nothing, where the scheme's particles must stay where they are.
+    fn permute(&mut self, order: &[usize]) -> bool;
+
     /// Called once when a run is resumed from a checkpoint, after the neighbour list is built,
     /// for scratch that depends on positions only.
     fn resumed(&mut self, _particles: &Particles<D>, _list: &NeighbourList) {}

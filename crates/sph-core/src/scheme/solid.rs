@@ -27,7 +27,7 @@ use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::pair::{self, Input, PairTerm, Rates};
 use crate::parallel;
-use crate::particles::{Particles, Thermo};
+use crate::particles::{permute, Particles, Thermo};
 use crate::reference;
 use crate::simulation::Settings;
 use crate::strength::{Strength, Tensor};
@@ -105,6 +105,37 @@ pub(super) struct Scratch<const D: usize> {
     /// Its work over the last kick, `-a_hg . (v^{n-1/2} + v^{n+1/2}) / 2 dt`, per unit mass: the
     /// internal energy it adds in this step.
     pub(super) kick_heating: Vec<Real>,
+}
+
+impl SolidState {
+    /// Reorders every particle's state as [`Particles::permute`] does.
+    pub fn permute(&mut self, order: &[usize]) {
+        permute(&mut self.deviatoric, order);
+        permute(&mut self.plastic_strain, order);
+        permute(&mut self.reference_density, order);
+    }
+}
+
+impl<const D: usize> Core<D> {
+    /// Reorders every per-particle array as [`Particles::permute`] does: the state, the
+    /// reference positions and the scratch (some of which, the hourglass stiffness's
+    /// acceleration and kick heating, carries over from one step to the next).
+    pub(super) fn permute(&mut self, order: &[usize]) {
+        self.setup.state.permute(order);
+        permute(&mut self.setup.reference, order);
+        permute(&mut self.kinematics, order);
+        permute(&mut self.stable_dt, order);
+        let s = &mut self.scratch;
+        permute(&mut s.gradient, order);
+        permute(&mut s.correction, order);
+        permute(&mut s.pair_stress, order);
+        permute(&mut s.deviatoric_work, order);
+        permute(&mut s.heating, order);
+        permute(&mut s.artificial, order);
+        permute(&mut s.deformation, order);
+        permute(&mut s.hourglass_acceleration, order);
+        permute(&mut s.kick_heating, order);
+    }
 }
 
 impl<const D: usize> Scratch<D> {
@@ -334,6 +365,11 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
 {
     fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
         Box::new(self.clone())
+    }
+
+    fn permute(&mut self, order: &[usize]) -> bool {
+        self.core.permute(order);
+        true
     }
 
     fn evolving(&self) -> usize {

@@ -171,7 +171,7 @@ impl<const D: usize> Reference<D> {
         let h = &particles.smoothing_length;
         let largest = h.iter().cloned().fold(0.0, Real::max);
         let mut search = NeighbourSearch::new((K::SUPPORT * largest).max(Real::MIN_POSITIVE), 0.0);
-        search.build_per_pair(x0, x0.len(), PairSupport { h, support_factor: K::SUPPORT });
+        search.build_per_pair(x0, x0.len(), PairSupport { h, support_factor: K::SUPPORT, ids: &[] });
         let volume: Vec<Real> = particles.mass.iter().zip(rho0).map(|(m, rho)| m / rho).collect();
         let n = x0.len();
         let mut reference = Self {
@@ -332,6 +332,13 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> TotalLagrangian<
 impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for TotalLagrangian<D, K, R, A> {
     fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
         Box::new(self.clone())
+    }
+
+    /// The particles stay where they are: the loops run over the reference configuration's
+    /// pairs, whose order as built stays local however the body deforms (and the reference
+    /// list would have to be renumbered with them).
+    fn permute(&mut self, _order: &[usize]) -> bool {
+        false
     }
 
     fn evolving(&self) -> usize {

@@ -207,6 +207,10 @@ class Simulation:
     def body(self) -> _Ints:
         """Body index of each particle, N."""
     @property
+    def id(self) -> _Ints:
+        """Each particle's stable id, N: ``id[k] == k``, as every array is in the order the
+        particles were made in, however the solver stores them."""
+    @property
     def stress(self) -> _Floats | None:
         """Cauchy stress, N x D x D, in scenes with strength; None in gas scenes."""
     @property
