@@ -43,7 +43,17 @@ pub struct ParticleOrder {
     keys: Vec<u64>,
     /// How many times the particles were re-sorted.
     sorts: u64,
+    /// How many times [`ParticleOrder::resort`] was asked.
+    asked: u64,
 }
+
+/// [`ParticleOrder::resort`] measures the order at every this many rebuilds (the first
+/// included). Between two rebuilds no particle moves more than half the skin (0.1 of a support,
+/// about a quarter of a spacing), and it takes about a spacing of motion against its neighbours
+/// for a particle to change place in the cell order, so the order cannot decay far in four
+/// rebuilds; measuring at every one cost Sod's tube at 10^4 particles (a rebuild every other
+/// step) 2 to 4% of its run time.
+pub const MEASURE_EVERY: u64 = 4;
 
 impl ParticleOrder {
     /// The order of `positions` as they are stored, to be re-sorted by cells of side `cell` when
@@ -94,8 +104,13 @@ impl ParticleOrder {
     /// The permutation that re-sorts the particles (`new slot k` holds the particle stored at
     /// `order[k]`) when more than the threshold of `0..active` are out of order, or `None`.
     /// Boundary particles (`active..len`) keep their places.
+    /// The order is measured at the first call and then at every [`MEASURE_EVERY`]-th.
     pub fn resort<const D: usize>(&mut self, positions: &[Vector<D>], active: usize) -> Option<Vec<usize>> {
-        if self.threshold >= 1.0 || self.disorder(positions, active) <= self.threshold {
+        self.asked += 1;
+        if self.threshold >= 1.0
+            || !(self.asked - 1).is_multiple_of(MEASURE_EVERY)
+            || self.disorder(positions, active) <= self.threshold
+        {
             return None;
         }
         let keys = &self.keys;
@@ -204,6 +219,7 @@ mod tests {
         // A random order has a descent at about every other particle.
         let d = order.disorder(&shuffled, shuffled.len());
         assert!((0.4..0.6).contains(&d), "disorder {d}");
+        let mut order = ParticleOrder::new(0.1, 0.1);
         let resort = order.resort(&shuffled, shuffled.len()).expect("a shuffled lattice is re-sorted");
         let sorted: Vec<Vector<2>> = resort.iter().map(|&k| shuffled[k]).collect();
         assert_eq!(sorted, x, "sorting by cell rows restores the row order of the lattice");
@@ -223,6 +239,10 @@ mod tests {
         // Move two of them past each other and sort again.
         let mut x = x;
         x[0][0] = 3.5;
+        // The order is measured again only at the MEASURE_EVERY-th rebuild.
+        for _ in 1..MEASURE_EVERY {
+            assert!(order.resort(&x, 5).is_none());
+        }
         let second = order.resort(&x, 5).unwrap();
         order.permuted(&second);
         let x: Vec<Vector<1>> = second.iter().map(|&k| x[k]).collect();
