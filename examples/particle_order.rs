@@ -1,12 +1,14 @@
 //! Experiment (issue 19): does a space-filling-curve particle order make a step faster?
 //!
-//! `cargo run --release --example particle_order -- [ROUNDS]` builds each scene four times: in
+//! `cargo run --release --example particle_order -- [ROUNDS]` builds each scene five times: in
 //! the lattice order the geometry makes, sorted along a Morton curve over cells of two kernel
-//! supports (`CELL=f`: cells of f h instead), shuffled at random, and shuffled and then left to
-//! the solver, which re-sorts by cell rows when the order has decayed (`sph_core::particle_order`,
-//! the default `simulation.reorder_threshold`). The first three are built with re-sorting off.
-//! It steps the four in turn, a few steps each per round, and prints the median step time of
-//! each order and its ratio to the lattice order's, and the time the solver's sort took.
+//! supports (`CELL=f`: cells of f h instead), shuffled at random, and shuffled or Morton-sorted
+//! and then left to the solver, which re-sorts by cell rows when the order has decayed
+//! (`sph_core::particle_order`, the default `simulation.reorder_threshold`). The first three are
+//! built with re-sorting off. The ids are the order as built, so the shuffled scene's ids are
+//! random in space and the Morton scene's are not. It steps the five in turn, a few steps each
+//! per round, and prints the median step time of each order and its ratio to the lattice
+//! order's, and the time the solver's sort took.
 
 mod common;
 
@@ -65,6 +67,9 @@ enum Order {
     Shuffled,
     /// Shuffled, then re-sorted by the solver.
     Resorted,
+    /// Along the Morton curve, then re-sorted by the solver: ids that are near each other in
+    /// space, as a scene built from shapes has, in another order than the solver's.
+    MortonResorted,
 }
 
 fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, Conventional> {
@@ -82,14 +87,14 @@ fn build<const D: usize>(case: &Case, how: Order) -> Simulation<D, CubicSpline, 
         p.permute(&order);
     }
     let h_max = p.smoothing_length.iter().cloned().fold(0.0, f64::max);
-    if how == Order::Morton {
+    if how == Order::Morton || how == Order::MortonResorted {
         let factor: f64 = std::env::var("CELL").ok().and_then(|v| v.parse().ok()).unwrap_or(2.0);
         sort_by_cell(&mut p, factor * h_max, |c: [u64; D]| {
             (0..D).map(|a| spread(c[a], D) << a).fold(0, |k, b| k | b)
         });
     }
     let mut case = case.clone();
-    if how != Order::Resorted {
+    if how != Order::Resorted && how != Order::MortonResorted {
         case.simulation.reorder_threshold = Some(1.0);
     }
     scene::simulation_of::<D, CubicSpline, Conventional>(&case, p, materials).unwrap()
@@ -109,8 +114,12 @@ fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize)
             );
             sim
         },
+        build::<D>(case, Order::MortonResorted),
     ];
     assert_eq!(sims[3].order().sorts(), 1, "the solver did not re-sort the shuffled particles");
+    // A Morton order may pass for sorted: in 2D fewer than the threshold's share of its
+    // particles are out of row order.
+    let morton_sorts = sims[4].order().sorts();
     {
         // What a sort costs: the keys, the disorder count, the stable sort and the permutation of
         // the particle arrays (a solid's scheme permutes as many arrays again).
@@ -123,7 +132,7 @@ fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize)
         eprintln!("{name}: a sort of {} particles took {:.1} ms", p.len(), 1e3 * t.elapsed().as_secs_f64());
     }
     assert_eq!(sims[2].order().sorts(), 0);
-    let mut times = [vec![], vec![], vec![], vec![]];
+    let mut times = [vec![], vec![], vec![], vec![], vec![]];
     for _ in 0..rounds {
         for (k, sim) in sims.iter_mut().enumerate() {
             let t = Instant::now();
@@ -135,14 +144,17 @@ fn compare<const D: usize>(name: &str, case: &Case, rounds: usize, steps: usize)
     }
     let m: Vec<f64> = times.iter_mut().map(|t| common::median(t)).collect();
     println!(
-        "{name}: lattice order {:.2} ms/step, Morton {:.2} ({:.3}), shuffled {:.2} ({:.3}), shuffled and re-sorted by the solver {:.2} ({:.3})",
+        "{name}: lattice order {:.2} ms/step, Morton {:.2} ({:.3}), shuffled {:.2} ({:.3}), shuffled and re-sorted by the solver {:.2} ({:.3}), Morton and left to the solver ({} sorts) {:.2} ({:.3})",
         1e3 * m[0],
         1e3 * m[1],
         m[1] / m[0],
         1e3 * m[2],
         m[2] / m[0],
         1e3 * m[3],
-        m[3] / m[0]
+        m[3] / m[0],
+        morton_sorts,
+        1e3 * m[4],
+        m[4] / m[0]
     );
 }
 
