@@ -44,6 +44,21 @@ fn equal_mass_tube_beats_pysph_at_720_and_2880_particles() {
     assert!(fine < 1.5e-3, "2880 particles: {fine:e}");
 }
 
+/// The same tube with the summation density (`simulation.density = "summation"`, as PySPH's
+/// ADKE scheme has it) in place of the continuity equation. Measured: L1 density 1.98e-3 at 720
+/// particles and 5.40e-4 at 2,880 (3.19e-3 and 1.00e-3 with the continuity equation). The
+/// bounds are the targets of the shock-tube issue, 1.5 times better than PySPH at 2,880: 2.3e-3
+/// and 1.0e-3; the continuity equation misses the first.
+#[test]
+fn equal_mass_tube_with_the_summation_density_meets_the_targets() {
+    let summation = ["simulation.density=summation"];
+    let coarse = l1_density("cases/sod_equal_mass.toml", 1.0, &summation);
+    let fine = l1_density("cases/sod_equal_mass.toml", 0.25, &summation);
+    println!("equal-mass Sod with the summation density, L1 rho: 720 {coarse:.3e}, 2880 {fine:.3e}");
+    assert!(coarse < 2.3e-3, "720 particles: {coarse:e}");
+    assert!(fine < 1.0e-3, "2880 particles: {fine:e}");
+}
+
 /// The paper's tube at 100 and 400 particles: the recommended numerics against the paper's
 /// (von Neumann-Richtmyer, C_L = 0.06). Measured: L1 density 1.54e-2 against 2.07e-2 at 100
 /// particles, 5.74e-3 against 7.56e-3 at 400; the bound is the paper's numerics' own error at

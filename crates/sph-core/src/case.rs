@@ -104,6 +104,9 @@ pub struct SimulationSection {
     /// The discrete energy equation.
     #[serde(default)]
     pub energy: EnergyName,
+    /// How a fluid's density evolves.
+    #[serde(default)]
+    pub density: DensityName,
     /// The instability detector's energy guard: the run stops (exit 3) when the total energy
     /// has grown by more than this fraction of its initial scale (kinetic plus absolute
     /// internal energy). `0` turns the guard off. It is off by itself where boundary particles
@@ -238,6 +241,17 @@ pub enum EnergyName {
     Formulation,
     /// The symmetric conventional pair form.
     Symmetric,
+}
+
+/// Density evolution names in case files.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum DensityName {
+    /// The formulation's continuity equation, integrated in time.
+    #[default]
+    Continuity,
+    /// The summation density `sum_j m_j W_ij` at each step's new positions (fluids only).
+    Summation,
 }
 
 /// `[viscosity]`.
@@ -959,6 +973,12 @@ impl Case {
             return Err(CaseError::at(
                 "simulation.gradient_correction",
                 "applies to solids only: give a material a `strength`, or set it to \"none\"",
+            ));
+        }
+        if solid && self.simulation.density == DensityName::Summation {
+            return Err(CaseError::at(
+                "simulation.density",
+                "the summation density is for fluids only: use \"continuity\"",
             ));
         }
         if solid && self.simulation.energy == EnergyName::Symmetric {

@@ -4,9 +4,9 @@
 
 use crate::artificial_stress::ArtificialStress;
 use crate::case::{
-    BodySection, Case, CaseError, EnergyName, EosSection, FormulationName, GradientCorrectionName,
-    InitialDensityName, KernelName, Shape, SmoothingLengthName, StrengthSection, ViscosityModel,
-    ViscositySwitchName,
+    BodySection, Case, CaseError, DensityName, EnergyName, EosSection, FormulationName,
+    GradientCorrectionName, InitialDensityName, KernelName, Shape, SmoothingLengthName, StrengthSection,
+    ViscosityModel, ViscositySwitchName,
 };
 use crate::conductivity::Conductivity;
 use crate::contact::ContactPairs;
@@ -412,6 +412,7 @@ pub fn settings(case: &Case) -> Settings {
             EnergyName::Formulation => EnergyForm::Formulation,
             EnergyName::Symmetric => EnergyForm::Symmetric,
         },
+        summation_density: case.simulation.density == DensityName::Summation,
         viscosity: match v.model {
             ViscosityModel::None => Viscosity::None,
             ViscosityModel::VonNeumannRichtmyer => Viscosity::VonNeumannRichtmyer(VonNeumannRichtmyer {

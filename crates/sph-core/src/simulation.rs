@@ -71,6 +71,9 @@ pub struct Settings {
     pub courant: Real,
     /// The energy equation.
     pub energy: EnergyForm,
+    /// A fluid's density is the summation density at each step's new positions instead of the
+    /// continuity equation's (whose rate still gives the energy equation its `div v`).
+    pub summation_density: bool,
     /// Artificial viscosity.
     pub viscosity: Viscosity,
     /// Verlet skin of the neighbour list as a fraction of the largest initial kernel radius. It
@@ -145,6 +148,7 @@ impl Default for Settings {
         Self {
             courant: 0.6,
             energy: EnergyForm::Formulation,
+            summation_density: false,
             viscosity: Viscosity::VonNeumannRichtmyer(VonNeumannRichtmyer::default()),
             skin_fraction: 0.2,
             adaptive_smoothing: None,

@@ -3,7 +3,10 @@
 //! - rates (at the half step): the continuity rate in the formulation's form, the largest
 //!   relative speed, the pairwise energy rates (the symmetric energy equation, Monaghan's
 //!   heating, artificial conductivity where they are on);
-//! - update: `rho^{n+1} = rho^n + dt d rho/dt`, the von Neumann-Richtmyer pressure `q^{n+1/2}`,
+//! - the summation density at the new positions, `rho^{n+1} = sum_j m_j W_ij(x^{n+1}, h^n)`,
+//!   where the case asks for it (`simulation.density = "summation"`);
+//! - update: `rho^{n+1} = rho^n + dt d rho/dt` (or the summation density), the von
+//!   Neumann-Richtmyer pressure `q^{n+1/2}`,
 //!   and the energy with the time-centred work `de = -((p^n + p^{n+1}) / 2 + q) / rho^{n+1/2}
 //!   div v dt` plus the pair rates, solved in closed form because every equation of state is
 //!   affine in `e`; then `p^{n+1}`, `c^{n+1}` and the stable step;
@@ -42,6 +45,9 @@ struct Core<const D: usize> {
     active: usize,
     kinematics: Vec<Kinematics>,
     stable_dt: Vec<Real>,
+    /// The summation densities at the step's new positions (empty unless the case asks for
+    /// them); written by the rates stage and read by the update of the same step.
+    summed: Vec<Real>,
 }
 
 /// Builds the fluid scheme of `settings` for `active` evolving particles. Each loop's term list
@@ -58,6 +64,7 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         active,
         kinematics: vec![Kinematics::default(); active],
         stable_dt: vec![Real::INFINITY; active],
+        summed: if settings.summation_density { vec![0.0; active] } else { Vec::new() },
     };
     let (monaghan, switched) = super::monaghan_terms(settings);
     let done = Done::<D, K, F> { core, _scheme: PhantomData };
@@ -117,6 +124,7 @@ impl<const D: usize> Core<D> {
         let courant = self.settings.courant;
         let materials = &self.materials;
         let kin = &self.kinematics;
+        let summed = &self.summed;
         let p = particles;
         let (mass, material) = (&p.mass, &p.material);
         let rows = (&mut p.thermo[..active], &mut self.stable_dt[..], &mut p.smoothing_length[..active]);
@@ -124,7 +132,7 @@ impl<const D: usize> Core<D> {
             let eos = &materials[material[i] as usize];
             let k = &kin[i];
             let rho_old = th.density;
-            let rho = rho_old + dt * k.density_rate;
+            let rho = if summed.is_empty() { rho_old + dt * k.density_rate } else { summed[i] };
             if let Some(eta) = adaptive {
                 *h = super::adapted_smoothing_length::<D>(eta, mass[i], rho, h_cap[i]);
             }
@@ -173,6 +181,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
     fn permute(&mut self, order: &[usize]) -> bool {
         permute(&mut self.core.kinematics, order);
         permute(&mut self.core.stable_dt, order);
+        // `summed` is written afresh before each use.
         true
     }
 
@@ -190,6 +199,9 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         let input = Input::of(particles, half_dt);
         let out = &mut self.core.kinematics[..];
         pair::rates::<D, K, _, _, _>(&input, list, &Continuum, &self.rates, out, &Core::<D>::collect);
+        if !self.core.summed.is_empty() {
+            crate::summation::summation_density_of::<D, K>(&input, list, &mut self.core.summed);
+        }
     }
 
     fn kinematics(&self) -> &[Kinematics] {
