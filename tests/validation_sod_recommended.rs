@@ -1,7 +1,8 @@
-//! The recommended shock-tube numerics (Monaghan's viscosity with alpha 1, beta 2, and the XSPH
-//! drift correction with eps 0.5): `cases/sod_equal_mass.toml`, PySPH's own Sod set-up, against
-//! PySPH 1.0b2's error on it at equal particle count, and `cases/sod_recommended.toml`, the
-//! paper's tube, against the paper's numerics (`cases/sod.toml`).
+//! The recommended shock-tube numerics (Monaghan's viscosity with alpha 1, beta 2, the XSPH
+//! drift correction with eps 0.5 and the summation density): `cases/sod_equal_mass.toml`,
+//! PySPH's own Sod set-up, against PySPH 1.0b2's error on it at equal particle count, and
+//! `cases/sod_recommended.toml`, the paper's tube, against the paper's numerics
+//! (`cases/sod.toml`) and for its order of convergence.
 
 use sph_core::case::Case;
 use sph_core::scene;
@@ -32,36 +33,39 @@ fn l1_density(case: &str, scale: f64, overrides: &[&str]) -> f64 {
 
 /// PySPH 1.0b2's own example (`sod_shocktube.py`, its default ADKE scheme) on the same set-up
 /// gives L1 density 3.5e-3 at 720 particles and 1.5e-3 at 2,880 (measured on this project's
-/// machine, issue "Shock tubes: beat PySPH's error ..."). Measured here: 3.20e-3 and 1.00e-3;
-/// without XSPH 4.37e-3 and 1.40e-3. The bounds are PySPH's errors: the recommended numerics
-/// are at least as accurate as the peer's at equal particle count.
+/// machine, issue "Shock tubes: beat PySPH's error ..."). The bounds are that issue's targets,
+/// 2.3e-3 and 1.0e-3 (1.5 times better than PySPH at 2,880). Measured: 1.68e-3 and 4.25e-4;
+/// with the continuity equation in place of the summation density 3.19e-3 and 1.00e-3, which
+/// miss both.
 #[test]
 fn equal_mass_tube_beats_pysph_at_720_and_2880_particles() {
     let coarse = l1_density("cases/sod_equal_mass.toml", 1.0, &[]);
     let fine = l1_density("cases/sod_equal_mass.toml", 0.25, &[]);
     println!("equal-mass Sod, L1 rho: 720 {coarse:.3e}, 2880 {fine:.3e} (PySPH ADKE 3.5e-3, 1.5e-3)");
-    assert!(coarse < 3.5e-3, "720 particles: {coarse:e}");
-    assert!(fine < 1.5e-3, "2880 particles: {fine:e}");
-}
-
-/// The same tube with the summation density (`simulation.density = "summation"`, as PySPH's
-/// ADKE scheme has it) in place of the continuity equation. Measured: L1 density 1.98e-3 at 720
-/// particles and 5.40e-4 at 2,880 (3.19e-3 and 1.00e-3 with the continuity equation). The
-/// bounds are the targets of the shock-tube issue, 1.5 times better than PySPH at 2,880: 2.3e-3
-/// and 1.0e-3; the continuity equation misses the first.
-#[test]
-fn equal_mass_tube_with_the_summation_density_meets_the_targets() {
-    let summation = ["simulation.density=summation"];
-    let coarse = l1_density("cases/sod_equal_mass.toml", 1.0, &summation);
-    let fine = l1_density("cases/sod_equal_mass.toml", 0.25, &summation);
-    println!("equal-mass Sod with the summation density, L1 rho: 720 {coarse:.3e}, 2880 {fine:.3e}");
     assert!(coarse < 2.3e-3, "720 particles: {coarse:e}");
     assert!(fine < 1.0e-3, "2880 particles: {fine:e}");
 }
 
+/// The paper's tube keeps converging: the shock-tube issue asks for an observed order of at
+/// least 0.5 in the L1 density from 1,600 particles on (the sweep to 12,800 is `sph convergence
+/// cases/sod_recommended.toml`, docs/performance.md). Measured: 1.14e-3 at 1,600 and 6.14e-4 at
+/// 3,200, order 0.90 (0.90 again up to 12,800); with the continuity equation 2.15e-3 and 1.55e-3,
+/// order 0.47. At 1,600 particles it is also below the continuity equation's error at 3,200:
+/// the summation density buys more than a doubling of the particles (with the continuity rate
+/// as the energy equation's `div v`, in place of the density change, it gives 1.97e-3).
+#[test]
+fn the_papers_tube_converges_from_1600_to_3200_particles() {
+    let coarse = l1_density("cases/sod_recommended.toml", 1.0 / 16.0, &[]);
+    let fine = l1_density("cases/sod_recommended.toml", 1.0 / 32.0, &[]);
+    let order = (coarse / fine).log2();
+    println!("unit tube, L1 rho: 1600 {coarse:.3e}, 3200 {fine:.3e}, order {order:.2}");
+    assert!(order >= 0.5, "order {order:.3} ({coarse:e} to {fine:e})");
+    assert!(coarse < 1.55e-3, "1600 particles: {coarse:e}");
+}
+
 /// The paper's tube at 100 and 400 particles: the recommended numerics against the paper's
-/// (von Neumann-Richtmyer, C_L = 0.06). Measured: L1 density 1.54e-2 against 2.07e-2 at 100
-/// particles, 5.74e-3 against 7.56e-3 at 400; the bound is the paper's numerics' own error at
+/// (von Neumann-Richtmyer, C_L = 0.06). Measured: L1 density 1.74e-2 against 2.07e-2 at 100
+/// particles, 4.69e-3 against 7.56e-3 at 400; the bound is the paper's numerics' own error at
 /// each resolution.
 #[test]
 fn recommended_numerics_beat_the_papers_on_its_tube() {

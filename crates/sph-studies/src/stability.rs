@@ -551,8 +551,13 @@ pub const SOD_SMOOTHED: Riemann =
     Riemann { case: "sod_smoothed", title: "Sod, smoothed jump", window: (0.1, 0.9), density: 100 };
 
 /// The recommended shock-tube numerics of `cases/sod_recommended.toml`, as overrides.
-pub const RECOMMENDED: [&str; 4] =
-    ["viscosity.model=\"monaghan\"", "viscosity.alpha=1", "viscosity.beta=2", "simulation.xsph=0.5"];
+pub const RECOMMENDED: [&str; 5] = [
+    "viscosity.model=\"monaghan\"",
+    "viscosity.alpha=1",
+    "viscosity.beta=2",
+    "simulation.xsph=0.5",
+    "simulation.density=\"summation\"",
+];
 
 /// The exact solution of a Riemann case (its bodies 0 and 1).
 pub fn exact_of(case: &Case) -> Solution {

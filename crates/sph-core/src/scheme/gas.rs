@@ -4,7 +4,8 @@
 //!   relative speed, the pairwise energy rates (the symmetric energy equation, Monaghan's
 //!   heating, artificial conductivity where they are on);
 //! - the summation density at the new positions, `rho^{n+1} = sum_j m_j W_ij(x^{n+1}, h^n)`,
-//!   where the case asks for it (`simulation.density = "summation"`);
+//!   where the case asks for it (`simulation.density = "summation"`), whose change then gives
+//!   the energy equation its `div v = -(rho^{n+1} - rho^n) / (dt rho^{n+1/2})`;
 //! - update: `rho^{n+1} = rho^n + dt d rho/dt` (or the summation density), the von
 //!   Neumann-Richtmyer pressure `q^{n+1/2}`,
 //!   and the energy with the time-centred work `de = -((p^n + p^{n+1}) / 2 + q) / rho^{n+1/2}
@@ -138,7 +139,13 @@ impl<const D: usize> Core<D> {
             }
             let h = *h;
             let rho_mid = 0.5 * (rho_old + rho);
-            let div_v = -k.density_rate / rho_old;
+            // With the summation density, the velocity divergence of the energy equation is the
+            // one the density change itself gives: the compression work is then the `p dV` of
+            // the density the particle has (with the continuity rate instead, the work and the
+            // density disagree at a shock, which then makes too much entropy; measured in
+            // docs/performance.md, "The summation density").
+            let div_v =
+                if summed.is_empty() { -k.density_rate / rho_old } else { -(rho - rho_old) / (dt * rho_mid) };
             let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h));
             let e = if symmetric {
                 // The symmetric pair sum already holds the (lagged) pressure work.
