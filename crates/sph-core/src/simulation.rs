@@ -72,7 +72,7 @@ pub struct Settings {
     /// The energy equation.
     pub energy: EnergyForm,
     /// A fluid's density is the summation density at each step's new positions instead of the
-    /// continuity equation's (whose rate still gives the energy equation its `div v`).
+    /// continuity equation's, and the energy equation's `div v` is that density's change.
     pub summation_density: bool,
     /// Artificial viscosity.
     pub viscosity: Viscosity,
