@@ -3,3 +3,5 @@
 #![deny(missing_docs)]
 
 pub mod run;
+#[cfg(feature = "mpi")]
+pub mod distributed;

@@ -122,7 +122,14 @@ fn main() -> ExitCode {
     if args.len() > 1 && !known.contains(&args[1].as_str()) {
         args.insert(1, "run".into());
     }
-    match Cli::parse_from(args).command {
+    let command = Cli::parse_from(args).command;
+    // A distributed run: MPI for the commands that step a case; every rank but 0 is silent.
+    #[cfg(feature = "mpi")]
+    let _universe = match command {
+        Command::Run { .. } | Command::Restart { .. } => mpi_start(),
+        _ => None,
+    };
+    match command {
         Command::Run { case, output, force, common } => {
             with_threads(&common, || run_command(&case, output.as_deref(), force, &common))
         }
@@ -136,6 +143,37 @@ fn main() -> ExitCode {
             sph_studies::solid_convergence::command(&args, &common.set, common.quiet)
         }),
         Command::Scaling { args } => sph_studies::scaling::command(&args),
+    }
+}
+
+/// Starts MPI (the `mpi` feature) and silences every rank but 0 (`SPH_MPI_VERBOSE=1` keeps their
+/// output).
+#[cfg(feature = "mpi")]
+fn mpi_start() -> Option<mpi::environment::Universe> {
+    let universe = mpi::initialize()?;
+    let (rank, _) = sph_cli::distributed::rank_and_size();
+    if rank != 0 && std::env::var_os("SPH_MPI_VERBOSE").is_none() {
+        use std::os::fd::AsRawFd;
+        if let Ok(null) = std::fs::OpenOptions::new().write(true).open("/dev/null") {
+            // SAFETY: dup2 on open descriptors of this process; nothing else writes to them yet.
+            unsafe {
+                libc::dup2(null.as_raw_fd(), 1);
+                libc::dup2(null.as_raw_fd(), 2);
+            }
+        }
+    }
+    Some(universe)
+}
+
+/// How this process's run is spread: over the MPI ranks with the `mpi` feature, else alone.
+fn spread() -> Box<dyn run::Spread> {
+    #[cfg(feature = "mpi")]
+    {
+        Box::new(sph_cli::distributed::Ranks::new())
+    }
+    #[cfg(not(feature = "mpi"))]
+    {
+        Box::new(run::Alone)
     }
 }
 
@@ -178,14 +216,14 @@ fn run_command(path: &Path, output: Option<&Path>, force: bool, common: &Common)
     let name = case.name().to_string();
     let dir = run::output_directory(&case, output);
     let mut monitor = Console::new(common.quiet);
-    let result = run::run(&case, &dir, force, &mut monitor);
+    let result = run::run_spread(&case, &dir, force, &mut monitor, spread().as_ref());
     monitor.finish();
     report(&name, &dir, result, common.quiet, Some(path))
 }
 
 fn restart_command(dir: &Path, common: &Common) -> ExitCode {
     let mut monitor = Console::new(common.quiet);
-    let result = run::restart(dir, &common.set, &mut monitor);
+    let result = run::restart_spread(dir, &common.set, &mut monitor, spread().as_ref());
     monitor.finish();
     report(&dir.display().to_string(), dir, result, common.quiet, None)
 }

@@ -116,6 +116,33 @@ impl Monitor for Quiet<'_> {
     }
 }
 
+/// How a run is spread over processes: one (the default), or MPI ranks (the `mpi` feature's
+/// `distributed::Ranks`). Every process runs the same loop; one writes the output.
+pub trait Spread {
+    /// Whether this process writes the output (exactly one does).
+    fn writes(&self) -> bool {
+        true
+    }
+    /// Whether every process has `ok`: all stop together on an error one of them met.
+    fn all(&self, ok: bool) -> bool {
+        ok
+    }
+    /// Whether any process has `flag` (an interruption one of them received).
+    fn any(&self, flag: bool) -> bool {
+        flag
+    }
+    /// The solver this process steps, made from the whole scene's.
+    fn split(&self, _case: &Case, whole: Box<dyn Solver>) -> Result<Box<dyn Solver>, RunError> {
+        Ok(whole)
+    }
+}
+
+/// A run in one process.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Alone;
+
+impl Spread for Alone {}
+
 /// The output directory of a case: `--output` (the user's choice, anywhere), else the case's
 /// `output.directory`, else `out/<name>`. The last two come from the case file and are relative
 /// paths below the current directory: the case schema admits no other (see
@@ -176,7 +203,44 @@ pub fn prepare_directory(dir: &Path, name: &str, force: bool) -> Result<Option<S
 /// Runs `case` from the start, writing into `dir` (see [`prepare_directory`] for what may already
 /// be there).
 pub fn run(case: &Case, dir: &Path, force: bool, monitor: &mut dyn Monitor) -> Result<Summary, RunError> {
+    run_spread(case, dir, force, monitor, &Alone)
+}
+
+/// [`run`] in one of the processes of `spread`.
+pub fn run_spread(
+    case: &Case,
+    dir: &Path,
+    force: bool,
+    monitor: &mut dyn Monitor,
+    spread: &dyn Spread,
+) -> Result<Summary, RunError> {
     let solver = scene::build(case)?;
+    let name = case.name().to_string();
+    let prepared = if spread.writes() { prepare_output(case, dir, force, monitor, solver.dimension()) } else { Ok(Output::silent(dir)) };
+    let ok = spread.all(prepared.is_ok());
+    let mut output = match (prepared, ok) {
+        (Ok(output), true) => output,
+        (Err(e), _) => return Err(e),
+        (Ok(_), false) => {
+            return Err(RunError::Directory(format!("rank 0 could not prepare the output directory {}", dir.display())))
+        }
+    };
+    let solver = spread.split(case, solver)?;
+    let _ = name;
+    let initial = solver.diagnostics();
+    output.history_row(&*solver, &initial)?;
+    output.snapshot(&*solver, &case.output)?;
+    drive(case, solver, output, monitor, spread)
+}
+
+/// The output directory made ready for `case` (see [`prepare_directory`]), with its case file.
+fn prepare_output(
+    case: &Case,
+    dir: &Path,
+    force: bool,
+    monitor: &mut dyn Monitor,
+    dimension: usize,
+) -> Result<Output, RunError> {
     let name = case.name().to_string();
     if let Some(line) = prepare_directory(dir, &name, force)? {
         monitor.message(&line);
@@ -187,16 +251,22 @@ pub fn run(case: &Case, dir: &Path, force: bool, monitor: &mut dyn Monitor) -> R
     };
     fs::create_dir_all(dir).map_err(io(dir))?;
     fs::write(dir.join(CASE_FILE), case.to_toml()).map_err(io(&dir.join(CASE_FILE)))?;
-    let mut output = Output::create(dir, &name, solver.dimension())?;
-    let initial = solver.diagnostics();
-    output.history_row(&*solver, &initial)?;
-    output.snapshot(&*solver, &case.output)?;
-    drive(case, solver, output, monitor)
+    Output::create(dir, &name, dimension)
 }
 
 /// Continues the run in `dir` from its restart file, with the case in its `run.toml` (plus
 /// `overrides`); history rows and snapshots after the restart time are replaced.
 pub fn restart(dir: &Path, overrides: &[String], monitor: &mut dyn Monitor) -> Result<Summary, RunError> {
+    restart_spread(dir, overrides, monitor, &Alone)
+}
+
+/// [`restart`] in one of the processes of `spread`.
+pub fn restart_spread(
+    dir: &Path,
+    overrides: &[String],
+    monitor: &mut dyn Monitor,
+    spread: &dyn Spread,
+) -> Result<Summary, RunError> {
     let case_path = dir.join(CASE_FILE);
     let text = fs::read_to_string(&case_path).map_err(|_| {
         RunError::Directory(format!(
@@ -211,9 +281,17 @@ pub fn restart(dir: &Path, overrides: &[String], monitor: &mut dyn Monitor) -> R
     })?;
     let solver = scene::resume(&case, &state)?;
     let name = case.name().to_string();
-    let output = Output::reopen(dir, &name, solver.dimension(), state.time)?;
+    let reopened =
+        if spread.writes() { Output::reopen(dir, &name, solver.dimension(), state.time) } else { Ok(Output::silent(dir)) };
+    let ok = spread.all(reopened.is_ok());
+    let output = match (reopened, ok) {
+        (Ok(output), true) => output,
+        (Err(e), _) => return Err(e),
+        (Ok(_), false) => return Err(RunError::Directory(format!("rank 0 could not reopen {}", dir.display()))),
+    };
+    let solver = spread.split(&case, solver)?;
     monitor.message(&format!("restarting `{name}` at t = {:e}, step {}", state.time, state.steps));
-    drive(&case, solver, output, monitor)
+    drive(&case, solver, output, monitor, spread)
 }
 
 /// The run loop shared by [`run`] and [`restart`].
@@ -222,6 +300,7 @@ fn drive(
     mut solver: Box<dyn Solver>,
     mut output: Output,
     monitor: &mut dyn Monitor,
+    spread: &dyn Spread,
 ) -> Result<Summary, RunError> {
     let start = Instant::now();
     let first_step = solver.steps();
@@ -234,7 +313,7 @@ fn drive(
     let mut warned_pairing = false;
     for t in case.output_times().into_iter().filter(|&t| t > now) {
         loop {
-            if monitor.interrupted() {
+            if spread.any(monitor.interrupted()) {
                 let d = solver.diagnostics();
                 output.history_row(&*solver, &d)?;
                 let snapshot = output.snapshot(&*solver, &case.output)?;
@@ -313,7 +392,9 @@ fn pairing_warning(c: &ClosestPair, time: f64) -> String {
 struct Output {
     dir: PathBuf,
     xdmf: PathBuf,
-    history: History,
+    /// `None` in a process that does not write (a split run's ranks but rank 0); it still asks
+    /// the solver for everything, since gathering the state takes every process.
+    history: Option<History>,
     entries: Vec<XdmfEntry>,
     written: Vec<PathBuf>,
     /// Seconds spent writing snapshots and restart folders.
@@ -327,11 +408,23 @@ impl Output {
         Ok(Self {
             dir: dir.to_path_buf(),
             xdmf: dir.join(format!("{name}.xdmf")),
-            history,
+            history: Some(history),
             entries: Vec::new(),
             seconds: 0.0,
             written: Vec::new(),
         })
+    }
+
+    /// The output of a process that does not write.
+    fn silent(dir: &Path) -> Self {
+        Self {
+            dir: dir.to_path_buf(),
+            xdmf: PathBuf::new(),
+            history: None,
+            entries: Vec::new(),
+            seconds: 0.0,
+            written: Vec::new(),
+        }
     }
 
     /// The output of an earlier run, cut back to what it had written up to time `t`.
@@ -365,7 +458,7 @@ impl Output {
         Ok(Self {
             dir: dir.to_path_buf(),
             xdmf: dir.join(format!("{name}.xdmf")),
-            history,
+            history: Some(history),
             entries,
             written: Vec::new(),
             seconds: 0.0,
@@ -373,17 +466,19 @@ impl Output {
     }
 
     fn history_row(&mut self, solver: &dyn Solver, d: &Diagnostics) -> Result<(), RunError> {
-        self.history
-            .row(solver.time(), solver.steps(), d)
-            .map_err(|source| RunError::Io { path: self.history.path().to_path_buf(), source })
+        let Some(history) = &mut self.history else { return Ok(()) };
+        history.row(solver.time(), solver.steps(), d).map_err(|source| RunError::Io { path: history.path().to_path_buf(), source })
     }
 
     fn snapshot(&mut self, solver: &dyn Solver, section: &OutputSection) -> Result<PathBuf, RunError> {
         let start = Instant::now();
         let compress = section.compress;
         let state = solver.state();
-        let (header, fields) = chosen_contents(solver, &state, section.fields.as_deref());
         let file_name = format!("snapshot_{:04}.h5", self.entries.len());
+        if self.history.is_none() {
+            return Ok(self.dir.join(file_name));
+        }
+        let (header, fields) = chosen_contents(solver, &state, section.fields.as_deref());
         let path = self.dir.join(&file_name);
         write_snapshot(&path, &header, &fields, compress)?;
         self.entries.push(XdmfEntry::from_snapshot(file_name, &header, &fields));
@@ -396,6 +491,10 @@ impl Output {
 
     fn restart(&mut self, solver: &dyn Solver) -> Result<(), RunError> {
         let start = Instant::now();
+        if self.history.is_none() {
+            solver.restart();
+            return Ok(());
+        }
         write_restart(&self.dir.join(RESTART_DIR), solver)?;
         self.seconds += start.elapsed().as_secs_f64();
         Ok(())

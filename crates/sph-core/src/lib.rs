@@ -10,6 +10,7 @@ pub mod case;
 pub mod conductivity;
 pub mod contact;
 pub mod diagnostics;
+pub mod domain;
 pub mod eos;
 pub mod error;
 pub mod exact;

@@ -38,10 +38,24 @@ pub fn closest_pair<const D: usize>(
     list: &NeighbourList,
     contact: Option<&ContactPairs>,
 ) -> Option<ClosestPair> {
+    closest_pair_among(particles, list, contact, &[])
+}
+
+/// [`closest_pair`] over the rows `i` where `rows[i]` is true (every row where `rows` is empty):
+/// a process of a split run looks at the rows of its own particles.
+pub fn closest_pair_among<const D: usize>(
+    particles: &Particles<D>,
+    list: &NeighbourList,
+    contact: Option<&ContactPairs>,
+    rows_counted: &[bool],
+) -> Option<ClosestPair> {
     let (x, m, th, body) = (&particles.position, &particles.mass, &particles.thermo, &particles.body);
     let exponent = 1.0 / D as Real;
     let mut rows = vec![(Real::INFINITY, 0u32); list.rows()];
     parallel::for_each_mut(&mut rows, |i, best| {
+        if !rows_counted.is_empty() && !rows_counted[i] {
+            return;
+        }
         let v_i = m[i] / th[i].density;
         for &j in list.of(i) {
             let k = j as usize;

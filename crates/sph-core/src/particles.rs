@@ -116,6 +116,44 @@ impl<const D: usize> Particles<D> {
         permute(&mut self.material, order);
         permute(&mut self.viscosity_alpha, order);
     }
+
+    /// The particles in `slots` (ascending, so the evolving ones stay first), as a set of their
+    /// own.
+    pub fn select(&self, slots: &[usize]) -> Self {
+        fn pick<T: Clone>(v: &[T], slots: &[usize]) -> Vec<T> {
+            if v.is_empty() {
+                return Vec::new();
+            }
+            slots.iter().map(|&s| v[s].clone()).collect()
+        }
+        Self {
+            position: pick(&self.position, slots),
+            velocity: pick(&self.velocity, slots),
+            acceleration: pick(&self.acceleration, slots),
+            mass: pick(&self.mass, slots),
+            thermo: pick(&self.thermo, slots),
+            smoothing_length: pick(&self.smoothing_length, slots),
+            body: pick(&self.body, slots),
+            material: pick(&self.material, slots),
+            viscosity_alpha: pick(&self.viscosity_alpha, slots),
+            active: slots.iter().filter(|&&s| s < self.active).count(),
+        }
+    }
+
+    /// Makes particle `slot` the particle `k` of `from` (every field `from` has).
+    pub fn copy_row(&mut self, slot: usize, from: &Self, k: usize) {
+        self.position[slot] = from.position[k];
+        self.velocity[slot] = from.velocity[k];
+        self.acceleration[slot] = from.acceleration[k];
+        self.mass[slot] = from.mass[k];
+        self.thermo[slot] = from.thermo[k];
+        self.smoothing_length[slot] = from.smoothing_length[k];
+        self.body[slot] = from.body[k];
+        self.material[slot] = from.material[k];
+        if !self.viscosity_alpha.is_empty() && !from.viscosity_alpha.is_empty() {
+            self.viscosity_alpha[slot] = from.viscosity_alpha[k];
+        }
+    }
 }
 
 /// Reorders `v` so that `v[k]` becomes the value that was `v[order[k]]`, over the first

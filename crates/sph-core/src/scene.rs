@@ -81,6 +81,36 @@ pub trait Solver: Send {
     fn set_velocity(&mut self, velocity: &[Real]) -> Result<(), String>;
     /// Everything needed to continue this run exactly (see [`resume`]).
     fn restart(&self) -> Restart;
+
+    /// The restart state of the particles of ids `ids` (ascending) only: the rows the
+    /// processes of a split run exchange ([`crate::domain`]).
+    fn rows(&self, ids: &[usize]) -> Restart;
+    /// Writes `rows` (from [`Solver::rows`] of another process) over the particles of ids `ids`.
+    fn overwrite(&mut self, ids: &[usize], rows: &Restart) -> Result<(), String>;
+    /// Makes this solver one process's part of a split run ([`crate::domain::Domain`]).
+    fn join(&mut self, domain: crate::domain::Domain);
+    /// Each particle's neighbour count (its row in the list), in id order: its cost in a step.
+    fn row_lengths(&self) -> Vec<u32>;
+    /// The energy guard in force, if any.
+    fn energy_guard(&self) -> Option<crate::simulation::EnergyGuard>;
+    /// The largest kernel support `K h` of the particles.
+    fn largest_support(&self) -> Real;
+}
+
+/// The restart state of `view`'s particles (in its order) at the clock of `sim`.
+fn restart_of<const D: usize, K: Kernel, F: Discretisation>(
+    sim: &Simulation<D, K, F>,
+    view: &crate::fields::View<'_, D>,
+) -> Restart {
+    Restart {
+        dimension: D,
+        particles: view.particles.len(),
+        active: view.particles.active,
+        time: Simulation::time(sim),
+        steps: Simulation::steps(sim),
+        step_sizes: [sim.last_dt(), Simulation::next_dt(sim), sim.initial_dt()],
+        fields: Field::restart().filter_map(|f| Some((f, f.read(view)?))).collect(),
+    }
 }
 
 impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F> {
@@ -145,16 +175,43 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
         Ok(())
     }
     fn restart(&self) -> Restart {
-        let view = self.view();
-        Restart {
-            dimension: D,
-            particles: self.particles().len(),
-            active: self.particles().active,
-            time: Simulation::time(self),
-            steps: Simulation::steps(self),
-            step_sizes: [self.last_dt(), Simulation::next_dt(self), self.initial_dt()],
-            fields: Field::restart().filter_map(|f| Some((f, f.read(&view)?))).collect(),
+        restart_of(self, &self.view())
+    }
+    fn rows(&self, ids: &[usize]) -> Restart {
+        let c = Simulation::rows(self, ids);
+        let view = crate::fields::View {
+            particles: &c.particles,
+            last_dt: self.last_dt(),
+            solid: c.solid.as_ref(),
+            reference: &c.reference,
+            smoothing_length_cap: &c.smoothing_length_cap,
+            slots: &[],
+        };
+        restart_of(self, &view)
+    }
+    fn overwrite(&mut self, ids: &[usize], rows: &Restart) -> Result<(), String> {
+        if rows.particles != ids.len() {
+            return Err(format!("{} rows for {} particles", rows.particles, ids.len()));
         }
+        let c = rows.checkpoint::<D>(u16::MAX as usize)?;
+        Simulation::overwrite(self, ids, &c);
+        Ok(())
+    }
+    fn join(&mut self, domain: crate::domain::Domain) {
+        Simulation::join(self, domain)
+    }
+    fn row_lengths(&self) -> Vec<u32> {
+        let list = self.neighbours().list();
+        let lengths: Vec<u32> = (0..self.particles().len())
+            .map(|slot| if slot < list.rows() { list.of(slot).len() as u32 } else { 0 })
+            .collect();
+        crate::particle_order::in_id_order(lengths, self.order().slots())
+    }
+    fn energy_guard(&self) -> Option<crate::simulation::EnergyGuard> {
+        Simulation::energy_guard(self)
+    }
+    fn largest_support(&self) -> Real {
+        K::SUPPORT * self.particles().smoothing_length.iter().cloned().fold(0.0, Real::max)
     }
 }
 

@@ -33,6 +33,7 @@ use crate::artificial_stress::ArtificialStress;
 use crate::conductivity::Conductivity;
 use crate::contact::ContactPairs;
 use crate::diagnostics::Diagnostics;
+use crate::domain::Domain;
 use crate::eos::{Eos, EquationOfState};
 use crate::error::Instability;
 use crate::fields::View;
@@ -194,6 +195,8 @@ pub struct Simulation<const D: usize, K: Kernel, F: Discretisation> {
     drift: Vec<Vector<D>>,
     /// The storage order of the particles and the id each keeps.
     order: ParticleOrder,
+    /// Where this simulation is one process's part of a split run ([`crate::domain`]).
+    domain: Option<Domain>,
     _scheme: PhantomData<(K, F)>,
 }
 
@@ -306,6 +309,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             walls,
             drift: Vec::new(),
             order,
+            domain: None,
             _scheme: PhantomData,
         };
         sim.resort();
@@ -425,7 +429,69 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// strain energy), serially in particle order.
     fn held_internal_energy(&self) -> Real {
         let p = &self.particles;
-        (p.active..self.scheme.evolving()).map(|i| p.mass[i] * p.thermo[i].internal_energy).sum()
+        (p.active..self.scheme.evolving())
+            .filter(|&i| self.counted(i))
+            .map(|i| p.mass[i] * p.thermo[i].internal_energy)
+            .sum()
+    }
+
+    /// Whether the particle in `slot` counts in this process's sums and checks: every particle,
+    /// unless the simulation is one process's part of a split run, where only its own do.
+    #[inline]
+    fn counted(&self, slot: usize) -> bool {
+        self.domain.as_ref().is_none_or(|d| d.owned[self.order.id(slot)])
+    }
+
+    /// The id the run's outputs name the particle in `slot` by: its id, or in a split run its
+    /// global id.
+    fn global_id(&self, slot: usize) -> usize {
+        let id = self.order.id(slot);
+        self.domain.as_ref().map_or(id, |d| d.global_id[id] as usize)
+    }
+
+    /// Makes this simulation one process's part of a split run ([`crate::domain`]): from now on
+    /// its stable step and its checks are those of the whole run.
+    pub fn join(&mut self, domain: Domain) {
+        self.energy_guard = domain.energy_guard;
+        self.domain = Some(domain);
+    }
+
+    /// The state of the particles of ids `ids` (ascending), as a checkpoint of their own.
+    pub fn rows(&self, ids: &[usize]) -> Checkpoint<D> {
+        let slots: Vec<usize> = ids.iter().map(|&id| self.order.slot(id)).collect();
+        let reference = self.scheme.reference();
+        Checkpoint {
+            particles: self.particles.select(&slots),
+            smoothing_length_cap: slots.iter().map(|&s| self.h_cap[s]).collect(),
+            time: self.time,
+            steps: self.steps,
+            last_dt: self.last_dt,
+            next_dt: self.next_dt,
+            initial_dt: self.initial_dt,
+            solid: self.scheme.solid().map(|s| s.select(&slots)),
+            reference: if reference.is_empty() { vec![] } else { slots.iter().map(|&s| reference[s]).collect() },
+        }
+    }
+
+    /// Writes `rows` (as [`Simulation::rows`] gives them) over the particles of ids `ids`, in
+    /// place: a process's ghosts refreshed from their owners. The scheme's scratch that depends
+    /// on positions only is then recomputed, as at a resumption.
+    pub fn overwrite(&mut self, ids: &[usize], rows: &Checkpoint<D>) {
+        let mut solid = self.scheme.solid_mut();
+        for (k, &id) in ids.iter().enumerate() {
+            let slot = self.order.slot(id);
+            self.particles.copy_row(slot, &rows.particles, k);
+            self.h_cap[slot] = rows.smoothing_length_cap[k];
+            if let (Some((state, reference)), Some(from)) = (&mut solid, &rows.solid) {
+                state.copy_row(slot, from, k);
+                if !reference.is_empty() && !rows.reference.is_empty() {
+                    reference[slot] = rows.reference[k];
+                }
+            }
+        }
+        if !ids.is_empty() {
+            self.scheme.resumed(&self.particles, self.search.list());
+        }
     }
 
     /// The energy guard in force, if any.
@@ -573,6 +639,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.update_list();
         self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
         self.next_dt = self.scheme.update(&mut self.particles, dt, &self.h_cap);
+        if let Some(d) = &self.domain {
+            let stable = self.scheme.stable_steps();
+            let own = (0..stable.len()).filter(|&i| self.counted(i)).map(|i| stable[i]).fold(Real::INFINITY, Real::min);
+            self.next_dt = d.collective.min(own);
+        }
         self.step_viscosity_switch(dt);
         if self.settings.adaptive_smoothing.is_some() {
             // The forces use the new smoothing lengths: the list must cover their support too.
@@ -660,11 +731,14 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     pub fn solid(&self) -> Option<&SolidState> {
         self.scheme.solid()
     }
-    /// Stops the run at the first particle whose state is not physical.
+    /// Stops the run at the first particle whose state is not physical. In a split run every
+    /// process takes part in every check and they all stop with the same error.
     fn check(&self, step: u64) -> Result<(), Instability> {
         let p = &self.particles;
+        let collective = self.domain.as_ref().map(|d| d.collective.as_ref());
+        let stop = |particle: usize, reason: String| Err(Instability { step, time: self.time, particle, reason });
         // The bad particle of smallest id, whatever the storage order.
-        let bad = self.order.slots_in_id_order(p.active).find(|&i| {
+        let bad = self.order.slots_in_id_order(p.active).filter(|&i| self.counted(i)).find(|&i| {
             let th = &p.thermo[i];
             !(th.density > 0.0)
                 || !th.internal_energy.is_finite()
@@ -672,40 +746,51 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                 || !p.acceleration[i].iter().all(|a| a.is_finite())
                 || !p.position[i].iter().all(|a| a.is_finite())
         });
-        if let Some(i) = bad {
+        let describe = |i: usize| {
             let th = &p.thermo[i];
-            return Err(Instability {
-                step,
-                time: self.time,
-                particle: self.order.id(i),
-                reason: format!(
-                    "density {:e}, internal energy {:e}, pressure {:e}, position {:?}",
-                    th.density,
-                    th.internal_energy,
-                    th.pressure,
-                    p.position[i].as_slice()
-                ),
-            });
+            format!(
+                "density {:e}, internal energy {:e}, pressure {:e}, position {:?}",
+                th.density,
+                th.internal_energy,
+                th.pressure,
+                p.position[i].as_slice()
+            )
+        };
+        match (collective, bad) {
+            (None, Some(i)) => return stop(self.global_id(i), describe(i)),
+            (None, None) => {}
+            (Some(c), _) => {
+                let key = bad.map_or(u64::MAX, |i| self.global_id(i) as u64);
+                let first = c.min_key(key);
+                if first != u64::MAX {
+                    let reason = c.share(bad.filter(|_| key == first).map(describe));
+                    return stop(first as usize, reason);
+                }
+            }
         }
         if let Some(guard) = self.energy_guard {
             // Serial, in particle order: the step it stops at does not depend on the threads.
             let half = 0.5 * self.last_dt;
             // In id order, so that neither does the storage order.
             let (mut energy, mut fastest, mut top) = (self.held_internal_energy(), 0, -1.0);
-            for (id, i) in self.order.slots_in_id_order(p.active).enumerate() {
+            for i in self.order.slots_in_id_order(p.active).filter(|&i| self.counted(i)) {
                 let v2 = (p.velocity[i] + p.acceleration[i] * half).norm_squared();
                 energy += p.mass[i] * (0.5 * v2 + p.thermo[i].internal_energy);
                 if v2 > top {
-                    (fastest, top) = (id, v2);
+                    (fastest, top) = (self.global_id(i), v2);
                 }
+            }
+            if let Some(c) = collective {
+                energy = c.sum(energy);
+                let largest = c.max(top);
+                fastest = c.min_key(if top == largest { fastest as u64 } else { u64::MAX }) as usize;
+                top = largest;
             }
             let growth = (energy - guard.initial) / guard.scale;
             if growth > guard.limit {
-                return Err(Instability {
-                    step,
-                    time: self.time,
-                    particle: fastest,
-                    reason: format!(
+                return stop(
+                    fastest,
+                    format!(
                         "the total energy grew by {:.0}% of its initial scale {:.4e} (the limit, \
                          simulation.energy_growth_limit, is {}%): the step is too long for this \
                          scene (lower simulation.courant) or the formulation is unstable here; \
@@ -715,40 +800,73 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                         100.0 * guard.limit,
                         top.sqrt()
                     ),
-                });
+                );
             }
         }
         if let Some(limit) = self.settings.pairing_limit {
-            if let Some(c) = self.closest_pair().filter(|c| c.ratio < limit) {
-                return Err(Instability {
-                    step,
-                    time: self.time,
-                    particle: c.i,
-                    reason: format!(
+            let mut closest = self.closest_owned_pair();
+            if let Some(c) = collective {
+                let ratio = closest.map_or(Real::INFINITY, |c| c.ratio);
+                let least = c.min(ratio);
+                let key = closest.filter(|_| ratio == least).map_or(u64::MAX, |c| ((c.i as u64) << 32) | c.j as u64);
+                let key = c.min_key(key);
+                closest = (key != u64::MAX).then(|| crate::pairing::ClosestPair {
+                    ratio: least,
+                    i: (key >> 32) as usize,
+                    j: (key & 0xffff_ffff) as usize,
+                });
+            }
+            if let Some(c) = closest.filter(|c| c.ratio < limit) {
+                return stop(
+                    c.i,
+                    format!(
                         "particles {} and {} are {:.3} of their local spacing apart (the limit, \
                          simulation.pairing_limit, is {limit}): the lattice has paired (the \
                          tensile instability) or particles passed through each other",
                         c.i, c.j, c.ratio
                     ),
-                });
+                );
             }
         }
-        if p.active > 0 && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
+        let any_active = self.domain.as_ref().map_or(p.active > 0, |d| d.active > 0);
+        if any_active && !(self.next_dt > DT_COLLAPSE * self.initial_dt && self.next_dt.is_finite()) {
             let stable = self.scheme.stable_steps();
-            let particle = (self.order.slots_in_id_order(stable.len()))
-                .min_by(|&a, &b| stable[a].total_cmp(&stable[b]))
-                .map_or(0, |slot| self.order.id(slot));
-            return Err(Instability {
-                step,
-                time: self.time,
+            let slot = (self.order.slots_in_id_order(stable.len()))
+                .filter(|&i| self.counted(i))
+                .min_by(|&a, &b| stable[a].total_cmp(&stable[b]));
+            let mut particle = slot.map_or(0, |slot| self.global_id(slot));
+            if let Some(c) = collective {
+                let own = slot.map_or(Real::INFINITY, |s| stable[s]);
+                let least = c.min(own);
+                let key = if own == least && slot.is_some() { particle as u64 } else { u64::MAX };
+                particle = c.min_key(key).min(usize::MAX as u64) as usize;
+            }
+            return stop(
                 particle,
-                reason: format!(
+                format!(
                     "the stable time step collapsed to {:e} (the first step was {:e}); this particle sets it",
                     self.next_dt, self.initial_dt
                 ),
-            });
+            );
         }
         Ok(())
+    }
+
+    /// The closest pair whose first particle counts here ([`Simulation::counted`]), named by the
+    /// ids the outputs use.
+    fn closest_owned_pair(&self) -> Option<crate::pairing::ClosestPair> {
+        if self.domain.is_none() {
+            return self.closest_pair();
+        }
+        let counted: Vec<bool> = (0..self.particles.len()).map(|i| self.counted(i)).collect();
+        let c = crate::pairing::closest_pair_among(
+            &self.particles,
+            self.search.list(),
+            self.scheme.contact(),
+            &counted,
+        )?;
+        let (i, j) = (self.global_id(c.i), self.global_id(c.j));
+        Some(crate::pairing::ClosestPair { i: i.min(j), j: i.max(j), ..c })
     }
 }
 

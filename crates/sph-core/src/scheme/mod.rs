@@ -119,6 +119,12 @@ pub trait Scheme<const D: usize>: Send + Sync {
     /// The reference (initial) positions a solid scheme keeps (empty in a fluid).
     fn reference(&self) -> &[Vector<D>];
 
+    /// The solid state and the reference positions, for writing particles' rows in place (a
+    /// process's ghosts, [`crate::domain`]); `None` in a fluid.
+    fn solid_mut(&mut self) -> Option<(&mut SolidState, &mut [Vector<D>])> {
+        None
+    }
+
     /// Which bodies meet through contact (`None` in a fluid: every pair is one continuum).
     fn contact(&self) -> Option<&crate::contact::ContactPairs> {
         None

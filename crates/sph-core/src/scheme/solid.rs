@@ -114,6 +114,25 @@ impl SolidState {
         permute(&mut self.plastic_strain, order);
         permute(&mut self.reference_density, order);
     }
+
+    /// The state of the particles in `slots`, as a set of its own.
+    pub fn select(&self, slots: &[usize]) -> Self {
+        let pick = |v: &[Real]| if v.is_empty() { vec![] } else { slots.iter().map(|&s| v[s]).collect() };
+        Self {
+            deviatoric: slots.iter().map(|&s| self.deviatoric[s]).collect(),
+            plastic_strain: pick(&self.plastic_strain),
+            reference_density: pick(&self.reference_density),
+        }
+    }
+
+    /// Makes particle `slot`'s state that of particle `k` of `from`.
+    pub fn copy_row(&mut self, slot: usize, from: &Self, k: usize) {
+        self.deviatoric[slot] = from.deviatoric[k];
+        self.plastic_strain[slot] = from.plastic_strain[k];
+        if !self.reference_density.is_empty() && !from.reference_density.is_empty() {
+            self.reference_density[slot] = from.reference_density[k];
+        }
+    }
 }
 
 impl<const D: usize> Core<D> {
@@ -450,6 +469,11 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
 
     fn solid(&self) -> Option<&SolidState> {
         Some(&self.core.setup.state)
+    }
+
+    fn solid_mut(&mut self) -> Option<(&mut SolidState, &mut [Vector<D>])> {
+        let setup = &mut self.core.setup;
+        Some((&mut setup.state, &mut setup.reference))
     }
 
     fn reference(&self) -> &[Vector<D>] {

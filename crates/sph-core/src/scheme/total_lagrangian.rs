@@ -469,6 +469,11 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
         Some(&self.core.setup.state)
     }
 
+    fn solid_mut(&mut self) -> Option<(&mut SolidState, &mut [Vector<D>])> {
+        let setup = &mut self.core.setup;
+        Some((&mut setup.state, &mut setup.reference))
+    }
+
     fn reference(&self) -> &[Vector<D>] {
         &self.core.setup.reference
     }
