@@ -218,6 +218,14 @@ pub struct Stats {
     pub refresh_seconds: f64,
     /// Seconds in splits.
     pub split_seconds: f64,
+    /// Splits made because the work was out of balance.
+    pub balance_splits: u64,
+    /// Particles this rank received from another at the splits after the first.
+    pub migrated: usize,
+    /// Steps taken, and the seconds they took (refreshes and re-splits included).
+    pub steps: u64,
+    /// See `steps`.
+    pub step_seconds: f64,
 }
 
 impl Split {
@@ -312,6 +320,10 @@ impl Split {
             (gids, weights, Restart::from_flat(&rows, n, active, &buf[2 + 2 * n..]))
         };
         let parts: Vec<_> = all_to_all(&out).iter().map(|b| unpack(b)).collect();
+        if self.stats.splits > 0 {
+            self.stats.migrated +=
+                parts.iter().enumerate().filter(|&(q, _)| q != self.rank).map(|(_, (g, _, _))| g.len()).sum::<usize>();
+        }
         let mut order: Vec<(u64, usize, usize)> =
             parts.iter().enumerate().flat_map(|(p, (g, _, _))| g.iter().enumerate().map(move |(r, &g)| (g, p, r))).collect();
         order.sort_unstable();
@@ -422,16 +434,33 @@ impl Split {
             Some(FieldData::Real(v)) => v,
             _ => Vec::new(),
         };
-        let moved = (x.iter().zip(&self.anchor))
-            .collect::<Vec<_>>()
-            .chunks(self.local.dimension())
+        // How far two particles can have moved relative to each other: twice the largest
+        // distance of a displacement from the middle of all of them (a body that only
+        // translates uses up nothing).
+        let dim = self.local.dimension();
+        let owned_moves: Vec<Vec<f64>> = (x.chunks_exact(dim).zip(self.anchor.chunks_exact(dim)))
             .zip(&self.owned)
             .filter(|(_, &o)| o)
-            .map(|(c, _)| c.iter().map(|(a, b)| (*a - *b).powi(2)).sum::<f64>().sqrt())
+            .map(|((a, b), _)| a.iter().zip(b).map(|(a, b)| a - b).collect())
+            .collect();
+        let (mut lo, mut hi) = (vec![f64::INFINITY; dim], vec![f64::NEG_INFINITY; dim]);
+        for d in &owned_moves {
+            for k in 0..dim {
+                lo[k] = lo[k].min(d[k]);
+                hi[k] = hi[k].max(d[k]);
+            }
+        }
+        let w = world();
+        let (mut glo, mut ghi) = (vec![0.0; dim], vec![0.0; dim]);
+        w.all_reduce_into(&lo[..], &mut glo[..], SystemOperation::min());
+        w.all_reduce_into(&hi[..], &mut ghi[..], SystemOperation::max());
+        let middle: Vec<f64> = glo.iter().zip(&ghi).map(|(a, b)| 0.5 * (a + b)).collect();
+        let farthest = (owned_moves.iter())
+            .map(|d| d.iter().zip(&middle).map(|(a, m)| (a - m).powi(2)).sum::<f64>().sqrt())
             .fold(0.0, f64::max);
-        let moved = World.max(moved);
+        let moved = World.max(farthest);
         let support = World.max(self.local.largest_support());
-        let mut due = moved > 0.5 * self.skin || support > 1.1 * self.support;
+        let mut due = 2.0 * moved > self.skin || support > 1.1 * self.support;
         let steps = self.local.steps();
         if !due && steps >= self.last_balance + BALANCE_EVERY {
             self.last_balance = steps;
@@ -439,6 +468,7 @@ impl Split {
             let work: f64 = (lengths.iter().zip(&self.owned)).filter(|(_, &o)| o).map(|(&l, _)| l as f64 + 1.0).sum();
             let (most, mean) = (World.max(work), World.sum(work) / self.size as f64);
             due = most > IMBALANCE * mean;
+            self.stats.balance_splits += u64::from(due);
         }
         if !due {
             return Ok(());
@@ -455,12 +485,15 @@ impl Split {
 
     /// One step of the local solver between the refresh and the split's check.
     fn stepped(&mut self, step: impl FnOnce(&mut dyn Solver) -> Result<bool, Instability>) -> Result<bool, Instability> {
+        let start = Instant::now();
         self.refresh();
         let more = step(self.local.as_mut())?;
         if let Err(e) = self.maybe_split() {
             // The split of a state every rank could step: it cannot fail on good input.
             panic!("the split failed: {e}");
         }
+        self.stats.steps += 1;
+        self.stats.step_seconds += start.elapsed().as_secs_f64();
         Ok(more)
     }
 
@@ -528,15 +561,19 @@ impl Drop for Split {
             let s = self.stats;
             // Straight to the terminal: the other ranks' stderr may be silenced.
             let line = format!(
-                "rank {}: splits {}, owned {}, ghosts {} ({:.3} a owned particle), {} reals sent a step, {:.3} s refreshing and {:.3} s splitting\n",
+                "rank {}: splits {} ({} for balance), migrated {}, owned {}, ghosts {} ({:.3} a owned particle), {} reals sent a step, {:.3} s refreshing and {:.3} s splitting, steps {} in {:.6} s\n",
                 self.rank,
                 s.splits,
+                s.balance_splits,
+                s.migrated,
                 s.owned,
                 s.ghosts,
                 s.ghosts as f64 / s.owned.max(1) as f64,
                 s.reals_per_step,
                 s.refresh_seconds - s.split_seconds,
-                s.split_seconds
+                s.split_seconds,
+                s.steps,
+                s.step_seconds
             );
             // To a file: the other ranks' output is silenced.
             let path = std::env::var("SPH_MPI_STATS").unwrap_or_default();

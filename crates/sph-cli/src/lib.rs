@@ -5,3 +5,5 @@
 pub mod run;
 #[cfg(feature = "mpi")]
 pub mod distributed;
+#[cfg(feature = "mpi")]
+pub mod rank_scaling;

@@ -142,6 +142,7 @@ fn main() -> ExitCode {
         Command::SolidConvergence { args, common } => with_threads(&common, || {
             sph_studies::solid_convergence::command(&args, &common.set, common.quiet)
         }),
+        Command::Scaling { args } if !args.ranks.is_empty() => rank_scaling(&args),
         Command::Scaling { args } => sph_studies::scaling::command(&args),
     }
 }
@@ -163,6 +164,20 @@ fn mpi_start() -> Option<mpi::environment::Universe> {
         }
     }
     Some(universe)
+}
+
+/// `sph scaling --ranks ...`: through `mpirun` of this binary, which needs the `mpi` feature.
+fn rank_scaling(args: &sph_studies::scaling::ScalingArgs) -> ExitCode {
+    #[cfg(feature = "mpi")]
+    {
+        sph_cli::rank_scaling::command(args)
+    }
+    #[cfg(not(feature = "mpi"))]
+    {
+        let _ = args;
+        eprintln!("error: `--ranks`: this sph is built without MPI; build it with `cargo build --release -p sph-cli --features mpi`");
+        ExitCode::from(2)
+    }
 }
 
 /// How this process's run is spread: over the MPI ranks with the `mpi` feature, else alone.

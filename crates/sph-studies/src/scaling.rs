@@ -68,6 +68,11 @@ pub struct ScalingArgs {
     /// Thread counts, comma-separated; each size is measured on each.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
+    /// MPI rank counts, comma-separated: run each size on each count of ranks (each rank with
+    /// each `--threads` count) through `mpirun` of this `sph`, which must be built with
+    /// `--features mpi`; prints the table and writes `<output>/ranks.md`.
+    #[arg(long, value_delimiter = ',')]
+    pub ranks: Vec<usize>,
     /// Steps timed (after the warm-up).
     #[arg(long, default_value_t = 20)]
     pub steps: u64,
