@@ -34,6 +34,9 @@ pub const IMBALANCE: f64 = 1.1;
 /// Steps between the checks of the balance.
 const BALANCE_EVERY: u64 = 50;
 
+/// The first steps of a run, left out of [`Stats::step_seconds`] (first-touch and cache warm-up).
+pub const WARMUP_STEPS: u64 = 2;
+
 /// The halo's skin as a fraction of the largest support: how far particles may move relative
 /// to each other before the split is made again.
 const SKIN: f64 = 0.5;
@@ -72,7 +75,10 @@ impl Collective for World {
     fn share(&self, text: Option<String>) -> String {
         let bytes = text.unwrap_or_default().into_bytes();
         let all = all_gather_varcount(&bytes);
-        all.into_iter().find(|b| !b.is_empty()).map(|b| String::from_utf8_lossy(&b).into_owned()).unwrap_or_default()
+        all.into_iter()
+            .find(|b| !b.is_empty())
+            .map(|b| String::from_utf8_lossy(&b).into_owned())
+            .unwrap_or_default()
     }
 }
 
@@ -222,9 +228,12 @@ pub struct Stats {
     pub balance_splits: u64,
     /// Particles this rank received from another at the splits after the first.
     pub migrated: usize,
-    /// Steps taken, and the seconds they took (refreshes and re-splits included).
+    /// Steps taken.
     pub steps: u64,
-    /// See `steps`.
+    /// The steps after the first [`WARMUP_STEPS`], and the seconds they took (refreshes and
+    /// re-splits included).
+    pub timed_steps: u64,
+    /// See `timed_steps`.
     pub step_seconds: f64,
 }
 
@@ -321,11 +330,18 @@ impl Split {
         };
         let parts: Vec<_> = all_to_all(&out).iter().map(|b| unpack(b)).collect();
         if self.stats.splits > 0 {
-            self.stats.migrated +=
-                parts.iter().enumerate().filter(|&(q, _)| q != self.rank).map(|(_, (g, _, _))| g.len()).sum::<usize>();
+            self.stats.migrated += parts
+                .iter()
+                .enumerate()
+                .filter(|&(q, _)| q != self.rank)
+                .map(|(_, (g, _, _))| g.len())
+                .sum::<usize>();
         }
-        let mut order: Vec<(u64, usize, usize)> =
-            parts.iter().enumerate().flat_map(|(p, (g, _, _))| g.iter().enumerate().map(move |(r, &g)| (g, p, r))).collect();
+        let mut order: Vec<(u64, usize, usize)> = parts
+            .iter()
+            .enumerate()
+            .flat_map(|(p, (g, _, _))| g.iter().enumerate().map(move |(r, &g)| (g, p, r)))
+            .collect();
         order.sort_unstable();
         let states: Vec<Restart> = parts.iter().map(|(_, _, s)| s.clone()).collect();
         let owned_rows =
@@ -345,8 +361,9 @@ impl Split {
         let mut ghost_picks: Vec<Vec<usize>> = vec![Vec::new(); self.size];
         for (q, b) in boxes.iter().enumerate().filter(|&(q, _)| q != self.rank) {
             let (qlo, qhi) = b.split_at(dim);
-            ghost_picks[q] =
-                (0..owned_gids.len()).filter(|&k| domain::near_box(&ox[k * dim..(k + 1) * dim], qlo, qhi, halo)).collect();
+            ghost_picks[q] = (0..owned_gids.len())
+                .filter(|&k| domain::near_box(&ox[k * dim..(k + 1) * dim], qlo, qhi, halo))
+                .collect();
         }
         let no_weights = vec![0u64; owned_gids.len()];
         let out: Vec<Vec<f64>> =
@@ -361,7 +378,8 @@ impl Split {
         all.sort_unstable();
         let mut states = vec![owned_rows];
         states.extend(ghosts.iter().map(|(_, _, s)| s.clone()));
-        let local_rows = Restart::assemble(&states, &all.iter().map(|&(_, p, r, _)| (p, r)).collect::<Vec<_>>());
+        let local_rows =
+            Restart::assemble(&states, &all.iter().map(|&(_, p, r, _)| (p, r)).collect::<Vec<_>>());
         self.gid = all.iter().map(|&(g, _, _, _)| g).collect();
         self.owned = all.iter().map(|&(_, _, _, o)| o).collect();
         let local_of = |g: u64| self.gid.binary_search(&g).expect("every ghost is local");
@@ -404,10 +422,12 @@ impl Split {
         }
         let start = Instant::now();
         let w = world();
-        let outgoing: Vec<Vec<f64>> = self.sends.iter().map(|(_, ids)| self.local.rows(ids).to_flat()).collect();
+        let outgoing: Vec<Vec<f64>> =
+            self.sends.iter().map(|(_, ids)| self.local.rows(ids).to_flat()).collect();
         let like = self.local.rows(&[]);
         let width = like.row_width();
-        let mut incoming: Vec<Vec<f64>> = self.recvs.iter().map(|(_, ids)| vec![0.0; ids.len() * width]).collect();
+        let mut incoming: Vec<Vec<f64>> =
+            self.recvs.iter().map(|(_, ids)| vec![0.0; ids.len() * width]).collect();
         mpi::request::scope(|scope| {
             let requests: Vec<_> = (self.sends.iter().zip(&outgoing))
                 .map(|((q, _), buf)| w.process_at_rank(*q as i32).immediate_send(scope, &buf[..]))
@@ -438,16 +458,17 @@ impl Split {
         // distance of a displacement from the middle of all of them (a body that only
         // translates uses up nothing).
         let dim = self.local.dimension();
-        let owned_moves: Vec<Vec<f64>> = (x.chunks_exact(dim).zip(self.anchor.chunks_exact(dim)))
-            .zip(&self.owned)
-            .filter(|(_, &o)| o)
-            .map(|((a, b), _)| a.iter().zip(b).map(|(a, b)| a - b).collect())
-            .collect();
+        let moves = || {
+            (x.chunks_exact(dim).zip(self.anchor.chunks_exact(dim)))
+                .zip(&self.owned)
+                .filter(|(_, &o)| o)
+                .map(|((a, b), _)| (a, b))
+        };
         let (mut lo, mut hi) = (vec![f64::INFINITY; dim], vec![f64::NEG_INFINITY; dim]);
-        for d in &owned_moves {
+        for (a, b) in moves() {
             for k in 0..dim {
-                lo[k] = lo[k].min(d[k]);
-                hi[k] = hi[k].max(d[k]);
+                lo[k] = lo[k].min(a[k] - b[k]);
+                hi[k] = hi[k].max(a[k] - b[k]);
             }
         }
         let w = world();
@@ -455,9 +476,10 @@ impl Split {
         w.all_reduce_into(&lo[..], &mut glo[..], SystemOperation::min());
         w.all_reduce_into(&hi[..], &mut ghi[..], SystemOperation::max());
         let middle: Vec<f64> = glo.iter().zip(&ghi).map(|(a, b)| 0.5 * (a + b)).collect();
-        let farthest = (owned_moves.iter())
-            .map(|d| d.iter().zip(&middle).map(|(a, m)| (a - m).powi(2)).sum::<f64>().sqrt())
-            .fold(0.0, f64::max);
+        let farthest = moves()
+            .map(|(a, b)| (0..dim).map(|k| (a[k] - b[k] - middle[k]).powi(2)).sum::<f64>())
+            .fold(0.0, f64::max)
+            .sqrt();
         let moved = World.max(farthest);
         let support = World.max(self.local.largest_support());
         let mut due = 2.0 * moved > self.skin || support > 1.1 * self.support;
@@ -465,7 +487,8 @@ impl Split {
         if !due && steps >= self.last_balance + BALANCE_EVERY {
             self.last_balance = steps;
             let lengths = self.local.row_lengths();
-            let work: f64 = (lengths.iter().zip(&self.owned)).filter(|(_, &o)| o).map(|(&l, _)| l as f64 + 1.0).sum();
+            let work: f64 =
+                (lengths.iter().zip(&self.owned)).filter(|(_, &o)| o).map(|(&l, _)| l as f64 + 1.0).sum();
             let (most, mean) = (World.max(work), World.sum(work) / self.size as f64);
             due = most > IMBALANCE * mean;
             self.stats.balance_splits += u64::from(due);
@@ -484,7 +507,10 @@ impl Split {
     }
 
     /// One step of the local solver between the refresh and the split's check.
-    fn stepped(&mut self, step: impl FnOnce(&mut dyn Solver) -> Result<bool, Instability>) -> Result<bool, Instability> {
+    fn stepped(
+        &mut self,
+        step: impl FnOnce(&mut dyn Solver) -> Result<bool, Instability>,
+    ) -> Result<bool, Instability> {
         let start = Instant::now();
         self.refresh();
         let more = step(self.local.as_mut())?;
@@ -493,7 +519,10 @@ impl Split {
             panic!("the split failed: {e}");
         }
         self.stats.steps += 1;
-        self.stats.step_seconds += start.elapsed().as_secs_f64();
+        if self.stats.steps > WARMUP_STEPS {
+            self.stats.timed_steps += 1;
+            self.stats.step_seconds += start.elapsed().as_secs_f64();
+        }
         Ok(more)
     }
 
@@ -532,7 +561,8 @@ impl Split {
                     .collect();
                 order.sort_unstable();
                 let states: Vec<Restart> = parts.into_iter().map(|(_, s)| s).collect();
-                let state = Restart::assemble(&states, &order.iter().map(|&(_, p, r)| (p, r)).collect::<Vec<_>>());
+                let state =
+                    Restart::assemble(&states, &order.iter().map(|&(_, p, r)| (p, r)).collect::<Vec<_>>());
                 let solver = scene::resume(&self.case, &state).expect("the gathered state is the run's");
                 self.whole.replace(Some((steps, solver)));
             } else {
@@ -561,7 +591,7 @@ impl Drop for Split {
             let s = self.stats;
             // Straight to the terminal: the other ranks' stderr may be silenced.
             let line = format!(
-                "rank {}: splits {} ({} for balance), migrated {}, owned {}, ghosts {} ({:.3} a owned particle), {} reals sent a step, {:.3} s refreshing and {:.3} s splitting, steps {} in {:.6} s\n",
+                "rank {}: splits {} ({} for balance), migrated {}, owned {}, ghosts {} ({:.3} a owned particle), {} reals sent a step, {:.3} s refreshing and {:.3} s splitting, timed steps {} in {:.6} s\n",
                 self.rank,
                 s.splits,
                 s.balance_splits,
@@ -572,7 +602,7 @@ impl Drop for Split {
                 s.reals_per_step,
                 s.refresh_seconds - s.split_seconds,
                 s.split_seconds,
-                s.steps,
+                s.timed_steps,
                 s.step_seconds
             );
             // To a file: the other ranks' output is silenced.

@@ -2,8 +2,8 @@
 //! index, history, restart folder, all written through `sph-io`) and continuing it from there.
 #![deny(missing_docs)]
 
-pub mod run;
 #[cfg(feature = "mpi")]
 pub mod distributed;
 #[cfg(feature = "mpi")]
 pub mod rank_scaling;
+pub mod run;

@@ -17,7 +17,7 @@ pub struct RankRun {
     pub ranks: usize,
     /// See `ranks`.
     pub threads: usize,
-    /// Particle-steps per second of the timed steps (rank 0's clock).
+    /// Particle-steps per second of the steps after the warm-up (rank 0's clock).
     pub throughput: f64,
     /// Ghosts per owned particle, over all ranks.
     pub halo: f64,
@@ -55,7 +55,15 @@ fn sweep(args: &ScalingArgs) -> Result<String, String> {
         std::fs::write(&path, case.to_toml()).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         for &ranks in &args.ranks {
             for &threads in &plan.threads {
-                let run = measure(&exe, &path, &dir, size.particles, ranks, threads, args.warmup + args.steps)?;
+                let run = measure(
+                    &exe,
+                    &path,
+                    &dir,
+                    size.particles,
+                    ranks,
+                    threads,
+                    crate::distributed::WARMUP_STEPS + args.steps,
+                )?;
                 if !args.quiet {
                     eprintln!(
                         "{} particles, {ranks} ranks x {threads} threads: {:.3e} particle-steps/s, {:.3} ghosts a particle",
@@ -96,8 +104,9 @@ fn measure(
     if !o.status.success() {
         return Err(format!("mpirun -np {ranks} failed: {}", String::from_utf8_lossy(&o.stderr)));
     }
-    let text = std::fs::read_to_string(&stats)
-        .map_err(|e| format!("{} has no statistics ({e}): is this `sph` built with --features mpi?", stats.display()))?;
+    let text = std::fs::read_to_string(&stats).map_err(|e| {
+        format!("{} has no statistics ({e}): is this `sph` built with --features mpi?", stats.display())
+    })?;
     let number = |line: &str, after: &str| -> f64 {
         line.find(after)
             .map(|at| &line[at + after.len()..])
@@ -110,7 +119,7 @@ fn measure(
     let (owned, ghosts): (f64, f64) =
         lines.iter().fold((0.0, 0.0), |(o, g), l| (o + number(l, "owned"), g + number(l, "ghosts")));
     let reals: f64 = lines.iter().map(|l| number(l, "a owned particle),")).sum();
-    let (steps_taken, seconds) = (number(root, "steps"), number(root, " in"));
+    let (steps_taken, seconds) = (number(root, "timed steps"), number(root, " in"));
     Ok(RankRun {
         particles,
         ranks,
@@ -128,7 +137,9 @@ fn table(runs: &[RankRun], cores: usize) -> String {
         "| particles | ranks x threads | particle-steps/s | against 1 rank x the same cores | ghosts a particle | bytes sent a step | splits |\n|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in runs {
-        let base = runs.iter().find(|b| b.particles == r.particles && b.ranks == 1 && b.threads == r.ranks * r.threads);
+        let base = runs
+            .iter()
+            .find(|b| b.particles == r.particles && b.ranks == 1 && b.threads == r.ranks * r.threads);
         let against = base.map_or("".to_string(), |b| format!("{:.2}", r.throughput / b.throughput));
         let over = if r.ranks * r.threads > cores { " (oversubscribed)" } else { "" };
         t += &format!(

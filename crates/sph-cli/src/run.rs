@@ -216,13 +216,20 @@ pub fn run_spread(
 ) -> Result<Summary, RunError> {
     let solver = scene::build(case)?;
     let name = case.name().to_string();
-    let prepared = if spread.writes() { prepare_output(case, dir, force, monitor, solver.dimension()) } else { Ok(Output::silent(dir)) };
+    let prepared = if spread.writes() {
+        prepare_output(case, dir, force, monitor, solver.dimension())
+    } else {
+        Ok(Output::silent(dir))
+    };
     let ok = spread.all(prepared.is_ok());
     let mut output = match (prepared, ok) {
         (Ok(output), true) => output,
         (Err(e), _) => return Err(e),
         (Ok(_), false) => {
-            return Err(RunError::Directory(format!("rank 0 could not prepare the output directory {}", dir.display())))
+            return Err(RunError::Directory(format!(
+                "rank 0 could not prepare the output directory {}",
+                dir.display()
+            )))
         }
     };
     let solver = spread.split(case, solver)?;
@@ -281,13 +288,18 @@ pub fn restart_spread(
     })?;
     let solver = scene::resume(&case, &state)?;
     let name = case.name().to_string();
-    let reopened =
-        if spread.writes() { Output::reopen(dir, &name, solver.dimension(), state.time) } else { Ok(Output::silent(dir)) };
+    let reopened = if spread.writes() {
+        Output::reopen(dir, &name, solver.dimension(), state.time)
+    } else {
+        Ok(Output::silent(dir))
+    };
     let ok = spread.all(reopened.is_ok());
     let output = match (reopened, ok) {
         (Ok(output), true) => output,
         (Err(e), _) => return Err(e),
-        (Ok(_), false) => return Err(RunError::Directory(format!("rank 0 could not reopen {}", dir.display()))),
+        (Ok(_), false) => {
+            return Err(RunError::Directory(format!("rank 0 could not reopen {}", dir.display())))
+        }
     };
     let solver = spread.split(&case, solver)?;
     monitor.message(&format!("restarting `{name}` at t = {:e}, step {}", state.time, state.steps));
@@ -467,7 +479,9 @@ impl Output {
 
     fn history_row(&mut self, solver: &dyn Solver, d: &Diagnostics) -> Result<(), RunError> {
         let Some(history) = &mut self.history else { return Ok(()) };
-        history.row(solver.time(), solver.steps(), d).map_err(|source| RunError::Io { path: history.path().to_path_buf(), source })
+        history
+            .row(solver.time(), solver.steps(), d)
+            .map_err(|source| RunError::Io { path: history.path().to_path_buf(), source })
     }
 
     fn snapshot(&mut self, solver: &dyn Solver, section: &OutputSection) -> Result<PathBuf, RunError> {

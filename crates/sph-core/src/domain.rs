@@ -79,13 +79,13 @@ pub fn halo_width(support: Real, skin: Real) -> Real {
 }
 
 /// Bits of the Morton key per coordinate (63 bits in 3D).
-const KEY_BITS: u32 = 21;
+pub const KEY_BITS: u32 = 21;
 
 /// The partition's resolution: bins of the Morton key (its leading bits).
 pub const PARTITION_BITS: u32 = 18;
 
 /// The Morton key of a position within the box `lo..hi`: the coordinates quantized to
-/// [`KEY_BITS`] bits and interleaved (first coordinate in the lowest bit of each group).
+/// [`KEY_BITS`] bits and interleaved, the first coordinate the most significant bit of each group.
 pub fn morton_key(x: &[Real], lo: &[Real], hi: &[Real]) -> u64 {
     let cells = (1u64 << KEY_BITS) as Real;
     let q: Vec<u64> = (0..x.len())
@@ -152,9 +152,9 @@ impl Restart {
     /// with this one's clock.
     pub fn select(&self, rows: &[usize]) -> Restart {
         let pick = |data: &FieldData, width: usize| match data {
-            FieldData::Real(v) => {
-                FieldData::Real(rows.iter().flat_map(|&r| v[r * width..(r + 1) * width].iter().copied()).collect())
-            }
+            FieldData::Real(v) => FieldData::Real(
+                rows.iter().flat_map(|&r| v[r * width..(r + 1) * width].iter().copied()).collect(),
+            ),
             FieldData::Integer(v) => FieldData::Integer(
                 rows.iter().flat_map(|&r| v[r * width..(r + 1) * width].iter().copied()).collect(),
             ),
@@ -285,8 +285,8 @@ mod tests {
     fn the_morton_key_orders_the_quadrants_along_the_curve() {
         let (lo, hi) = ([0.0, 0.0], [1.0, 1.0]);
         let key = |x: Real, y: Real| morton_key(&[x, y], &lo, &hi);
-        // The Z order: (0,0) < (1,0) < (0,1) < (1,1) at the coarsest level.
-        let (a, b, c, d) = (key(0.2, 0.2), key(0.7, 0.2), key(0.2, 0.7), key(0.7, 0.7));
+        // The Z order at the coarsest level, x the most significant: (0,0) < (0,1) < (1,0) < (1,1).
+        let (a, b, c, d) = (key(0.2, 0.2), key(0.2, 0.7), key(0.7, 0.2), key(0.7, 0.7));
         assert!(a < b && b < c && c < d, "{a} {b} {c} {d}");
         assert_eq!(bin_of(key(0.999, 0.999), 2), bins(2) - 1);
         assert_eq!(bin_of(key(0.0, 0.0), 2), 0);
@@ -306,6 +306,59 @@ mod tests {
         weights[..500].iter_mut().for_each(|w| *w = 3);
         let owner = split_bins(&weights, 4);
         assert_eq!(owner[499], 2, "three quarters of the weight lie in the first half");
+    }
+
+    fn sod() -> Box<dyn crate::scene::Solver> {
+        let case =
+            crate::case::Case::from_toml_str(include_str!("../../../cases/sod.toml"), &[]).expect("sod");
+        crate::scene::build(&case).expect("builds")
+    }
+
+    #[test]
+    fn rows_survive_selection_the_flat_format_and_assembly() {
+        let mut solver = sod();
+        for _ in 0..20 {
+            solver.step().expect("stable");
+        }
+        let whole = solver.restart();
+        let n = whole.particles;
+        // Two interleaved halves, flattened and back, put together again in id order.
+        let (even, odd): (Vec<usize>, Vec<usize>) = (0..n).partition(|i| i % 2 == 0);
+        let parts: Vec<Restart> = [&even, &odd]
+            .iter()
+            .map(|rows| {
+                let part = whole.select(rows);
+                Restart::from_flat(&whole, part.particles, part.active, &part.to_flat())
+            })
+            .collect();
+        let picks: Vec<(usize, usize)> = (0..n).map(|i| (i % 2, i / 2)).collect();
+        let again = Restart::assemble(&parts, &picks);
+        assert_eq!((again.particles, again.active), (whole.particles, whole.active));
+        assert_eq!(again.fields, whole.fields);
+        assert_eq!(whole.row_width() * n, whole.to_flat().len());
+    }
+
+    #[test]
+    fn a_run_that_overwrites_its_rows_and_joins_a_domain_of_one_is_unchanged() {
+        let (mut plain, mut joined) = (sod(), sod());
+        let n = plain.len();
+        joined.join(Domain {
+            global_id: (0..n as u64).collect(),
+            owned: vec![true; n],
+            active: joined.active(),
+            energy_guard: joined.energy_guard(),
+            collective: Arc::new(Alone),
+        });
+        let ids: Vec<usize> = (0..n).step_by(3).collect();
+        for _ in 0..40 {
+            plain.step().expect("stable");
+            // Every third particle written over with its own rows: a refresh that changes nothing.
+            let rows = joined.rows(&ids);
+            joined.overwrite(&ids, &rows).expect("its own rows fit");
+            joined.step().expect("stable");
+        }
+        assert_eq!(plain.restart().fields, joined.restart().fields);
+        assert_eq!(plain.next_dt(), joined.next_dt());
     }
 
     #[test]

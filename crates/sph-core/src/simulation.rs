@@ -469,7 +469,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             next_dt: self.next_dt,
             initial_dt: self.initial_dt,
             solid: self.scheme.solid().map(|s| s.select(&slots)),
-            reference: if reference.is_empty() { vec![] } else { slots.iter().map(|&s| reference[s]).collect() },
+            reference: if reference.is_empty() {
+                vec![]
+            } else {
+                slots.iter().map(|&s| reference[s]).collect()
+            },
         }
     }
 
@@ -641,7 +645,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.next_dt = self.scheme.update(&mut self.particles, dt, &self.h_cap);
         if let Some(d) = &self.domain {
             let stable = self.scheme.stable_steps();
-            let own = (0..stable.len()).filter(|&i| self.counted(i)).map(|i| stable[i]).fold(Real::INFINITY, Real::min);
+            let own = (0..stable.len())
+                .filter(|&i| self.counted(i))
+                .map(|i| stable[i])
+                .fold(Real::INFINITY, Real::min);
             self.next_dt = d.collective.min(own);
         }
         self.step_viscosity_switch(dt);
@@ -736,7 +743,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     fn check(&self, step: u64) -> Result<(), Instability> {
         let p = &self.particles;
         let collective = self.domain.as_ref().map(|d| d.collective.as_ref());
-        let stop = |particle: usize, reason: String| Err(Instability { step, time: self.time, particle, reason });
+        let stop =
+            |particle: usize, reason: String| Err(Instability { step, time: self.time, particle, reason });
         // The bad particle of smallest id, whatever the storage order.
         let bad = self.order.slots_in_id_order(p.active).filter(|&i| self.counted(i)).find(|&i| {
             let th = &p.thermo[i];
@@ -808,9 +816,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             if let Some(c) = collective {
                 let ratio = closest.map_or(Real::INFINITY, |c| c.ratio);
                 let least = c.min(ratio);
-                let key = closest.filter(|_| ratio == least).map_or(u64::MAX, |c| ((c.i as u64) << 32) | c.j as u64);
+                let key = closest
+                    .filter(|_| ratio == least)
+                    .map_or(u64::MAX, |c| ((c.i as u64) << 32) | c.j as u64);
                 let key = c.min_key(key);
-                closest = (key != u64::MAX).then(|| crate::pairing::ClosestPair {
+                closest = (key != u64::MAX).then_some(crate::pairing::ClosestPair {
                     ratio: least,
                     i: (key >> 32) as usize,
                     j: (key & 0xffff_ffff) as usize,
