@@ -196,6 +196,8 @@ pub struct Split {
     /// The largest support at the split, and the halo's skin.
     support: f64,
     skin: f64,
+    /// The pair loops a step chains (the halo holds this many supports).
+    loops: usize,
     total: usize,
     active_total: usize,
     guard: Option<EnergyGuard>,
@@ -247,6 +249,7 @@ impl Split {
         let weights: Vec<u64> = whole.row_lengths()[a..b].iter().map(|&w| w as u64 + 1).collect();
         let rows = state.select(&ids);
         let support = World.max(whole.largest_support());
+        let loops = whole.chained_loops();
         let mut split = Self {
             case: case.clone(),
             rank,
@@ -259,6 +262,7 @@ impl Split {
             anchor: Vec::new(),
             support,
             skin: SKIN * support,
+            loops,
             total: n,
             active_total: state.active,
             guard: None,
@@ -357,7 +361,7 @@ impl Split {
             }
         }
         let boxes = all_gather_varcount(&[lo, hi].concat());
-        let halo = domain::halo_width(1.1 * self.support, self.skin);
+        let halo = domain::halo_width(1.1 * self.support, self.loops, self.skin);
         let mut ghost_picks: Vec<Vec<usize>> = vec![Vec::new(); self.size];
         for (q, b) in boxes.iter().enumerate().filter(|&(q, _)| q != self.rank) {
             let (qlo, qhi) = b.split_at(dim);
@@ -707,5 +711,8 @@ impl Solver for Split {
     }
     fn largest_support(&self) -> f64 {
         self.support
+    }
+    fn chained_loops(&self) -> usize {
+        self.loops
     }
 }

@@ -5,8 +5,8 @@
 //! Each process steps a simulation of the particles it owns plus copies of the others'
 //! particles near them (its ghosts), refreshed from their owners before every step. The halo is
 //! thick: every particle within a few kernel supports of an owned one is there
-//! ([`halo_width`]), as many supports as a step has pair loops in a chain (the drift loop, the
-//! rates, the heating loop, the forces). A ghost near the halo's outer edge misses some of its
+//! ([`halo_width`]), as many supports as a step has pair loops in a chain (the rates and the
+//! forces, and where the scene has them the drift loop before and the heating loop between). A ghost near the halo's outer edge misses some of its
 //! neighbours, so what the step computes for it is wrong, but that error moves inwards one
 //! support per pair loop and never reaches an owned particle before the refresh. One exchange a
 //! step, of whole rows, then replaces what a thin halo needs one exchange per loop for (the
@@ -67,15 +67,12 @@ impl std::fmt::Debug for Domain {
     }
 }
 
-/// The number of pair loops a step chains (the drift loop, the rates, the heating loop, the
-/// forces): the halo holds this many supports.
-pub const LOOPS_PER_STEP: Real = 4.0;
-
 /// The width of the halo: every particle within it of an owned one is a ghost. `support` is the
-/// largest kernel support `K h` of the run; `skin` the distance particles may move relative to
-/// each other before the split is made again.
-pub fn halo_width(support: Real, skin: Real) -> Real {
-    LOOPS_PER_STEP * support + skin
+/// largest kernel support `K h` of the run; `loops` the pair loops a step chains, each reading
+/// what the one before wrote ([`crate::scene::Solver::chained_loops`]); `skin` the distance
+/// particles may move relative to each other before the split is made again.
+pub fn halo_width(support: Real, loops: usize, skin: Real) -> Real {
+    loops as Real * support + skin
 }
 
 /// Bits of the Morton key per coordinate (63 bits in 3D).

@@ -95,6 +95,11 @@ pub trait Solver: Send {
     fn energy_guard(&self) -> Option<crate::simulation::EnergyGuard>;
     /// The largest kernel support `K h` of the particles.
     fn largest_support(&self) -> Real;
+    /// How many pair loops a step chains, each reading what the one before wrote: the rates and
+    /// the forces, plus XSPH's drift loop and the heating loop where the scene has them. A
+    /// particle's step depends on the particles within this many supports (the MPI halo's width,
+    /// [`crate::domain::halo_width`]).
+    fn chained_loops(&self) -> usize;
 }
 
 /// The restart state of `view`'s particles (in its order) at the clock of `sim`.
@@ -212,6 +217,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
     }
     fn largest_support(&self) -> Real {
         K::SUPPORT * self.particles().smoothing_length.iter().cloned().fold(0.0, Real::max)
+    }
+    fn chained_loops(&self) -> usize {
+        let s = self.settings();
+        2 + usize::from(s.xsph.is_some()) + usize::from(s.hourglass.is_some() || s.conductivity.is_some())
     }
 }
 

@@ -498,6 +498,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
     }
 
+    /// The integration settings.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
     /// The energy guard in force, if any.
     pub fn energy_guard(&self) -> Option<EnergyGuard> {
         self.energy_guard
