@@ -38,8 +38,16 @@ const BALANCE_EVERY: u64 = 50;
 pub const WARMUP_STEPS: u64 = 2;
 
 /// The halo's skin as a fraction of the largest support: how far particles may move relative
-/// to each other before the split is made again.
+/// to each other before the split is made again. It starts at [`SKIN`] and doubles, up to
+/// [`MAX_SKIN`], whenever the motion uses it up in fewer than [`SPLIT_EVERY`] steps: a fast
+/// flow trades a thicker halo for fewer re-splits (each costs several steps).
 const SKIN: f64 = 0.5;
+
+/// The largest skin, in supports.
+const MAX_SKIN: f64 = 2.0;
+
+/// The fewest steps between re-splits for motion that the skin aims at.
+const SPLIT_EVERY: u64 = 20;
 
 /// The reductions over `MPI_COMM_WORLD`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -166,7 +174,7 @@ impl Spread for Ranks {
     fn any(&self, flag: bool) -> bool {
         World.max(if flag { 1.0 } else { 0.0 }) > 0.0
     }
-    fn split(&self, case: &Case, whole: Box<dyn Solver>) -> Result<Box<dyn Solver>, RunError> {
+    fn refuse(&self, case: &Case) -> Result<(), RunError> {
         if case.simulation.formulation == sph_core::case::FormulationName::TotalLagrangian && self.size > 1 {
             return Err(RunError::Case(sph_core::case::CaseError::at(
                 "simulation.formulation",
@@ -174,6 +182,9 @@ impl Spread for Ranks {
                  its re-referencing are not split): run it on one rank",
             )));
         }
+        Ok(())
+    }
+    fn split(&self, case: &Case, whole: Box<dyn Solver>) -> Result<Box<dyn Solver>, RunError> {
         Ok(Box::new(Split::new(case, whole, self.rank, self.size)?))
     }
 }
@@ -204,6 +215,9 @@ pub struct Split {
     /// The particles that no ghost refresh is due for: the split was just made.
     fresh: bool,
     last_balance: u64,
+    /// The skin in supports, and the step of the last split.
+    skin_factor: f64,
+    last_split: u64,
     /// Rank 0's view of the whole run at a step, made for the outputs.
     whole: RefCell<Option<(u64, Box<dyn Solver>)>>,
     /// The step of the last gathering (on every rank).
@@ -268,6 +282,8 @@ impl Split {
             guard: None,
             fresh: true,
             last_balance: state.steps,
+            skin_factor: SKIN,
+            last_split: state.steps,
             whole: RefCell::new(None),
             gathered_at: std::cell::Cell::new(None),
             stats: Stats::default(),
@@ -300,6 +316,12 @@ impl Split {
         let (mut glo, mut ghi) = (vec![0.0; dim], vec![0.0; dim]);
         w.all_reduce_into(&lo[..], &mut glo[..], SystemOperation::min());
         w.all_reduce_into(&hi[..], &mut ghi[..], SystemOperation::max());
+        // A cube, so that the curve's cells are cubes and its first cuts cross the longest side
+        // (a bar cut along its length would make every particle near the cut a ghost).
+        let side = (0..dim).map(|d| ghi[d] - glo[d]).fold(0.0, f64::max);
+        for d in 0..dim {
+            ghi[d] = glo[d] + side;
+        }
         // Weights per bin of the curve, over all ranks.
         let keys: Vec<usize> =
             x.chunks_exact(dim).map(|p| domain::bin_of(domain::morton_key(p, &glo, &ghi), dim)).collect();
@@ -486,8 +508,12 @@ impl Split {
             .sqrt();
         let moved = World.max(farthest);
         let support = World.max(self.local.largest_support());
-        let mut due = 2.0 * moved > self.skin || support > 1.1 * self.support;
         let steps = self.local.steps();
+        let moved_out = 2.0 * moved > self.skin;
+        if moved_out && steps < self.last_split + SPLIT_EVERY {
+            self.skin_factor = (2.0 * self.skin_factor).min(MAX_SKIN);
+        }
+        let mut due = moved_out || support > 1.1 * self.support;
         if !due && steps >= self.last_balance + BALANCE_EVERY {
             self.last_balance = steps;
             let lengths = self.local.row_lengths();
@@ -501,7 +527,8 @@ impl Split {
             return Ok(());
         }
         self.support = support;
-        self.skin = SKIN * support;
+        self.skin = self.skin_factor * support;
+        self.last_split = steps;
         let ids: Vec<usize> = (0..self.gid.len()).filter(|&i| self.owned[i]).collect();
         let rows = self.local.rows(&ids);
         let lengths = self.local.row_lengths();

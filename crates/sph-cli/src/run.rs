@@ -131,6 +131,10 @@ pub trait Spread {
     fn any(&self, flag: bool) -> bool {
         flag
     }
+    /// What this spread cannot run, refused before anything is written.
+    fn refuse(&self, _case: &Case) -> Result<(), RunError> {
+        Ok(())
+    }
     /// The solver this process steps, made from the whole scene's.
     fn split(&self, _case: &Case, whole: Box<dyn Solver>) -> Result<Box<dyn Solver>, RunError> {
         Ok(whole)
@@ -214,8 +218,8 @@ pub fn run_spread(
     monitor: &mut dyn Monitor,
     spread: &dyn Spread,
 ) -> Result<Summary, RunError> {
+    spread.refuse(case)?;
     let solver = scene::build(case)?;
-    let name = case.name().to_string();
     let prepared = if spread.writes() {
         prepare_output(case, dir, force, monitor, solver.dimension())
     } else {
@@ -233,7 +237,6 @@ pub fn run_spread(
         }
     };
     let solver = spread.split(case, solver)?;
-    let _ = name;
     let initial = solver.diagnostics();
     output.history_row(&*solver, &initial)?;
     output.snapshot(&*solver, &case.output)?;
@@ -282,6 +285,7 @@ pub fn restart_spread(
         ))
     })?;
     let case = Case::from_toml_str(&text, overrides)?;
+    spread.refuse(&case)?;
     let state = read_restart(&dir.join(RESTART_DIR)).map_err(|e| match e {
         RestartError::Snapshot(e) => RunError::Snapshot(e),
         other => RunError::Directory(other.to_string()),

@@ -236,4 +236,11 @@ fn a_bad_case_is_reported_once() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.matches("simulation.courant").count(), 1, "once: {err}");
     assert!(!out.exists(), "nothing written");
+    // What the split cannot run yet is bad input too, refused before anything is written.
+    let o =
+        mpirun(2, &args("cases/taylor_bar.toml", &out, &["simulation.formulation=total-lagrangian"]), None);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.matches("does not run on more than one MPI rank").count(), 1, "once: {err}");
+    assert!(!out.exists(), "nothing written");
 }
