@@ -144,6 +144,40 @@ fn all_to_all(out: &[Vec<f64>]) -> Vec<Vec<f64>> {
     split_by(&buf, &recv_counts)
 }
 
+/// The smallest box holding every point of `points` (`dim` values each): `(lo, hi)`, empty
+/// (`lo = inf`) where there are none.
+fn bounding_box<'a>(points: impl Iterator<Item = &'a [f64]>, dim: usize) -> (Vec<f64>, Vec<f64>) {
+    let (mut lo, mut hi) = (vec![f64::INFINITY; dim], vec![f64::NEG_INFINITY; dim]);
+    for p in points {
+        for d in 0..dim {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    (lo, hi)
+}
+
+/// The box of every rank's box.
+fn global_box(lo: &[f64], hi: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let w = world();
+    let (mut glo, mut ghi) = (vec![0.0; lo.len()], vec![0.0; hi.len()]);
+    w.all_reduce_into(lo, &mut glo[..], SystemOperation::min());
+    w.all_reduce_into(hi, &mut ghi[..], SystemOperation::max());
+    (glo, ghi)
+}
+
+/// The rows of `parts` (each its particles' global ids and rows) put together in global-id
+/// order, with the ids.
+fn in_id_order(parts: &[(&[u64], &Restart)]) -> (Vec<u64>, Restart) {
+    let mut order: Vec<(u64, usize, usize)> = (parts.iter().enumerate())
+        .flat_map(|(p, (g, _))| g.iter().enumerate().map(move |(r, &g)| (g, p, r)))
+        .collect();
+    order.sort_unstable();
+    let states: Vec<Restart> = parts.iter().map(|(_, s)| (*s).clone()).collect();
+    let rows = Restart::assemble(&states, &order.iter().map(|&(_, p, r)| (p, r)).collect::<Vec<_>>());
+    (order.iter().map(|&(g, _, _)| g).collect(), rows)
+}
+
 /// The MPI launch: one rank writes, all agree on errors, and the solver is split.
 pub struct Ranks {
     rank: usize,
@@ -305,17 +339,8 @@ impl Split {
         };
         let x = position(&rows);
         // The box of the whole run.
-        let (mut lo, mut hi) = (vec![f64::INFINITY; dim], vec![f64::NEG_INFINITY; dim]);
-        for p in x.chunks_exact(dim) {
-            for d in 0..dim {
-                lo[d] = lo[d].min(p[d]);
-                hi[d] = hi[d].max(p[d]);
-            }
-        }
-        let w = world();
-        let (mut glo, mut ghi) = (vec![0.0; dim], vec![0.0; dim]);
-        w.all_reduce_into(&lo[..], &mut glo[..], SystemOperation::min());
-        w.all_reduce_into(&hi[..], &mut ghi[..], SystemOperation::max());
+        let (lo, hi) = bounding_box(x.chunks_exact(dim), dim);
+        let (glo, mut ghi) = global_box(&lo, &hi);
         // A cube, so that the curve's cells are cubes and its first cuts cross the longest side
         // (a bar cut along its length would make every particle near the cut a ghost).
         let side = (0..dim).map(|d| ghi[d] - glo[d]).fold(0.0, f64::max);
@@ -330,7 +355,7 @@ impl Split {
             hist[k] += wt;
         }
         let mut total = vec![0u64; hist.len()];
-        w.all_reduce_into(&hist[..], &mut total[..], SystemOperation::sum());
+        world().all_reduce_into(&hist[..], &mut total[..], SystemOperation::sum());
         let owner = domain::split_bins(&total, self.size);
         // Migration: whole rows to their new owners.
         let mut picks: Vec<Vec<usize>> = vec![Vec::new(); self.size];
@@ -363,25 +388,11 @@ impl Split {
                 .map(|(_, (g, _, _))| g.len())
                 .sum::<usize>();
         }
-        let mut order: Vec<(u64, usize, usize)> = parts
-            .iter()
-            .enumerate()
-            .flat_map(|(p, (g, _, _))| g.iter().enumerate().map(move |(r, &g)| (g, p, r)))
-            .collect();
-        order.sort_unstable();
-        let states: Vec<Restart> = parts.iter().map(|(_, _, s)| s.clone()).collect();
-        let owned_rows =
-            Restart::assemble(&states, &order.iter().map(|&(_, p, r)| (p, r)).collect::<Vec<_>>());
-        let owned_gids: Vec<u64> = order.iter().map(|&(g, _, _)| g).collect();
+        let (owned_gids, owned_rows) =
+            in_id_order(&parts.iter().map(|(g, _, r)| (&g[..], r)).collect::<Vec<_>>());
         // Ghosts: every owned particle within the halo of another rank's box.
         let ox = position(&owned_rows);
-        let (mut lo, mut hi) = (vec![f64::INFINITY; dim], vec![f64::NEG_INFINITY; dim]);
-        for p in ox.chunks_exact(dim) {
-            for d in 0..dim {
-                lo[d] = lo[d].min(p[d]);
-                hi[d] = hi[d].max(p[d]);
-            }
-        }
+        let (lo, hi) = bounding_box(ox.chunks_exact(dim), dim);
         let boxes = all_gather_varcount(&[lo, hi].concat());
         let halo = domain::halo_width(1.1 * self.support, self.loops, self.skin);
         let mut ghost_picks: Vec<Vec<usize>> = vec![Vec::new(); self.size];
@@ -490,20 +501,13 @@ impl Split {
                 .filter(|(_, &o)| o)
                 .map(|((a, b), _)| (a, b))
         };
-        let (mut lo, mut hi) = (vec![f64::INFINITY; dim], vec![f64::NEG_INFINITY; dim]);
-        for (a, b) in moves() {
-            for k in 0..dim {
-                lo[k] = lo[k].min(a[k] - b[k]);
-                hi[k] = hi[k].max(a[k] - b[k]);
-            }
-        }
-        let w = world();
-        let (mut glo, mut ghi) = (vec![0.0; dim], vec![0.0; dim]);
-        w.all_reduce_into(&lo[..], &mut glo[..], SystemOperation::min());
-        w.all_reduce_into(&hi[..], &mut ghi[..], SystemOperation::max());
+        let displacements: Vec<f64> =
+            moves().flat_map(|(a, b)| a.iter().zip(b).map(|(a, b)| a - b)).collect();
+        let (lo, hi) = bounding_box(displacements.chunks_exact(dim), dim);
+        let (glo, ghi) = global_box(&lo, &hi);
         let middle: Vec<f64> = glo.iter().zip(&ghi).map(|(a, b)| 0.5 * (a + b)).collect();
-        let farthest = moves()
-            .map(|(a, b)| (0..dim).map(|k| (a[k] - b[k] - middle[k]).powi(2)).sum::<f64>())
+        let farthest = (displacements.chunks_exact(dim))
+            .map(|d| (0..dim).map(|k| (d[k] - middle[k]).powi(2)).sum::<f64>())
             .fold(0.0, f64::max)
             .sqrt();
         let moved = World.max(farthest);
@@ -587,13 +591,7 @@ impl Split {
                         (g, Restart::from_flat(&rows, n, active, &b[2 + n..]))
                     })
                     .collect();
-                let mut order: Vec<(u64, usize, usize)> = (parts.iter().enumerate())
-                    .flat_map(|(p, (g, _))| g.iter().enumerate().map(move |(r, &g)| (g, p, r)))
-                    .collect();
-                order.sort_unstable();
-                let states: Vec<Restart> = parts.into_iter().map(|(_, s)| s).collect();
-                let state =
-                    Restart::assemble(&states, &order.iter().map(|&(_, p, r)| (p, r)).collect::<Vec<_>>());
+                let (_, state) = in_id_order(&parts.iter().map(|(g, r)| (&g[..], r)).collect::<Vec<_>>());
                 let solver = scene::resume(&self.case, &state).expect("the gathered state is the run's");
                 self.whole.replace(Some((steps, solver)));
             } else {
