@@ -10,7 +10,8 @@
 //! `s [[0, 1], [1, 0]]`: the sign of `S_xy` tells the sense of the rotation, which a rate of the
 //! wrong sign reverses while keeping every invariant.
 
-use sph_core::strength::{Hypoelastic, J2Plasticity, Strength, Tensor};
+use sph_core::strength::{Hypoelastic, J2Plasticity, Point, Strength, Tensor};
+use sph_core::variables::Local;
 use sph_core::Real;
 
 /// The deviator `S_0 = s diag(1, -1, 0)` after turning through `angle` (anticlockwise) at unit
@@ -23,11 +24,15 @@ fn rotate(model: &Strength, s: Real, angle: Real, steps: usize) -> Tensor {
     stress[(0, 0)] = s;
     stress[(1, 1)] = -s;
     let dt = angle / steps as Real;
-    let mut eps = 0.0;
+    let variables = model.variables();
+    let mut row = vec![0.0; variables.len()];
     for _ in 0..steps {
-        (stress, eps) = model.update(&stress, eps, &l, dt);
+        let mut point = Point { density: 1.0, pressure: 0.0, internal: Local::new(variables, &mut row) };
+        let flow;
+        (stress, flow) = model.update(&stress, &mut point, &l, dt);
+        assert_eq!(flow.plastic_increment, 0.0, "a rigid rotation does not yield");
     }
-    assert_eq!(eps, 0.0, "a rigid rotation does not yield");
+    assert!(row.iter().all(|&x| x == 0.0), "a rigid rotation does not yield");
     stress
 }
 

@@ -44,12 +44,9 @@ pub fn solid<const D: usize, F: Discretisation>(
     let setup = solid::SolidSetup {
         materials: vec![Eos::IdealGas(IdealGas { gamma: 1.4 })],
         strength: vec![Strength::None],
+        failure: vec![Default::default()],
         contact: ContactPairs::none(),
-        state: SolidState {
-            deviatoric: vec![Tensor::zeros(); n],
-            plastic_strain: vec![0.0; n],
-            reference_density: vec![],
-        },
+        state: SolidState { deviatoric: vec![Tensor::zeros(); n], ..Default::default() },
         reference: p.position.clone(),
     };
     let mut scheme = solid::build::<D, CubicSpline, F>(setup, settings, n);

@@ -13,6 +13,7 @@ use crate::particles::Thermo;
 use crate::state::{Checkpoint, SolidState};
 use crate::strength::{von_mises, Tensor};
 use crate::types::{Real, Vector};
+use crate::variables::Variable;
 
 /// How many values a field has per particle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,6 +65,8 @@ pub enum Scope {
     ViscositySwitch,
     /// Scenes of the total-Lagrangian formulation ([`crate::scheme::total_lagrangian`]).
     TotalLagrangian,
+    /// Scenes whose materials' models declare the variable ([`crate::variables`]).
+    Declared,
 }
 
 /// What the table says of one field.
@@ -163,6 +166,11 @@ impl<const D: usize> View<'_, D> {
         }
     }
 
+    /// A declared variable's values, where the scene carries it.
+    fn variable(&self, variable: Variable) -> Option<FieldData> {
+        self.solid.and_then(|solid| solid.internal.column(variable)).map(FieldData::Real)
+    }
+
     /// Each stored particle's id.
     fn ids(&self) -> FieldData {
         let mut ids = vec![0i32; self.particles.len()];
@@ -197,7 +205,8 @@ fn thermo(t: &[Thermo], f: impl Fn(&Thermo) -> Real) -> FieldData {
 /// The Cauchy stress `S - (p + q) I` (its `D x D` block), row-major.
 fn cauchy<const D: usize>(solid: &SolidState, t: &[Thermo]) -> FieldData {
     let mut out = Vec::with_capacity(t.len() * D * D);
-    for (s, th) in solid.deviatoric.iter().zip(t) {
+    for (i, th) in t.iter().enumerate() {
+        let s = solid.acting_deviatoric(i);
         for r in 0..D {
             for c in 0..D {
                 let isotropic = if r == c { th.pressure + th.viscous_pressure } else { 0.0 };
@@ -226,6 +235,10 @@ fn solid_of<const D: usize>(c: &mut Checkpoint<D>) -> &mut SolidState {
     c.solid.get_or_insert_with(SolidState::default)
 }
 
+fn restore_variable<const D: usize>(c: &mut Checkpoint<D>, variable: Variable, v: &FieldData) {
+    solid_of(c).internal.set_column(variable, v.reals());
+}
+
 macro_rules! registry {
     (@restart ()) => { false };
     (@restart ($($restore:tt)+)) => { true };
@@ -244,6 +257,9 @@ macro_rules! registry {
         }
     };
     (@accessor true $variant:ident $name:ident Real ViscositySwitch $doc:expr) => {
+        registry!(@accessor true $variant $name Real Solid $doc);
+    };
+    (@accessor true $variant:ident $name:ident Real Declared $doc:expr) => {
         registry!(@accessor true $variant $name Real Solid $doc);
     };
     (@accessor true $variant:ident $name:ident Real Solid $doc:expr) => {
@@ -377,12 +393,22 @@ registry! {
         restore: ();
     /// Von Mises equivalent stress of the deviator.
     VonMises(von_mises), Scalar, Real, "stress", Solid, snapshot: true,
-        read: |s| s.solid.map(|solid| FieldData::Real(solid.deviatoric.iter().map(von_mises).collect())),
+        read: |s| s.solid.map(|solid| {
+            FieldData::Real((0..solid.deviatoric.len()).map(|i| von_mises(&solid.acting_deviatoric(i))).collect())
+        }),
         restore: ();
-    /// Equivalent plastic strain.
-    PlasticStrain(plastic_strain), Scalar, Real, "", Solid, snapshot: true,
-        read: |s| s.solid.map(|solid| FieldData::Real(solid.plastic_strain.clone())),
-        restore: (|c, v| solid_of(c).plastic_strain = v.reals().to_vec());
+    /// Equivalent plastic strain (plastic models).
+    PlasticStrain(plastic_strain), Scalar, Real, "", Declared, snapshot: true,
+        read: |s| s.variable(Variable::PlasticStrain),
+        restore: (|c, v| restore_variable(c, Variable::PlasticStrain, v));
+    /// Temperature (thermal models, such as Johnson-Cook's).
+    Temperature(temperature), Scalar, Real, "temperature", Declared, snapshot: true,
+        read: |s| s.variable(Variable::Temperature),
+        restore: (|c, v| restore_variable(c, Variable::Temperature, v));
+    /// Damage, 0 (intact) to 1 (failed: no tension, no shear).
+    Damage(damage), Scalar, Real, "", Declared, snapshot: true,
+        read: |s| s.variable(Variable::Damage),
+        restore: (|c, v| restore_variable(c, Variable::Damage, v));
     /// The 3 x 3 deviatoric stress `S` (plane and uniaxial strain included).
     DeviatoricStress(deviatoric), Tensor3, Real, "stress", Solid, snapshot: false,
         read: |s| s.solid.map(|solid| tensors3(&solid.deviatoric)),

@@ -9,6 +9,7 @@ pub mod artificial_stress;
 pub mod case;
 pub mod conductivity;
 pub mod contact;
+pub mod damage;
 pub mod diagnostics;
 pub mod domain;
 pub mod eos;
@@ -41,6 +42,7 @@ pub mod strength;
 pub mod summation;
 pub mod terms;
 pub mod types;
+pub mod variables;
 pub mod viscosity;
 pub mod wall;
 

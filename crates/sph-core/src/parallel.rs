@@ -105,6 +105,28 @@ where
     });
 }
 
+/// Calls `f(i, &mut a[i], &mut b[i], row_i)` for every `i`, in parallel, where `row_i` is
+/// `values[i * width..(i + 1) * width]` (empty for a width of zero); `a` and `b` have one length
+/// and `values` at least `width` values for each of their elements.
+#[inline]
+pub fn for_each_mut2_with_rows<A, B, F>(a: &mut [A], b: &mut [B], values: &mut [Real], width: usize, f: F)
+where
+    A: Send,
+    B: Send,
+    F: Fn(usize, &mut A, &mut B, &mut [Real]) + Sync + Send,
+{
+    assert!(a.len() == b.len() && values.len() >= width * a.len());
+    let (a, b) = (SharedMut(a.as_mut_ptr(), a.len()), SharedMut(b.as_mut_ptr(), b.len()));
+    let v = SharedMut(values.as_mut_ptr(), values.len());
+    run(a.1, &|range| {
+        for i in range {
+            // SAFETY: as in `for_each_mut`; the rows `i * width..(i + 1) * width` of distinct `i`
+            // are disjoint and inside `values`.
+            unsafe { f(i, a.at(i), b.at(i), v.row(i, width)) };
+        }
+    });
+}
+
 /// The output rows of a gather loop: one slice, or two or three slices of one length zipped,
 /// so that iteration `i` writes row `i` of each.
 pub trait Rows: Send {
@@ -287,6 +309,17 @@ impl<T> SharedMut<T> {
     unsafe fn at<'a>(self, i: usize) -> &'a mut T {
         debug_assert!(i < self.1);
         &mut *self.0.add(i)
+    }
+
+    /// Elements `i * width..(i + 1) * width`.
+    ///
+    /// # Safety
+    /// The range is in bounds (checked in debug builds), and no other reference to its
+    /// elements is alive while the returned one is.
+    #[inline(always)]
+    unsafe fn row<'a>(self, i: usize, width: usize) -> &'a mut [T] {
+        debug_assert!((i + 1) * width <= self.1);
+        std::slice::from_raw_parts_mut(self.0.add(i * width), width)
     }
 }
 

@@ -10,6 +10,7 @@ use crate::case::{
 };
 use crate::conductivity::Conductivity;
 use crate::contact::ContactPairs;
+use crate::damage::Failure;
 use crate::diagnostics::Diagnostics;
 use crate::eos::{energy_for_pressure, Eos, EquationOfState};
 use crate::error::Instability;
@@ -22,6 +23,7 @@ use crate::random::SplitMix64;
 pub use crate::restart::Restart;
 use crate::settings::{EnergyForm, Settings};
 use crate::simulation::Simulation;
+use crate::state::Checkpoint;
 use crate::strength::Strength;
 use crate::strength::Tensor;
 use crate::summation::summation_density;
@@ -419,6 +421,7 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(
         particles,
         materials,
         strength,
+        failures(case),
         contact_pairs(case),
         walls,
         settings(case),
@@ -441,13 +444,15 @@ pub fn simulation_of<const D: usize, K: Kernel, F: Discretisation>(
     particles: Particles<D>,
     materials: Vec<Eos>,
 ) -> Result<Simulation<D, K, F>, Instability> {
-    Simulation::with_strength(
+    Simulation::with_initial_stress(
         particles,
         materials,
         strengths(case),
+        failures(case),
         contact_pairs(case),
         walls::<D>(case),
         settings(case),
+        None,
     )
 }
 
@@ -551,6 +556,13 @@ pub fn settings(case: &Case) -> Settings {
 /// Each material's strength model ([`Strength::None`] for a fluid).
 pub fn strengths(case: &Case) -> Vec<Strength> {
     case.materials.iter().map(|m| m.strength.unwrap_or(Strength::None)).collect()
+}
+
+/// Each material's damage model and pressure cutoff.
+pub fn failures(case: &Case) -> Vec<Failure> {
+    (case.materials.iter())
+        .map(|m| Failure { damage: m.damage.unwrap_or_default(), pressure_cutoff: m.pressure_cutoff })
+        .collect()
 }
 
 /// Each material's equation of state.
@@ -811,6 +823,23 @@ impl<const D: usize> VelocityField<D> {
     }
 }
 
+/// Whether a restart state carries every variable the case's models declare.
+fn check_variables<const D: usize>(
+    checkpoint: &Checkpoint<D>,
+    strength: &[Strength],
+    failure: &[Failure],
+) -> Result<(), CaseError> {
+    let Some(solid) = &checkpoint.solid else { return Ok(()) };
+    let needed = crate::simulation::initial_variables(&[], strength, failure);
+    match needed.variables().iter().find(|v| solid.internal.slot(**v).is_none()) {
+        Some(v) => Err(CaseError::at(
+            "restart",
+            format!("the restart state lacks the field `{}` that the case's materials need", v.name()),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Continues the run of `case` from `state` (written by [`Solver::restart`]).
 pub fn resume(case: &Case, state: &Restart) -> Result<Box<dyn Solver>, CaseError> {
     case.validate()?;
@@ -829,10 +858,14 @@ impl Visitor for Resume<'_> {
         let (case, state) = (self.case, self.state);
         let materials = materials(case);
         let checkpoint = state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;
+        let strength = strengths(case);
+        let failure = failures(case);
+        check_variables(&checkpoint, &strength, &failure)?;
         Ok(Box::new(Simulation::<D, K, F>::resume(
             checkpoint,
             materials,
-            strengths(case),
+            strength,
+            failure,
             contact_pairs(case),
             walls::<D>(case),
             settings(case),

@@ -42,8 +42,10 @@ use crate::parallel;
 use crate::particle_order::ParticleOrder;
 use crate::particles::Particles;
 use crate::scheme::{self, with_shear, Scheme};
+use crate::damage::Failure;
 use crate::strength::{Strength, Tensor};
 use crate::types::{Real, Vector};
+use crate::variables::{Internal, Variable};
 use crate::wall::Wall;
 
 use crate::settings::{EnergyGuard, Settings};
@@ -105,15 +107,21 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         walls: Vec<Wall<D>>,
         settings: Settings,
     ) -> Result<Self, Instability> {
-        Self::with_initial_stress(particles, materials, strength, contact, walls, settings, None)
+        let failure = vec![Failure::default(); materials.len()];
+        Self::with_initial_stress(particles, materials, strength, failure, contact, walls, settings, None)
     }
 
-    /// As [`Simulation::with_strength`], with each particle's initial deviatoric stress `S`
-    /// (zero when `None`; ignored in a scene without strength).
+    /// As [`Simulation::with_strength`], with each material's failure (damage and pressure
+    /// cutoff) and each particle's initial deviatoric stress `S` (zero when `None`; ignored in a
+    /// scene without strength). The scene's particles carry the variables its materials'
+    /// models declare ([`crate::variables`]), each starting at its model's initial value (zero
+    /// for the particles of a material whose models do not declare it).
+    #[allow(clippy::too_many_arguments)]
     pub fn with_initial_stress(
         mut particles: Particles<D>,
         materials: Vec<Eos>,
         strength: Vec<Strength>,
+        failure: Vec<Failure>,
         contact: ContactPairs,
         walls: Vec<Wall<D>>,
         settings: Settings,
@@ -137,11 +145,14 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             .map(|(i, &h)| if i < active { MAX_SMOOTHING_GROWTH * h } else { h })
             .collect();
         let deviatoric = deviatoric.filter(|s| s.len() == n).unwrap_or_else(|| vec![Tensor::zeros(); n]);
-        let state =
-            solid.then(|| SolidState { deviatoric, plastic_strain: vec![0.0; n], reference_density: vec![] });
+        let state = solid.then(|| SolidState {
+            deviatoric,
+            internal: initial_variables(&particles.material, &strength, &failure),
+            reference_density: vec![],
+        });
         let reference = if solid { particles.position.clone() } else { vec![] };
-        let scheme =
-            build_scheme::<D, K, F>(&particles, materials, strength, contact, state, reference, &settings);
+        let models = Models { materials, strength, failure, contact };
+        let scheme = build_scheme::<D, K, F>(&particles, models, state, reference, &settings);
         let mut sim = Self::around(particles, scheme, walls, settings, h_cap);
         // The rates first: they find the gradient correction the forces use.
         sim.scheme.rates(&sim.particles, sim.search.list(), 0.0);
@@ -253,10 +264,12 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
     /// Continues a run from a checkpoint (in id order). The neighbour list is rebuilt; its rows
     /// are in id order whenever built, so the run repeats the uninterrupted one exactly, however
     /// either stores its particles.
+    #[allow(clippy::too_many_arguments)]
     pub fn resume(
         checkpoint: Checkpoint<D>,
         materials: Vec<Eos>,
         strength: Vec<Strength>,
+        failure: Vec<Failure>,
         contact: ContactPairs,
         walls: Vec<Wall<D>>,
         settings: Settings,
@@ -268,15 +281,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             Some(_) => particles.position.clone(),
             None => vec![],
         };
-        let scheme = build_scheme::<D, K, F>(
-            &particles,
-            materials,
-            strength,
-            contact,
-            checkpoint.solid,
-            reference,
-            &settings,
-        );
+        let models = Models { materials, strength, failure, contact };
+        let scheme = build_scheme::<D, K, F>(&particles, models, checkpoint.solid, reference, &settings);
         let mut sim = Self::around(particles, scheme, walls, settings, checkpoint.smoothing_length_cap);
         (sim.time, sim.steps) = (checkpoint.time, checkpoint.steps);
         (sim.last_dt, sim.next_dt, sim.initial_dt) =
@@ -775,24 +781,48 @@ pub const DT_COLLAPSE: Real = 1e-6;
 /// largest `h`, every particle would then search the whole domain (an O(N^2) step).
 pub const MAX_SMOOTHING_GROWTH: Real = 3.0;
 
+/// The material models of a scene, each list by material, and its contact pairs.
+struct Models {
+    materials: Vec<Eos>,
+    strength: Vec<Strength>,
+    failure: Vec<Failure>,
+    contact: ContactPairs,
+}
+
+/// The variables the materials' models declare, for particles of materials `material`, each
+/// at its model's initial value.
+pub fn initial_variables(material: &[u16], strength: &[Strength], failure: &[Failure]) -> Internal {
+    let declared: Vec<Variable> = (strength.iter().flat_map(|s| s.variables()))
+        .chain(failure.iter().flat_map(|f| f.damage.variables()))
+        .copied()
+        .collect();
+    Internal::new(&declared, material.len(), |i, v| {
+        let m = material[i] as usize;
+        if strength[m].variables().contains(&v) {
+            strength[m].initial(v)
+        } else {
+            0.0
+        }
+    })
+}
+
 /// Builds the scheme of a scene: a solid's where the scene carries a solid state, a fluid's
 /// otherwise.
 fn build_scheme<const D: usize, K: Kernel, F: Discretisation>(
     particles: &Particles<D>,
-    materials: Vec<Eos>,
-    strength: Vec<Strength>,
-    contact: ContactPairs,
+    models: Models,
     state: Option<SolidState>,
     reference: Vec<Vector<D>>,
     settings: &Settings,
 ) -> Box<dyn Scheme<D>> {
+    let Models { materials, strength, failure, contact } = models;
     match state {
         Some(state) if F::TOTAL_LAGRANGIAN => {
-            let setup = scheme::solid::SolidSetup { materials, strength, contact, state, reference };
+            let setup = scheme::solid::SolidSetup { materials, strength, failure, contact, state, reference };
             scheme::total_lagrangian::build::<D, K>(setup, settings, particles)
         }
         Some(state) => {
-            let setup = scheme::solid::SolidSetup { materials, strength, contact, state, reference };
+            let setup = scheme::solid::SolidSetup { materials, strength, failure, contact, state, reference };
             scheme::solid::build::<D, K, F>(setup, settings, particles.len())
         }
         None => scheme::gas::build::<D, K, F>(materials, settings, particles.active),

@@ -5,15 +5,18 @@
 use crate::particles::{permute, Particles};
 use crate::strength::Tensor;
 use crate::types::{Real, Vector};
+use crate::variables::{Internal, Variable};
 
 /// The state only a solid scene carries: per particle, the 3 x 3 deviatoric stress (plane or
-/// uniaxial strain) and the equivalent plastic strain.
+/// uniaxial strain) and the variables its materials' models declare (plastic strain,
+/// temperature, damage: [`crate::variables`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SolidState {
-    /// Deviatoric stress `S`.
+    /// Deviatoric stress `S` as the strength model evolves it (undamaged; the stress that acts
+    /// is [`SolidState::acting_deviatoric`]).
     pub deviatoric: Vec<Tensor>,
-    /// Equivalent plastic strain.
-    pub plastic_strain: Vec<Real>,
+    /// The models' per-particle variables.
+    pub internal: Internal,
     /// The density in the reference configuration, `rho_0`, of the total-Lagrangian scheme
     /// (empty in the others): `rho = rho_0 / det F`.
     pub reference_density: Vec<Real>,
@@ -23,7 +26,7 @@ impl SolidState {
     /// Reorders every particle's state as [`Particles::permute`] does.
     pub fn permute(&mut self, order: &[usize]) {
         permute(&mut self.deviatoric, order);
-        permute(&mut self.plastic_strain, order);
+        self.internal.permute(order);
         permute(&mut self.reference_density, order);
     }
 
@@ -32,7 +35,7 @@ impl SolidState {
         let pick = |v: &[Real]| if v.is_empty() { vec![] } else { slots.iter().map(|&s| v[s]).collect() };
         Self {
             deviatoric: slots.iter().map(|&s| self.deviatoric[s]).collect(),
-            plastic_strain: pick(&self.plastic_strain),
+            internal: self.internal.select(slots),
             reference_density: pick(&self.reference_density),
         }
     }
@@ -40,9 +43,21 @@ impl SolidState {
     /// Makes particle `slot`'s state that of particle `k` of `from`.
     pub fn copy_row(&mut self, slot: usize, from: &Self, k: usize) {
         self.deviatoric[slot] = from.deviatoric[k];
-        self.plastic_strain[slot] = from.plastic_strain[k];
+        self.internal.copy_row(slot, &from.internal, k);
         if !self.reference_density.is_empty() && !from.reference_density.is_empty() {
             self.reference_density[slot] = from.reference_density[k];
+        }
+    }
+}
+
+impl SolidState {
+    /// The deviatoric stress that acts on particle `i`: `(1 - D) S` with its damage `D` (`S`
+    /// in a scene without damage).
+    #[inline]
+    pub fn acting_deviatoric(&self, i: usize) -> Tensor {
+        match self.internal.get(i, Variable::Damage) {
+            Some(d) => self.deviatoric[i] * (1.0 - d),
+            None => self.deviatoric[i],
         }
     }
 }

@@ -24,6 +24,7 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::damage::Damage;
 pub use crate::eos::Eos;
 pub use crate::geometry::Shape;
 pub use crate::strength::Strength;
@@ -362,6 +363,12 @@ pub struct MaterialSection {
     /// Strength (none: a fluid).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strength: Option<Strength>,
+    /// Damage (none: the material never fails; solids only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage: Option<Damage>,
+    /// The least pressure the material carries, `<= 0` (its spall strength; solids only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_cutoff: Option<Real>,
 }
 
 /// `[[contact]]`.

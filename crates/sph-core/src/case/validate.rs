@@ -102,6 +102,25 @@ impl Case {
             if let Some(strength) = &m.strength {
                 strength.check().map_err(|e| key(k, "strength", e))?;
             }
+            if let Some(damage) = &m.damage {
+                damage.check().map_err(|e| key(k, "damage", e))?;
+            }
+            if let Some(cutoff) = m.pressure_cutoff {
+                if !(cutoff.is_finite() && cutoff <= 0.0) {
+                    return Err(CaseError::at(
+                        format!("materials[{k}].pressure_cutoff"),
+                        format!("must be a pressure <= 0 (the least pressure the material carries), not {cutoff}"),
+                    ));
+                }
+            }
+            for (part, given) in [("damage", m.damage.is_some()), ("pressure_cutoff", m.pressure_cutoff.is_some())] {
+                if given && m.strength.is_none() {
+                    return Err(CaseError::at(
+                        format!("materials[{k}].{part}"),
+                        "applies to solids only: give the material a `strength`, or remove the key",
+                    ));
+                }
+            }
         }
         Ok(())
     }

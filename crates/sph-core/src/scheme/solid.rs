@@ -30,8 +30,10 @@ use crate::parallel;
 use crate::particles::{permute, Particles, Thermo};
 use crate::reference;
 use crate::settings::Settings;
+use crate::damage::Failure;
 use crate::state::SolidState;
-use crate::strength::{Strength, Tensor};
+use crate::strength::{Point, Strength, Tensor};
+use crate::variables::{Local, Variable};
 use crate::terms::{MaxSpeed, MovingFrame, StressForce, VelocityGradient};
 use crate::types::{Matrix, Real, Vector};
 
@@ -42,9 +44,11 @@ pub struct SolidSetup<const D: usize> {
     pub materials: Vec<Eos>,
     /// Each material's strength.
     pub strength: Vec<Strength>,
+    /// Each material's damage model and pressure cutoff.
+    pub failure: Vec<Failure>,
     /// Which bodies meet through contact.
     pub contact: ContactPairs,
-    /// The stress and plastic strain to start from (zero for a new run).
+    /// The stress and the models' variables to start from.
     pub state: SolidState,
     /// The reference positions of the hourglass stiffness.
     pub reference: Vec<Vector<D>>,
@@ -257,21 +261,36 @@ impl<const D: usize> Core<D> {
         let (gradient, heating, kick_heating) = (&scratch.gradient, &scratch.heating, &scratch.kick_heating);
         let p = particles;
         let (h, material) = (&p.smoothing_length, &p.material);
-        let SolidState { deviatoric, plastic_strain, .. } = &mut self.setup.state;
-        // 1. Stress and plastic strain, and the deviatoric power (S^n + S^{n+1})/2 : D.
+        let failure = &self.setup.failure;
+        let SolidState { deviatoric, internal, .. } = &mut self.setup.state;
+        let (damage, width) = (internal.slot(Variable::Damage), internal.width());
+        let (variables, values) = internal.parts_mut();
+        let thermo = &p.thermo;
+        // 1. Stress and the models' variables, and the deviatoric power (S^n + S^{n+1})/2 : D
+        // of the stress that acts ((1 - D) S where there is damage).
         let work = &mut scratch.deviatoric_work;
-        parallel::for_each_mut3(
+        parallel::for_each_mut2_with_rows(
             &mut deviatoric[..evolving],
-            &mut plastic_strain[..evolving],
             work,
-            |i, s, eps, w| {
+            &mut values[..evolving * width],
+            width,
+            |i, s, w, row| {
                 let l = crate::strength::embed(&gradient[i]);
-                let s_old = *s;
-                (*s, *eps) = strength[material[i] as usize].update(&s_old, *eps, &l, dt);
+                let (s_old, mat) = (*s, material[i] as usize);
+                let damage_old = damage.map_or(0.0, |k| row[k]);
+                let internal = Local::new(variables, row);
+                let mut point = Point { density: thermo[i].density, pressure: thermo[i].pressure, internal };
+                let flow;
+                (*s, flow) = strength[mat].update(&s_old, &mut point, &l, dt);
+                failure[mat].damage.update(s, &mut point, &flow, dt);
                 let d = (l + l.transpose()) * 0.5;
-                *w = ((s_old + *s) * 0.5).component_mul(&d).sum();
+                *w = match damage {
+                    None => ((s_old + *s) * 0.5).component_mul(&d).sum(),
+                    Some(k) => ((s_old * (1.0 - damage_old) + *s * (1.0 - row[k])) * 0.5).component_mul(&d).sum(),
+                };
             },
         );
+        let values = &self.setup.state.internal;
         // 2. Density, energy (pressure work time-centred), pressure, wave speed, stable step.
         let work = &scratch.deviatoric_work;
         parallel::for_each_mut2(&mut p.thermo[..evolving], &mut self.stable_dt, |i, th, stable| {
@@ -284,13 +303,23 @@ impl<const D: usize> Core<D> {
             let div_v = gradient[i].trace();
             let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
             let kappa = 0.5 * dt * div_v / rho_mid;
-            let e = solve_energy(eos, rho, th.internal_energy, |a, b| {
+            let update = |a: Real, b: Real| {
                 (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
                     + dt * (work[i] / rho_mid + k.pair_energy_rate + heating[i])
                     + kick_heating[i])
                     / (1.0 + kappa * b)
-            });
-            let pressure = eos.pressure(rho, e);
+            };
+            let mut e = solve_energy(eos, rho, th.internal_energy, update);
+            let mut pressure = eos.pressure(rho, e);
+            // Damage and the pressure cutoff change the pressure that acts; the energy then
+            // takes the work of that pressure, held over the step's second half.
+            let fail = &failure[mat];
+            if fail.is_on() {
+                let acting = fail.acting_pressure(pressure, damage.map_or(0.0, |_| values.get(i, Variable::Damage).unwrap_or(0.0)));
+                if acting != pressure {
+                    (e, pressure) = (update(acting, 0.0), acting);
+                }
+            }
             let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
             *th = Thermo { density: rho, internal_energy: e, pressure, sound_speed: c, viscous_pressure: q };
             let speed = k.max_relative_speed + signal_factor * c;
@@ -303,17 +332,17 @@ impl<const D: usize> Core<D> {
     /// `sigma_i C_i` for the force loop, and the artificial stress tensors where they are on.
     fn pair_stresses(&mut self, particles: &Particles<D>) {
         let scratch = &mut self.scratch;
-        let (th, s) = (&particles.thermo, &self.setup.state.deviatoric);
+        let (th, state) = (&particles.thermo, &self.setup.state);
         if let Some(model) = self.settings.artificial_stress {
             parallel::for_each_mut(&mut scratch.artificial, |i, r| {
-                let sigma = s[i] - Tensor::identity() * th[i].total_pressure();
+                let sigma = state.acting_deviatoric(i) - Tensor::identity() * th[i].total_pressure();
                 *r = model.tensor::<D>(&sigma, th[i].density);
             });
         }
         let (c, corrected) = (&scratch.correction, self.settings.gradient_correction);
         parallel::for_each_mut(&mut scratch.pair_stress, |i, t| {
-            let sigma =
-                Matrix::<D>::from_fn(|r, k| s[i][(r, k)]) - Matrix::<D>::identity() * th[i].total_pressure();
+            let s = state.acting_deviatoric(i);
+            let sigma = Matrix::<D>::from_fn(|r, k| s[(r, k)]) - Matrix::<D>::identity() * th[i].total_pressure();
             *t = if corrected { sigma * c[i] } else { sigma };
         });
     }

@@ -408,10 +408,10 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
         out: &mut [Vector<D>],
     ) {
         // P_i B_i^-T from the stress at x^{n+1} and the F the rates found there.
-        let (th, s) = (&particles.thermo, &self.core.setup.state.deviatoric);
+        let (th, state) = (&particles.thermo, &self.core.setup.state);
         let (f, inverse) = (&self.deformation.f, &self.reference.inverse);
         parallel::for_each_mut(&mut self.deformation.piola, |i, t| {
-            let sigma = s[i] - Tensor::identity() * th[i].total_pressure();
+            let sigma = state.acting_deviatoric(i) - Tensor::identity() * th[i].total_pressure();
             *t = first_piola(&sigma, &f[i]) * inverse[i].transpose();
         });
         // The current configuration's terms (contact, viscosity) ...

@@ -10,9 +10,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{J2Plasticity, StrengthModel, Tensor};
+use super::{Flow, J2Plasticity, Point, StrengthModel, Tensor};
 use crate::parameters::{positive, Check, ParameterError};
 use crate::types::Real;
+use crate::variables::Variable;
 
 /// The bilinear model's constants.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
@@ -42,9 +43,13 @@ impl StrengthModel for Bilinear {
         self.j2().shear_modulus
     }
 
+    fn variables(&self) -> &'static [Variable] {
+        &[Variable::PlasticStrain]
+    }
+
     #[inline]
-    fn update(&self, s: &Tensor, plastic_strain: Real, l: &Tensor, dt: Real) -> (Tensor, Real) {
-        self.j2().update(s, plastic_strain, l, dt)
+    fn update(&self, s: &Tensor, point: &mut Point<'_>, l: &Tensor, dt: Real) -> (Tensor, Flow) {
+        StrengthModel::update(&self.j2(), s, point, l, dt)
     }
 }
 

@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{deviator, StrengthModel, Tensor};
+use super::{deviator, Flow, Point, StrengthModel, Tensor};
 use crate::parameters::{positive, Check, ParameterError};
 use crate::types::Real;
 
@@ -46,8 +46,8 @@ impl StrengthModel for Hypoelastic {
     }
 
     #[inline]
-    fn update(&self, s: &Tensor, plastic_strain: Real, l: &Tensor, dt: Real) -> (Tensor, Real) {
-        (Hypoelastic::update(self, s, l, dt), plastic_strain)
+    fn update(&self, s: &Tensor, _point: &mut Point<'_>, l: &Tensor, dt: Real) -> (Tensor, Flow) {
+        (Hypoelastic::update(self, s, l, dt), Flow::default())
     }
 }
 

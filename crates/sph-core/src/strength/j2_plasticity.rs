@@ -11,9 +11,10 @@
 use super::hypoelastic::jaumann_rate;
 use serde::{Deserialize, Serialize};
 
-use super::{von_mises, StrengthModel, Tensor};
+use super::{von_mises, Flow, Point, StrengthModel, Tensor};
 use crate::parameters::{positive, Check, ParameterError};
 use crate::types::Real;
+use crate::variables::Variable;
 
 /// Elastic-plastic material: shear modulus, yield stress and linear hardening modulus.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
@@ -63,9 +64,16 @@ impl StrengthModel for J2Plasticity {
         self.shear_modulus
     }
 
+    fn variables(&self) -> &'static [Variable] {
+        &[Variable::PlasticStrain]
+    }
+
     #[inline]
-    fn update(&self, s: &Tensor, plastic_strain: Real, l: &Tensor, dt: Real) -> (Tensor, Real) {
-        J2Plasticity::update(self, s, plastic_strain, l, dt)
+    fn update(&self, s: &Tensor, point: &mut Point<'_>, l: &Tensor, dt: Real) -> (Tensor, Flow) {
+        let before = point.internal.get(Variable::PlasticStrain);
+        let (s, after) = J2Plasticity::update(self, s, before, l, dt);
+        point.internal.set(Variable::PlasticStrain, after);
+        (s, Flow { plastic_increment: after - before, homologous_temperature: 0.0 })
     }
 }
 

@@ -1,7 +1,9 @@
 //! Material strength: the deviatoric stress `S` of a solid, updated from the velocity gradient
 //! `L` of the particle's own formulation. Materials know nothing about neighbours: they map
-//! `(S, eps_p, L, dt)` to the new `(S, eps_p)`. Each model is a file of its own, listed once in
-//! `strength_models!` below, which makes the [`Strength`] a case names by `type`.
+//! `(S, L, dt)` and the particle's own variables (plastic strain, temperature: whatever the
+//! model declares in `variables()`, [`crate::variables`]) to the new `S` and variables. Each
+//! model is a file of its own, listed once in `strength_models!` below, which makes the
+//! [`Strength`] a case names by `type`.
 //!
 //! A scheme that tracks the deformation gradient `F` instead of `L` (a total-Lagrangian one)
 //! reaches the same models through [`Strength::update_from_deformation`], which takes the
@@ -16,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::parameters::{Check, ParameterError};
 use crate::types::{Matrix, Real};
+use crate::variables::{Local, Variable};
 
 pub use hypoelastic::jaumann_rate;
 
@@ -46,13 +49,45 @@ pub fn von_mises(s: &Tensor) -> Real {
     (1.5 * s.component_mul(s).sum()).sqrt()
 }
 
-/// A strength model: the shear modulus (for the wave speed) and the update of the deviatoric
-/// stress and the equivalent plastic strain over a step at velocity gradient `l`.
+/// What a model's update sees of one particle besides its stress: the density and the
+/// pressure at the start of the step, and the particle's row of the variables its scene's
+/// models declare ([`crate::variables`]).
+pub struct Point<'a> {
+    /// Density `rho` (the heating of a thermal model is per unit mass: `rho c_p dT`).
+    pub density: Real,
+    /// The pressure of the equation of state, compression positive.
+    pub pressure: Real,
+    /// The declared variables.
+    pub internal: Local<'a>,
+}
+
+/// What a strength update tells a damage model of the step's plastic flow.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Flow {
+    /// The increment of equivalent plastic strain.
+    pub plastic_increment: Real,
+    /// The homologous temperature `T* = (T - T_room) / (T_melt - T_room)` in [0, 1] (zero in a
+    /// model without temperature).
+    pub homologous_temperature: Real,
+}
+
+/// A strength model: the shear modulus (for the wave speed), the per-particle variables it
+/// needs, and the update of the deviatoric stress (and of those variables) over a step at
+/// velocity gradient `l`.
 pub trait StrengthModel {
     /// The shear modulus `G`.
     fn shear_modulus(&self) -> Real;
-    /// The deviatoric stress and plastic strain after `dt` at velocity gradient `l`.
-    fn update(&self, s: &Tensor, plastic_strain: Real, l: &Tensor, dt: Real) -> (Tensor, Real);
+    /// The per-particle variables the model reads and updates (none by default).
+    fn variables(&self) -> &'static [Variable] {
+        &[]
+    }
+    /// The value a variable starts from (zero by default).
+    fn initial(&self, _variable: Variable) -> Real {
+        0.0
+    }
+    /// The deviatoric stress after `dt` at velocity gradient `l`, the particle's variables
+    /// updated in `point`, and what the step's plastic flow was.
+    fn update(&self, s: &Tensor, point: &mut Point<'_>, l: &Tensor, dt: Real) -> (Tensor, Flow);
 }
 
 /// Declares the strength models: each line a case's `type` name, a variant of [`Strength`] and
@@ -85,13 +120,29 @@ macro_rules! strength_models {
                 }
             }
 
-            /// The deviatoric stress and plastic strain after `dt` at velocity gradient `l` (a
-            /// fluid's deviator is zero).
-            #[inline]
-            pub fn update(&self, s: &Tensor, plastic_strain: Real, l: &Tensor, dt: Real) -> (Tensor, Real) {
+            /// The per-particle variables the model declares (none for a fluid).
+            pub fn variables(&self) -> &'static [Variable] {
                 match self {
-                    Strength::None => (Tensor::zeros(), plastic_strain),
-                    $(Strength::$variant(m) => StrengthModel::update(m, s, plastic_strain, l, dt),)+
+                    Strength::None => &[],
+                    $(Strength::$variant(m) => StrengthModel::variables(m),)+
+                }
+            }
+
+            /// The value the model's variable `v` starts from.
+            pub fn initial(&self, v: Variable) -> Real {
+                match self {
+                    Strength::None => 0.0,
+                    $(Strength::$variant(m) => StrengthModel::initial(m, v),)+
+                }
+            }
+
+            /// The deviatoric stress after `dt` at velocity gradient `l`, with the particle's
+            /// variables updated in `point` (a fluid's deviator is zero).
+            #[inline]
+            pub fn update(&self, s: &Tensor, point: &mut Point<'_>, l: &Tensor, dt: Real) -> (Tensor, Flow) {
+                match self {
+                    Strength::None => (Tensor::zeros(), Flow::default()),
+                    $(Strength::$variant(m) => StrengthModel::update(m, s, point, l, dt),)+
                 }
             }
         }
@@ -115,6 +166,9 @@ strength_models! {
     /// The bilinear J2 model from Young's modulus, Poisson's ratio, yield stress and tangent
     /// modulus.
     "bilinear" => Bilinear(bilinear::Bilinear),
+    /// Johnson-Cook: strain hardening, strain-rate hardening and thermal softening, with the
+    /// temperature of plastic heating.
+    "johnson-cook" => JohnsonCook(johnson_cook::JohnsonCook),
 }
 
 impl Strength {
@@ -125,14 +179,14 @@ impl Strength {
     pub fn update_from_deformation(
         &self,
         s: &Tensor,
-        plastic_strain: Real,
+        point: &mut Point<'_>,
         f_old: &Tensor,
         f_new: &Tensor,
         dt: Real,
-    ) -> Option<(Tensor, Real)> {
+    ) -> Option<(Tensor, Flow)> {
         let mid = ((f_old + f_new) * 0.5).try_inverse()?;
         let l = (f_new - f_old) / dt * mid;
-        Some(self.update(s, plastic_strain, &l, dt))
+        Some(self.update(s, point, &l, dt))
     }
 }
 
@@ -148,6 +202,11 @@ pub fn first_piola(sigma: &Tensor, f: &Tensor) -> Option<Tensor> {
 mod deformation_tests {
     use super::*;
     use Real;
+
+    /// A particle at unit density and zero pressure carrying no variables.
+    fn bare(row: &mut [Real; 0]) -> Point<'_> {
+        Point { density: 1.0, pressure: 0.0, internal: Local::new(&[], row) }
+    }
 
     fn rotation(angle: Real) -> Tensor {
         let (s, c) = angle.sin_cos();
@@ -165,7 +224,7 @@ mod deformation_tests {
         let mut s = s0;
         for k in 0..steps {
             let (f_old, f_new) = (rotation(omega * k as Real * dt), rotation(omega * (k + 1) as Real * dt));
-            (s, _) = model.update_from_deformation(&s, 0.0, &f_old, &f_new, dt).unwrap();
+            (s, _) = model.update_from_deformation(&s, &mut bare(&mut []), &f_old, &f_new, dt).unwrap();
         }
         let q = rotation(omega);
         let expected = q * s0 * q.transpose();
@@ -188,8 +247,8 @@ mod deformation_tests {
         let mut f = Tensor::identity();
         for _ in 0..100 {
             let f_new = f + l * f * dt;
-            (by_f, _) = model.update_from_deformation(&by_f, 0.0, &f, &f_new, dt).unwrap();
-            (by_l, _) = model.update(&by_l, 0.0, &l, dt);
+            (by_f, _) = model.update_from_deformation(&by_f, &mut bare(&mut []), &f, &f_new, dt).unwrap();
+            (by_l, _) = model.update(&by_l, &mut bare(&mut []), &l, dt);
             f = f_new;
         }
         // With F_new = (I + L dt) F the recovered gradient is L (I + L dt / 2)^-1: relative

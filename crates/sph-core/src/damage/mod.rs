@@ -1,0 +1,132 @@
+//! Damage and failure: how a material loses its strength. A damage model evolves each
+//! particle's damage `D` (0 intact, 1 failed; a declared variable, [`crate::variables`]) from
+//! the step's plastic flow and stress; each model is a file of its own, listed once in
+//! `damage_models!` below, which makes the [`Damage`] a case names by `type`.
+//!
+//! What damage does is the same for every model ([`Failure`]): a damaged particle keeps its
+//! compressive pressure, its tension and its deviatoric stress act scaled by `1 - D`, so a
+//! failed particle carries no tension and no shear. A material without a damage model may have
+//! a pressure cutoff instead (its spall strength: the least pressure it carries).
+//!
+//! # Adding a damage model
+//! A file `damage/<name>.rs` with a `Copy` parameter type (serde, `deny_unknown_fields`),
+//! `impl DamageModel` (the variables it needs besides `damage`, if any, and its update) and
+//! `impl Check`, and one line in the list below.
+
+use serde::{Deserialize, Serialize};
+
+use crate::parameters::{Check, ParameterError};
+use crate::strength::{Flow, Point, Tensor};
+use crate::types::Real;
+use crate::variables::Variable;
+
+/// A damage model: the variables it needs and the update of the particle's damage after the
+/// strength update of a step.
+pub trait DamageModel {
+    /// The per-particle variables the model reads and updates.
+    fn variables(&self) -> &'static [Variable] {
+        &[Variable::Damage]
+    }
+    /// Updates the particle's damage (and any variable of its own) in `point`, given the new
+    /// deviatoric stress `s` (undamaged) and the step's plastic `flow`.
+    fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, dt: Real);
+}
+
+/// Declares the damage models: each line a case's `type` name, a variant of [`Damage`] and
+/// the model's module and type (the module is declared here too).
+macro_rules! damage_models {
+    ($($(#[doc = $doc:literal])+ $name:literal => $variant:ident($module:ident :: $model:ident),)+) => {
+        $(mod $module; pub use $module::$model;)+
+
+        /// The damage model of a material (`materials.damage`, by `type`).
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize, Serialize)]
+        #[serde(tag = "type")]
+        pub enum Damage {
+            /// No damage: the material never fails (a material without `damage`).
+            #[default]
+            #[serde(skip)]
+            None,
+            $($(#[doc = $doc])+ #[serde(rename = $name)] $variant($model),)+
+        }
+
+        impl Damage {
+            /// The `type` names a case can give, in the list's order.
+            pub const NAMES: &'static [&'static str] = &[$($name),+];
+
+            /// The per-particle variables the model declares (none without damage).
+            pub fn variables(&self) -> &'static [Variable] {
+                match self {
+                    Damage::None => &[],
+                    $(Damage::$variant(m) => DamageModel::variables(m),)+
+                }
+            }
+
+            /// Updates the particle's damage in `point` (nothing without damage).
+            #[inline]
+            pub fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, dt: Real) {
+                match self {
+                    Damage::None => {}
+                    $(Damage::$variant(m) => DamageModel::update(m, s, point, flow, dt),)+
+                }
+            }
+        }
+
+        impl Check for Damage {
+            fn check(&self) -> Result<(), ParameterError> {
+                match self {
+                    Damage::None => Ok(()),
+                    $(Damage::$variant(m) => m.check(),)+
+                }
+            }
+        }
+    };
+}
+
+damage_models! {
+    /// Johnson-Cook's failure strain, from the stress triaxiality, the plastic strain rate and
+    /// the temperature; damage accumulates as `dD = d eps_p / eps_f`.
+    "johnson-cook" => JohnsonCook(johnson_cook::JohnsonCookDamage),
+}
+
+/// How a material fails: its damage model and its pressure cutoff.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Failure {
+    /// The damage model.
+    pub damage: Damage,
+    /// The least pressure the material carries (its spall strength, negative: tension), if any.
+    pub pressure_cutoff: Option<Real>,
+}
+
+impl Failure {
+    /// The pressure that acts at the equation of state's pressure `p` and damage `d`: tension
+    /// scaled by `1 - d` (compression kept), and never below the cutoff.
+    #[inline]
+    pub fn acting_pressure(&self, p: Real, d: Real) -> Real {
+        let p = if p < 0.0 { p * (1.0 - d) } else { p };
+        self.pressure_cutoff.map_or(p, |floor| p.max(floor))
+    }
+
+    /// Whether this failure changes anything (a damage model or a cutoff).
+    pub fn is_on(&self) -> bool {
+        self.damage != Damage::None || self.pressure_cutoff.is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Compression passes whatever the damage; tension is scaled by `1 - D` and gone at
+    /// failure; the cutoff is a floor.
+    #[test]
+    fn the_acting_pressure() {
+        let f = Failure { damage: Damage::None, pressure_cutoff: Some(-1e9) };
+        assert_eq!(f.acting_pressure(5e9, 1.0), 5e9);
+        assert_eq!(f.acting_pressure(-4e9, 0.0), -1e9);
+        assert_eq!(f.acting_pressure(-0.5e9, 0.0), -0.5e9);
+        assert_eq!(f.acting_pressure(-4e9, 1.0), 0.0);
+        let g = Failure::default();
+        assert_eq!(g.acting_pressure(-4e9, 0.25), -3e9);
+        assert!(!g.is_on());
+    }
+}
