@@ -1,7 +1,7 @@
 //! `docs/cases.md` documents every key the case schema accepts: a case with every optional key
 //! set is serialised, and each key it holds must appear in the document as `key`.
 
-use sph_core::case::{Case, Eos, RelativePath, Strength};
+use sph_core::case::{Case, Damage, Eos, RelativePath, Strength};
 
 #[test]
 fn every_case_key_is_documented() {
@@ -20,7 +20,20 @@ fn every_case_key_is_documented() {
     let tillotson =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/plate_impact_tillotson.toml"))
             .expect("case");
+    let taylor_jc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/taylor_bar_jc.toml"))
+        .expect("case");
+    let mut failing = Case::from_toml_str(&taylor_jc, &[]).expect("valid");
+    failing.materials[0].damage = Some(Damage::JohnsonCook(sph_core::damage::JohnsonCookDamage {
+        d1: 0.05,
+        d2: 3.44,
+        d3: -2.12,
+        d4: 0.002,
+        d5: 0.61,
+        reference_strain_rate: 1.0,
+    }));
+    failing.materials[0].pressure_cutoff = Some(-0.01);
     let toml = case.to_toml()
+        + &failing.to_toml()
         + &Case::from_toml_str(&block, &[]).expect("valid").to_toml()
         + &Case::from_toml_str(&tillotson, &[]).expect("valid").to_toml();
     let mut keys = Vec::new();
@@ -57,7 +70,7 @@ fn every_case_key_is_documented() {
 fn every_model_type_is_documented() {
     let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/cases.md"))
         .expect("docs/cases.md");
-    for name in Eos::NAMES.iter().chain(Strength::NAMES) {
+    for name in Eos::NAMES.iter().chain(Strength::NAMES).chain(Damage::NAMES) {
         assert!(docs.contains(&format!("type = \"{name}\"")), "docs/cases.md does not document `{name}`");
     }
 }

@@ -265,6 +265,23 @@ def test_solid_scenes_carry_stress_equal_to_the_cli(tmp_path):
     assert np.allclose(sim.stress, np.swapaxes(sim.stress, 1, 2), rtol=0, atol=1e-15)  # Cauchy: symmetric
 
 
+def test_johnson_cook_scenes_carry_temperature_and_damage():
+    # The Johnson-Cook bar (cases/taylor_bar_jc.toml), coarse and short, with damage added:
+    # plastic work heats the particles at the wall, and the arrays the models declare appear.
+    overrides = ["simulation.spacing=0.16", "simulation.end_time=4.0",
+                 'materials.0.damage={type="johnson-cook", d1=0.05, d2=3.44, d3=-2.12}']
+    sim = sph.Simulation(sph.Case.from_toml(ROOT / "cases" / "taylor_bar_jc.toml", overrides))
+    n = len(sim)
+    assert sim.temperature.shape == (n,) == sim.damage.shape
+    assert np.all(sim.temperature == 293.15) and np.all(sim.damage == 0)
+    sim.run()
+    assert sim.temperature.max() > 300 and sim.temperature.min() >= 293.15
+    assert sim.plastic_strain.max() > 0.1 and 0 < sim.damage.max() <= 1
+    assert set(["temperature", "damage", "plastic_strain"]) <= set(sim.state())
+    elastic = sph.Simulation(sph.Case.from_toml(SOD))
+    assert elastic.temperature is None and elastic.damage is None
+
+
 def test_state_arrays_are_copies():
     sim = sph.Simulation(sph.Case.from_toml(SOD))
     rho = sim.density

@@ -602,10 +602,16 @@ fn check_writes_nothing_and_info_prints_the_fields() {
     assert_eq!(o.status.code(), Some(2));
 }
 
+/// A Johnson-Cook steel in the block's units (cm, g, us, Mbar; 4340-like constants).
+const JOHNSON_COOK_STEEL: &str = "materials.0.strength={type=\"johnson-cook\", youngs_modulus=2.1, \
+    poisson_ratio=0.3, a=0.00792, b=0.0051, n=0.26, c=0.014, m=1.03, reference_strain_rate=1e-6, \
+    room_temperature=293.15, melt_temperature=1793.0, specific_heat=4.77e-6}";
+
 /// The same for a solid scene (stress and plastic strain in the restart folder), also with the
 /// hourglass stiffness (its reference positions in the restart folder), and in total-Lagrangian
 /// form with a re-referencing threshold the impact passes within the first steps (the
-/// reference positions and densities of the last re-referencing in the restart folder).
+/// reference positions and densities of the last re-referencing in the restart folder), and
+/// with Johnson-Cook strength and damage (temperature and damage in the restart folder).
 #[test]
 fn restart_reproduces_the_uninterrupted_block_impact() {
     let tl = "simulation.formulation=total-lagrangian";
@@ -613,6 +619,7 @@ fn restart_reproduces_the_uninterrupted_block_impact() {
         &["simulation.hourglass=0"][..],
         &["simulation.hourglass_stiffness=1.0"],
         &[tl, "simulation.hourglass_stiffness=1.0", "simulation.rereference_strain=1e-4"],
+        &[JOHNSON_COOK_STEEL, "materials.0.damage={type=\"johnson-cook\", d1=0.05, d2=3.44, d3=-2.12}"],
     ] {
         restart_reproduces_the_block_impact_with(options);
     }

@@ -185,6 +185,11 @@ fn a_3d_taylor_bar_on_2_and_3_ranks_equals_one_process() {
     }
 }
 
+/// Johnson-Cook damage for 42CrMo4 steel (failure within the bar's first microseconds at the
+/// wall), so that a run carries plastic strain, temperature and damage in its rows.
+const JOHNSON_COOK_DAMAGE: &str =
+    "materials.0.damage={type=\"johnson-cook\", d1=0.05, d2=3.44, d3=-2.12, d5=0.61}";
+
 /// Every pair term at once, in a fluid (XSPH, Monaghan's viscosity under the switch, the
 /// conductivity, the summation density, adaptive h) and in a solid (XSPH, the gradient
 /// correction, the hourglass viscosity and stiffness, the artificial stress, Monaghan's viscosity
@@ -192,11 +197,21 @@ fn a_3d_taylor_bar_on_2_and_3_ranks_equals_one_process() {
 /// the loops each scheme chains (`Scheme::chained_loops`); a term that needs a deeper halo than
 /// its scheme reports fails here. (It found that the viscosity switch's `alpha` was missing from
 /// the empty selection a rank sizes its ghosts' rows by, so that switched runs on several ranks
-/// aborted with MPI_ERR_TRUNCATE.)
+/// aborted with MPI_ERR_TRUNCATE.) The Johnson-Cook bar with damage and a pressure cutoff: the
+/// models' own variables (plastic strain, temperature, damage) in the rows the ranks exchange.
 #[test]
 fn every_pair_term_on_2_ranks_equals_one_process() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let scenes: [(&str, &[&str]); 2] = [
+    let scenes: [(&str, &[&str]); 3] = [
+        (
+            "cases/taylor_bar_jc.toml",
+            &[
+                "simulation.spacing=0.08",
+                "simulation.end_time=10",
+                JOHNSON_COOK_DAMAGE,
+                "materials.0.pressure_cutoff=-0.02",
+            ],
+        ),
         (
             "cases/sod_recommended.toml",
             &["simulation.conductivity=1", "viscosity.switch=morris-monaghan", "simulation.end_time=0.1"],

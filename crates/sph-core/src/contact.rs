@@ -91,7 +91,7 @@ impl<const D: usize> PairTerm<D> for ContactForce {
 
 impl Coupling for ContactPairs {
     #[inline(always)]
-    fn coupled(&self, body_i: i32, body: &[i32], j: usize) -> bool {
+    fn coupled(&self, _i: usize, body_i: i32, body: &[i32], j: usize) -> bool {
         !self.separates(body_i, body[j])
     }
 }

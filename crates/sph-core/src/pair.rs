@@ -290,11 +290,13 @@ tuple_terms!(A.0, B.1, C.2, E.3, F.4, G.5, H.6);
 tuple_terms!(A.0, B.1, C.2, E.3, F.4, G.5, H.6, I.7);
 
 /// Which pairs interact as one continuum: every pair, or every pair but those of two bodies in
-/// contact. Chosen per scheme, so a fluid's loops never look at body ids.
+/// contact. Chosen per scheme, so a fluid's loops never look at body ids. It is asked per pair
+/// with both particles' indices, so that a coupling may also read the particles' state (for
+/// example a crack: a pair of failed particles that no longer hold together).
 pub trait Coupling: Sync {
-    /// Whether particle `j` and a particle of body `body_i` interact as one continuum (`body`:
-    /// the body ids; `body_i` is read once per row).
-    fn coupled(&self, body_i: i32, body: &[i32], j: usize) -> bool;
+    /// Whether particles `i` (of body `body_i`, read once per row) and `j` interact as one
+    /// continuum (`body`: the body ids).
+    fn coupled(&self, i: usize, body_i: i32, body: &[i32], j: usize) -> bool;
 }
 
 /// Every pair is coupled (fluid scenes).
@@ -303,7 +305,7 @@ pub struct Continuum;
 
 impl Coupling for Continuum {
     #[inline(always)]
-    fn coupled(&self, _body_i: i32, _body: &[i32], _j: usize) -> bool {
+    fn coupled(&self, _i: usize, _body_i: i32, _body: &[i32], _j: usize) -> bool {
         true
     }
 }
@@ -342,7 +344,7 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
             h_ij,
             w: if value { K::value::<D>(r, h_ij) } else { 0.0 },
             g: K::gradient::<D>(&x_ij, r, h_ij),
-            coupled: coupling.coupled(body_i, input.body, j),
+            coupled: coupling.coupled(i, body_i, input.body, j),
         });
     }
 }

@@ -30,6 +30,7 @@
 use std::marker::PhantomData;
 
 use crate::contact::ContactPairs;
+use crate::damage::Failure;
 use crate::diagnostics::Diagnostics;
 use crate::domain::Domain;
 use crate::eos::{Eos, EquationOfState};
@@ -42,7 +43,6 @@ use crate::parallel;
 use crate::particle_order::ParticleOrder;
 use crate::particles::Particles;
 use crate::scheme::{self, with_shear, Scheme};
-use crate::damage::Failure;
 use crate::strength::{Strength, Tensor};
 use crate::types::{Real, Vector};
 use crate::variables::{Internal, Variable};
@@ -793,7 +793,7 @@ struct Models {
 /// at its model's initial value.
 pub fn initial_variables(material: &[u16], strength: &[Strength], failure: &[Failure]) -> Internal {
     let declared: Vec<Variable> = (strength.iter().flat_map(|s| s.variables()))
-        .chain(failure.iter().flat_map(|f| f.damage.variables()))
+        .chain(failure.iter().flat_map(|f| f.variables()))
         .copied()
         .collect();
     Internal::new(&declared, material.len(), |i, v| {

@@ -59,8 +59,10 @@ impl Internal {
     /// `n` particles carrying `variables` (in any order, repeats allowed), particle `i`'s value
     /// of `v` starting at `initial(i, v)`.
     pub fn new(variables: &[Variable], n: usize, initial: impl Fn(usize, Variable) -> Real) -> Self {
-        let variables: Vec<Variable> = Variable::ALL.iter().copied().filter(|v| variables.contains(v)).collect();
-        let values = (0..n).flat_map(|i| variables.iter().map(move |&v| (i, v))).map(|(i, v)| initial(i, v)).collect();
+        let variables: Vec<Variable> =
+            Variable::ALL.iter().copied().filter(|v| variables.contains(v)).collect();
+        let values =
+            (0..n).flat_map(|i| variables.iter().map(move |&v| (i, v))).map(|(i, v)| initial(i, v)).collect();
         Self { variables, particles: n, values }
     }
 
@@ -150,7 +152,8 @@ impl Internal {
             return;
         }
         let n = self.particles.min(order.len());
-        let head: Vec<Real> = order[..n].iter().flat_map(|&i| self.values[i * w..(i + 1) * w].iter().copied()).collect();
+        let head: Vec<Real> =
+            order[..n].iter().flat_map(|&i| self.values[i * w..(i + 1) * w].iter().copied()).collect();
         self.values.splice(..n * w, head);
     }
 

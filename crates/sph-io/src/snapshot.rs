@@ -125,9 +125,15 @@ pub const REQUIRED_FIELDS: [&str; 7] =
 /// dataset is the particle of id `i`, whatever order the solver stores them in.
 pub const ID_FIELD: &str = "id";
 
-/// The scalar fields of the layout: reals of shape `[N]`.
-const SCALAR_FIELDS: [&str; 7] =
-    ["density", "pressure", "internal_energy", "mass", "smoothing_length", "von_mises", "plastic_strain"];
+/// Whether the field table ([`sph_core::fields`]) makes `name` a snapshot field of one real a
+/// particle (density, pressure, plastic strain, temperature, damage, ...): reals of shape `[N]`.
+fn is_real_scalar(name: &str) -> bool {
+    use sph_core::fields::{Field, Kind as FieldKind, Layout};
+    Field::named(name).is_some_and(|f| {
+        let spec = f.spec();
+        spec.snapshot && spec.layout == Layout::Scalar && spec.kind == FieldKind::Real
+    })
+}
 
 /// The most particles a snapshot may hold: the reader refuses larger counts before allocating.
 pub const MAX_PARTICLES: usize = 1 << 30;
@@ -527,7 +533,7 @@ fn layout_rule(name: &str, kind: Kind, shape: &[usize], n: usize, d: usize) -> R
         "position" | "velocity" => (Kind::Real, vec![n, d]),
         "stress" => (Kind::Real, vec![n, d, d]),
         "body" => (Kind::Integer, vec![n]),
-        name if SCALAR_FIELDS.contains(&name) => (Kind::Real, vec![n]),
+        name if is_real_scalar(name) => (Kind::Real, vec![n]),
         _ => return Ok(()),
     };
     if (kind, shape) == (expected.0, &expected.1[..]) {

@@ -467,11 +467,25 @@ impl PySimulation {
         self.field(py, Field::Stress)
     }
 
-    /// Equivalent plastic strain, float64 array N (a copy), in scenes with strength; None in gas
-    /// scenes.
+    /// Equivalent plastic strain, float64 array N (a copy), in scenes with a plastic strength
+    /// model; None in gas scenes and purely elastic ones.
     #[getter]
     fn plastic_strain<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         self.field(py, Field::PlasticStrain)
+    }
+
+    /// Temperature, float64 array N (a copy), in scenes with a thermal strength model
+    /// (Johnson-Cook's); None otherwise.
+    #[getter]
+    fn temperature<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.field(py, Field::Temperature)
+    }
+
+    /// Damage, 0 (intact) to 1 (failed), float64 array N (a copy), in scenes with a damage
+    /// model; None otherwise.
+    #[getter]
+    fn damage<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.field(py, Field::Damage)
     }
 
     /// Each particle's Monaghan alpha under the viscosity switch, float64 array N (a copy); None

@@ -109,11 +109,15 @@ impl Case {
                 if !(cutoff.is_finite() && cutoff <= 0.0) {
                     return Err(CaseError::at(
                         format!("materials[{k}].pressure_cutoff"),
-                        format!("must be a pressure <= 0 (the least pressure the material carries), not {cutoff}"),
+                        format!(
+                            "must be a pressure <= 0 (the least pressure the material carries), not {cutoff}"
+                        ),
                     ));
                 }
             }
-            for (part, given) in [("damage", m.damage.is_some()), ("pressure_cutoff", m.pressure_cutoff.is_some())] {
+            for (part, given) in
+                [("damage", m.damage.is_some()), ("pressure_cutoff", m.pressure_cutoff.is_some())]
+            {
                 if given && m.strength.is_none() {
                     return Err(CaseError::at(
                         format!("materials[{k}].{part}"),

@@ -5,8 +5,9 @@
 //!
 //! What damage does is the same for every model ([`Failure`]): a damaged particle keeps its
 //! compressive pressure, its tension and its deviatoric stress act scaled by `1 - D`, so a
-//! failed particle carries no tension and no shear. A material without a damage model may have
-//! a pressure cutoff instead (its spall strength: the least pressure it carries).
+//! failed particle carries no tension and no shear. A material may also have a pressure cutoff
+//! (its spall strength: the least pressure it carries): a particle whose pressure would fall
+//! below it fails at once, as a spall plane opens.
 //!
 //! # Adding a damage model
 //! A file `damage/<name>.rs` with a `Copy` parameter type (serde, `deny_unknown_fields`),
@@ -93,17 +94,31 @@ damage_models! {
 pub struct Failure {
     /// The damage model.
     pub damage: Damage,
-    /// The least pressure the material carries (its spall strength, negative: tension), if any.
+    /// The spall strength as a pressure (negative: tension), if any: the least pressure the
+    /// material carries; a particle whose pressure would fall below it fails.
     pub pressure_cutoff: Option<Real>,
 }
 
 impl Failure {
-    /// The pressure that acts at the equation of state's pressure `p` and damage `d`: tension
-    /// scaled by `1 - d` (compression kept), and never below the cutoff.
+    /// The per-particle variables: the damage model's, and the damage where there is a cutoff
+    /// (its failures are damage).
+    pub fn variables(&self) -> &'static [Variable] {
+        match (self.damage, self.pressure_cutoff) {
+            (Damage::None, Some(_)) => &[Variable::Damage],
+            (damage, _) => damage.variables(),
+        }
+    }
+
+    /// The pressure that acts at the equation of state's pressure `p` and damage `d`, and the
+    /// damage after it: tension scaled by `1 - d` (compression kept); where that tension
+    /// passes the cutoff, the particle fails (damage 1) and carries no tension.
     #[inline]
-    pub fn acting_pressure(&self, p: Real, d: Real) -> Real {
+    pub fn acting_pressure(&self, p: Real, d: Real) -> (Real, Real) {
         let p = if p < 0.0 { p * (1.0 - d) } else { p };
-        self.pressure_cutoff.map_or(p, |floor| p.max(floor))
+        match self.pressure_cutoff {
+            Some(floor) if p < floor => (0.0, 1.0),
+            _ => (p, d),
+        }
     }
 
     /// Whether this failure changes anything (a damage model or a cutoff).
@@ -117,16 +132,17 @@ mod tests {
     use super::*;
 
     /// Compression passes whatever the damage; tension is scaled by `1 - D` and gone at
-    /// failure; the cutoff is a floor.
+    /// failure; past the cutoff the particle fails.
     #[test]
     fn the_acting_pressure() {
         let f = Failure { damage: Damage::None, pressure_cutoff: Some(-1e9) };
-        assert_eq!(f.acting_pressure(5e9, 1.0), 5e9);
-        assert_eq!(f.acting_pressure(-4e9, 0.0), -1e9);
-        assert_eq!(f.acting_pressure(-0.5e9, 0.0), -0.5e9);
-        assert_eq!(f.acting_pressure(-4e9, 1.0), 0.0);
+        assert_eq!(f.acting_pressure(5e9, 1.0), (5e9, 1.0));
+        assert_eq!(f.acting_pressure(-4e9, 0.0), (0.0, 1.0));
+        assert_eq!(f.acting_pressure(-0.5e9, 0.0), (-0.5e9, 0.0));
+        assert_eq!(f.acting_pressure(-4e9, 1.0), (0.0, 1.0));
+        assert_eq!(f.variables(), &[Variable::Damage]);
         let g = Failure::default();
-        assert_eq!(g.acting_pressure(-4e9, 0.25), -3e9);
-        assert!(!g.is_on());
+        assert_eq!(g.acting_pressure(-4e9, 0.25), (-3e9, 0.25));
+        assert!(!g.is_on() && g.variables().is_empty());
     }
 }

@@ -145,4 +145,6 @@ equations_of_state! {
     "mie-gruneisen" => MieGruneisen(mie_gruneisen::MieGruneisen),
     /// Tillotson (1962) for rock and metals from impacts to vaporisation.
     "tillotson" => Tillotson(tillotson::Tillotson),
+    /// Stiffened gas, `p = (gamma - 1) rho e - gamma p_inf`, for liquids and shocked solids.
+    "stiffened-gas" => StiffenedGas(stiffened_gas::StiffenedGas),
 }

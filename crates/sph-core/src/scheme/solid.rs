@@ -20,6 +20,7 @@ use std::marker::PhantomData;
 
 use super::{stable_step, with_shear, Kinematics, Scheme};
 use crate::contact::{ContactForce, ContactPairs};
+use crate::damage::Failure;
 use crate::eos::{solve_energy, Eos, EquationOfState};
 use crate::formulation::Discretisation;
 use crate::gradient_correction::{regular_inverse, spectral_norm, BonetLok};
@@ -30,12 +31,11 @@ use crate::parallel;
 use crate::particles::{permute, Particles, Thermo};
 use crate::reference;
 use crate::settings::Settings;
-use crate::damage::Failure;
 use crate::state::SolidState;
 use crate::strength::{Point, Strength, Tensor};
-use crate::variables::{Local, Variable};
 use crate::terms::{MaxSpeed, MovingFrame, StressForce, VelocityGradient};
 use crate::types::{Matrix, Real, Vector};
+use crate::variables::{Local, Variable};
 
 /// What a solid scheme is built from, besides the settings.
 #[derive(Clone, Debug)]
@@ -286,46 +286,60 @@ impl<const D: usize> Core<D> {
                 let d = (l + l.transpose()) * 0.5;
                 *w = match damage {
                     None => ((s_old + *s) * 0.5).component_mul(&d).sum(),
-                    Some(k) => ((s_old * (1.0 - damage_old) + *s * (1.0 - row[k])) * 0.5).component_mul(&d).sum(),
+                    Some(k) => {
+                        ((s_old * (1.0 - damage_old) + *s * (1.0 - row[k])) * 0.5).component_mul(&d).sum()
+                    }
                 };
             },
         );
-        let values = &self.setup.state.internal;
         // 2. Density, energy (pressure work time-centred), pressure, wave speed, stable step.
         let work = &scratch.deviatoric_work;
-        parallel::for_each_mut2(&mut p.thermo[..evolving], &mut self.stable_dt, |i, th, stable| {
-            let k = &kin[i];
-            let mat = material[i] as usize;
-            let eos = &materials[mat];
-            let rho_old = th.density;
-            let rho = rho_old + dt * k.density_rate;
-            let rho_mid = 0.5 * (rho_old + rho);
-            let div_v = gradient[i].trace();
-            let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
-            let kappa = 0.5 * dt * div_v / rho_mid;
-            let update = |a: Real, b: Real| {
-                (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
-                    + dt * (work[i] / rho_mid + k.pair_energy_rate + heating[i])
-                    + kick_heating[i])
-                    / (1.0 + kappa * b)
-            };
-            let mut e = solve_energy(eos, rho, th.internal_energy, update);
-            let mut pressure = eos.pressure(rho, e);
-            // Damage and the pressure cutoff change the pressure that acts; the energy then
-            // takes the work of that pressure, held over the step's second half.
-            let fail = &failure[mat];
-            if fail.is_on() {
-                let acting = fail.acting_pressure(pressure, damage.map_or(0.0, |_| values.get(i, Variable::Damage).unwrap_or(0.0)));
-                if acting != pressure {
-                    (e, pressure) = (update(acting, 0.0), acting);
+        let rows = &mut values[..evolving * width];
+        parallel::for_each_mut2_with_rows(
+            &mut p.thermo[..evolving],
+            &mut self.stable_dt,
+            rows,
+            width,
+            |i, th, stable, row| {
+                let k = &kin[i];
+                let mat = material[i] as usize;
+                let eos = &materials[mat];
+                let rho_old = th.density;
+                let rho = rho_old + dt * k.density_rate;
+                let rho_mid = 0.5 * (rho_old + rho);
+                let div_v = gradient[i].trace();
+                let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
+                let kappa = 0.5 * dt * div_v / rho_mid;
+                let update = |a: Real, b: Real| {
+                    (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
+                        + dt * (work[i] / rho_mid + k.pair_energy_rate + heating[i])
+                        + kick_heating[i])
+                        / (1.0 + kappa * b)
+                };
+                let mut e = solve_energy(eos, rho, th.internal_energy, update);
+                let mut pressure = eos.pressure(rho, e);
+                // Damage and the pressure cutoff change the pressure that acts; the energy then
+                // takes the work of that pressure, held over the step's second half.
+                if let (true, Some(k)) = (failure[mat].is_on(), damage) {
+                    let acting;
+                    (acting, row[k]) = failure[mat].acting_pressure(pressure, row[k]);
+                    if acting != pressure {
+                        (e, pressure) = (update(acting, 0.0), acting);
+                    }
                 }
-            }
-            let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
-            *th = Thermo { density: rho, internal_energy: e, pressure, sound_speed: c, viscous_pressure: q };
-            let speed = k.max_relative_speed + signal_factor * c;
-            *stable = stable_step(courant, h[i], c, speed, div_v, &viscosity)
-                / (k.gradient_gain.max(1.0).sqrt() * stiffness);
-        });
+                let c = with_shear(eos.sound_speed(rho, e, pressure), strength[mat].shear_modulus(), rho);
+                *th = Thermo {
+                    density: rho,
+                    internal_energy: e,
+                    pressure,
+                    sound_speed: c,
+                    viscous_pressure: q,
+                };
+                let speed = k.max_relative_speed + signal_factor * c;
+                *stable = stable_step(courant, h[i], c, speed, div_v, &viscosity)
+                    / (k.gradient_gain.max(1.0).sqrt() * stiffness);
+            },
+        );
         self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
     }
 
@@ -342,7 +356,8 @@ impl<const D: usize> Core<D> {
         let (c, corrected) = (&scratch.correction, self.settings.gradient_correction);
         parallel::for_each_mut(&mut scratch.pair_stress, |i, t| {
             let s = state.acting_deviatoric(i);
-            let sigma = Matrix::<D>::from_fn(|r, k| s[(r, k)]) - Matrix::<D>::identity() * th[i].total_pressure();
+            let sigma =
+                Matrix::<D>::from_fn(|r, k| s[(r, k)]) - Matrix::<D>::identity() * th[i].total_pressure();
             *t = if corrected { sigma * c[i] } else { sigma };
         });
     }

@@ -221,7 +221,13 @@ class Simulation:
     def deviatoric_stress(self, value: npt.ArrayLike) -> None: ...
     @property
     def plastic_strain(self) -> _Floats | None:
-        """Equivalent plastic strain, N, in scenes with strength; None in gas scenes."""
+        """Equivalent plastic strain, N, in scenes with a plastic model; None otherwise."""
+    @property
+    def temperature(self) -> _Floats | None:
+        """Temperature, N, in scenes with a thermal model (Johnson-Cook); None otherwise."""
+    @property
+    def damage(self) -> _Floats | None:
+        """Damage, 0 (intact) to 1 (failed), N, in scenes with a damage model; None otherwise."""
     @property
     def viscosity_alpha(self) -> _Floats | None:
         """Each particle's Monaghan alpha under the viscosity switch, N; None where it is off."""

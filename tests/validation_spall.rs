@@ -1,0 +1,104 @@
+//! Spall in a flyer-plate impact (cases/spall_plate.toml): 2 mm of aluminium onto 4 mm of
+//! aluminium at 400 m/s in 1D, the target's tension limited by a pressure cutoff of -1.2 GPa at
+//! which a particle fails.
+//!
+//! What theory says (acoustic waves, Antoun et al., *Spall Fracture*, Springer 2003, ch. 2):
+//! - the two release waves meet inside the target at one flyer thickness from its free surface:
+//!   the spall plane, where the tension first reaches what the material carries;
+//! - the free surface first moves at about the impact speed (the symmetric impact's particle
+//!   velocity, doubled at the free surface); then it is pulled back, and an intact plate rings
+//!   down to rest (its free surface back near zero), while a spalled one is arrested part-way
+//!   (the spall plane's opening reflects the tension).
+//!
+//! The acoustic estimate of the spall strength from the pull-back, `rho0 c0 du / 2`, reads 0.82
+//! GPa here against the 1.39 GPa the plane carried (the cutoff and the yielding deviator `2 Y /
+//! 3`) at 200 particles in the target, and less at finer spacings: not asserted, see
+//! docs/validation.md.
+
+use sph_core::case::Case;
+use sph_core::scene;
+
+const RHO0: f64 = 2.703;
+const C0: f64 = 0.524;
+const CUTOFF: f64 = -0.012;
+const YIELD: f64 = 0.0029;
+
+/// The free-surface velocity history and where the tension first reached the cutoff.
+struct Spall {
+    /// (time, free-surface velocity), every 0.01 us.
+    history: Vec<(f64, f64)>,
+    /// Where (x) and when the first particle failed (its pressure reached the cutoff).
+    plane: Option<(f64, f64)>,
+    /// The target's initial free surface.
+    free_surface: f64,
+}
+
+fn run(overrides: &[String]) -> Spall {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/spall_plate.toml"))
+        .expect("cases/spall_plate.toml");
+    let case = Case::from_toml_str(&text, overrides).expect("valid");
+    let mut s = scene::build(&case).expect("builds");
+    let st = s.state();
+    let last = (0..st.active).max_by(|&a, &b| st.position()[a].total_cmp(&st.position()[b])).unwrap();
+    let free_surface = st.position()[last];
+    let (mut history, mut plane) = (vec![], None);
+    let mut t = 0.0;
+    while t < case.simulation.end_time - 1e-9 {
+        t += 0.01;
+        s.advance_to(t).expect("stable");
+        let st = s.state();
+        history.push((t, st.velocity()[last]));
+        if plane.is_none() {
+            let damage = st.damage().expect("a cutoff carries damage");
+            if let Some(i) = (0..st.active).find(|&i| damage[i] > 0.0) {
+                plane = Some((st.position()[i], t));
+            }
+        }
+    }
+    Spall { history, plane, free_surface }
+}
+
+impl Spall {
+    /// The free surface's plateau velocity and the pull-back's minimum: the minimum after the
+    /// velocity first reaches 85% of the impact speed, and the plateau the highest velocity
+    /// between the two.
+    fn pull_back(&self) -> (f64, f64) {
+        let reach = self.history.iter().position(|h| h.1 >= 0.85 * 0.04).expect("the free surface moves");
+        let after = &self.history[reach..];
+        let low = (0..after.len()).min_by(|&a, &b| after[a].1.total_cmp(&after[b].1)).unwrap();
+        let peak = after[..=low].iter().map(|h| h.1).fold(f64::MIN, f64::max);
+        (peak, after[low].1)
+    }
+}
+
+#[test]
+fn the_target_spalls_one_flyer_thickness_deep_and_the_pull_back_is_arrested() {
+    let spall = run(&[]);
+    let (peak, trough) = spall.pull_back();
+    let (x, when) = spall.plane.expect("the target reaches the cutoff");
+    let depth = spall.free_surface - x;
+    let estimate = 0.5 * RHO0 * C0 * (peak - trough);
+    let carried = -CUTOFF + 2.0 / 3.0 * YIELD;
+    println!(
+        "free surface: plateau {peak:.5} cm/us, pull-back to {trough:.5} (rho0 c0 du / 2 = {estimate:.5} Mbar \
+         against {carried:.5} carried); the cutoff first reached {depth:.4} cm from the free surface at {when:.2} us"
+    );
+    // The plateau is the impact speed less the elastic-plastic wave's loss (measured -0.7%):
+    // within 3%.
+    assert!((peak / 0.04 - 1.0).abs() < 0.03, "plateau free-surface velocity {peak}");
+    // The plane one flyer thickness deep (measured -1.4%), within a particle spacing (1%) and
+    // the shock's lead over the release (U_s is 6% above c0, which moves the meeting by 4%).
+    assert!((depth / 0.2 - 1.0).abs() < 0.05, "the spall plane is {depth} cm from the free surface, not 0.2");
+    // The acoustic time of the meeting: the shock crosses the target (0.4 cm at U_s = 0.58
+    // cm/us) and the release comes back 0.2 cm at c_l = 0.64: 0.69 + 0.31 = 1.0 us, within the
+    // release fan's spread (10%) and the 0.01 us sampling; measured 1.11 us.
+    assert!((when - 1.0).abs() < 0.15, "the plane opened at {when} us");
+    // An intact plate (the cutoff out of reach) rings down to near rest; the spalled one is
+    // arrested at more than half the plateau.
+    let intact = run(&["materials.0.pressure_cutoff=-1.0".to_string()]);
+    let (_, intact_trough) = intact.pull_back();
+    println!("with the cutoff out of reach: pull-back to {intact_trough:.5} cm/us");
+    assert!(intact.plane.is_none());
+    assert!(intact_trough < 0.1 * peak, "the intact plate's free surface stays at {intact_trough}");
+    assert!(trough > 0.5 * peak, "the spalled plate's free surface falls to {trough}");
+}
