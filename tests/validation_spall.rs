@@ -12,7 +12,7 @@
 //!
 //! The acoustic estimate of the spall strength from the pull-back, `rho0 c0 du / 2`, reads 0.82
 //! GPa here against the 1.39 GPa the plane carried (the cutoff and the yielding deviator `2 Y /
-//! 3`) at 200 particles in the target, and less at finer spacings: not asserted, see
+//! 3`) at 200 particles in the target, the same at 400 and 800: not asserted, see
 //! docs/validation.md.
 
 use sph_core::case::Case;
