@@ -9,8 +9,8 @@
 //! `sigma_trial - 3 G d = sigma_y(eps_p + d, d / dt, T)`, the rate being the increment's own
 //! (the "equivalent plastic strain rate from the radial return"). The left side falls and the
 //! right one rises with `d`, so the root in `(0, sigma_trial / 3G)` is unique; it is found by
-//! Newton's method kept inside a shrinking bracket (the rate term's slope is infinite at
-//! `d -> 0`). The deviator is then scaled by `sigma_y / sigma_trial` (the ratio itself: one peer
+//! Newton's method on the analytic slope, kept inside a shrinking bracket (the slopes of the
+//! rate term, `C / d`, and of the hardening at `eps_p = 0` are unbounded at `d -> 0`). The deviator is then scaled by `sigma_y / sigma_trial` (the ratio itself: one peer
 //! code scales by its square).
 //!
 //! Temperature is a per-particle variable: plastic work heats the particle by
@@ -37,7 +37,7 @@ use crate::types::Real;
 use crate::variables::Variable;
 
 /// The most iterations of the return's root search; Newton's steps inside the bracket
-/// converge in 4 to 8.
+/// converge in 3 to 6.
 const MAX_RETURN_ITERATIONS: usize = 60;
 
 fn default_reference_strain_rate() -> Real {
@@ -115,25 +115,37 @@ impl JohnsonCook {
         }
     }
 
-    /// The plastic increment `d` of a trial von Mises stress `trial` above the yield stress:
-    /// the root of `trial - 3 G d - sigma_y(eps_p + d, d / dt)` (see the module's doc).
-    fn return_increment(&self, trial: Real, eps_p: Real, t_star: Real, dt: Real) -> Real {
+    /// The residual `trial - 3 G d - sigma_y(eps_p + d, d / dt)` of the return and its slope in
+    /// `d` (one `powf` and one `ln`).
+    #[inline]
+    fn residual(&self, trial: Real, eps_p: Real, softening: Real, dt: Real, d: Real) -> (Real, Real) {
+        let strain = eps_p + d;
+        let power = strain.powf(self.n);
+        let hardening = self.a + self.b * power;
+        let hardening_slope = if strain > 0.0 { self.b * self.n * power / strain } else { Real::INFINITY };
+        let ratio = d / (dt * self.reference_strain_rate);
+        let (rate, rate_slope) = if ratio > 1.0 { (1.0 + self.c * ratio.ln(), self.c / d) } else { (1.0, 0.0) };
         let three_g = 3.0 * self.shear();
-        let residual = |d: Real| trial - three_g * d - self.yield_stress(eps_p + d, d / dt, t_star);
-        let (mut low, mut high) = (0.0, trial / three_g);
+        let value = trial - three_g * d - hardening * rate * softening;
+        let slope = -three_g - softening * (hardening_slope * rate + hardening * rate_slope);
+        (value, slope)
+    }
+
+    /// The plastic increment `d` of a trial von Mises stress `trial` above the yield stress:
+    /// the root of the residual (see the module's doc), by Newton's steps kept inside the
+    /// bracket that the residual's sign narrows (bisection where a step would leave it).
+    fn return_increment(&self, trial: Real, eps_p: Real, t_star: Real, dt: Real) -> Real {
+        let softening = self.softening(t_star);
+        let (mut low, mut high) = (0.0, trial / (3.0 * self.shear()));
         let mut d = 0.5 * high;
         for _ in 0..MAX_RETURN_ITERATIONS {
-            let r = residual(d);
+            let (r, slope) = self.residual(trial, eps_p, softening, dt, d);
             if r > 0.0 {
                 low = d;
             } else {
                 high = d;
             }
-            // The slope by a difference over a small part of the bracket: the rate term's
-            // derivative `C / d` and the hardening's `n eps^(n-1)` are both unbounded at 0.
-            let step = 1e-7 * (high - low).max(Real::MIN_POSITIVE);
-            let slope = (residual((d + step).min(high)) - r) / ((d + step).min(high) - d).max(Real::MIN_POSITIVE);
-            let newton = if slope < 0.0 { d - r / slope } else { Real::NAN };
+            let newton = d - r / slope;
             let next = if newton > low && newton < high { newton } else { 0.5 * (low + high) };
             if (next - d).abs() <= 1e-13 * next.abs() || high - low <= 1e-15 * high {
                 return next;
