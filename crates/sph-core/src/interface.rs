@@ -41,7 +41,7 @@ pub fn smooth<const D: usize>(case: &Case, particles: &mut Particles<D>, materia
         };
         let ((rho_a, p_a, v_a), (rho_b, p_b, v_b)) = (state(a), state(b));
         let reach = REACH * w + spacing(a).max(spacing(b));
-        let mut search = NeighbourSearch::<D>::new(reach, 0.0);
+        let mut search = NeighbourSearch::<D>::new(reach, 0.0).with_periodic(particles.periodic);
         search.build(&particles.position, particles.active);
         let list = search.list();
         let (bodies, x) = (&particles.body, &particles.position);
@@ -55,7 +55,7 @@ pub fn smooth<const D: usize>(case: &Case, particles: &mut Particles<D>, materia
                 };
                 (list.of(i).iter().map(|&j| j as usize))
                     .filter(|&j| bodies[j] as usize == other)
-                    .map(|j| (x[i] - x[j]).norm())
+                    .map(|j| particles.periodic.map_or(x[i] - x[j], |p| p.image(x[i] - x[j])).norm())
                     .min_by(Real::total_cmp)
             })
             .collect();

@@ -6,6 +6,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod artificial_stress;
+pub mod boundary;
 pub mod case;
 pub mod conductivity;
 pub mod contact;

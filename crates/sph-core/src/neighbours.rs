@@ -18,11 +18,17 @@
 //! and measured: it lists fewer pairs where `h` is small, but the fast gas behind a shock has the
 //! smallest `h`, so its share ran out every step; docs/performance.md has the numbers.)
 //!
+//! Along a periodic axis ([`crate::boundary::periodic`]) a particle within the search radius of
+//! a face also looks around its image across the face (the grid's edge cells, which hold the
+//! particles near the other face), and a displacement is measured to the nearest image, so that
+//! a particle wrapped back into the box has not moved a period.
+//!
 //! # References
 //! - Hockney R W, Eastwood J W, *Computer Simulation Using Particles*, McGraw-Hill (1981):
 //!   the cell (linked-list) method.
 //! - Verlet L, Computer "experiments" on classical fluids, *Phys. Rev.* 159 (1967) 98: the skin.
 
+use crate::boundary::Periodic;
 use crate::parallel;
 use crate::types::{Real, Vector};
 
@@ -67,6 +73,8 @@ pub struct NeighbourSearch<const D: usize> {
     radius: Real,
     skin: Real,
     builds: u64,
+    /// The periodic axes, if any.
+    periodic: Option<Periodic<D>>,
 }
 
 /// The pair radius of a list built for kernels of support `support_factor h_ij`, `h_ij` the
@@ -90,6 +98,22 @@ impl<const D: usize> NeighbourSearch<D> {
     pub fn new(support: Real, skin: Real) -> Self {
         assert!(support > 0.0 && skin >= 0.0, "neighbour search radius must be positive");
         Self { radius: support + skin, skin, ..Self::default() }
+    }
+
+    /// The search in a space periodic along `periodic`'s axes (the positions given to it must
+    /// be wrapped into the box, and each period longer than twice the radius).
+    pub fn with_periodic(mut self, periodic: Option<Periodic<D>>) -> Self {
+        self.periodic = periodic;
+        self
+    }
+
+    /// The displacement of `x` from `reference`, to the nearest image where periodic.
+    #[inline(always)]
+    fn displacement2(&self, x: &Vector<D>, reference: &Vector<D>) -> Real {
+        match &self.periodic {
+            None => (x - reference).norm_squared(),
+            Some(b) => b.image(x - reference).norm_squared(),
+        }
     }
 
     /// The current list.
@@ -117,7 +141,7 @@ impl<const D: usize> NeighbourSearch<D> {
         self.h_reference.clear();
         let stale = self.reference.len() != positions.len() || self.list.rows() != active || {
             let reference = &self.reference;
-            let moved = parallel::max_of(positions.len(), |i| (positions[i] - reference[i]).norm_squared());
+            let moved = parallel::max_of(positions.len(), |i| self.displacement2(&positions[i], &reference[i]));
             support + 2.0 * moved.sqrt() > self.radius
         };
         if stale {
@@ -164,7 +188,7 @@ impl<const D: usize> NeighbourSearch<D> {
                 let (reference, h0, h, k) =
                     (&self.reference, &self.h_reference, support.h, support.support_factor);
                 let reach = parallel::max_of(positions.len(), |i| {
-                    (positions[i] - reference[i]).norm() + 0.5 * k * (h[i] - h0[i])
+                    self.displacement2(&positions[i], &reference[i]).sqrt() + 0.5 * k * (h[i] - h0[i])
                 });
                 2.0 * reach > self.skin
             }
@@ -229,6 +253,7 @@ impl<const D: usize> NeighbourSearch<D> {
         let skin = self.skin;
         let (cell_start, sorted) = (&self.cell_start, &self.sorted);
         let ids = per_pair.map_or(&[][..], |s| s.ids);
+        let (periodic, radius) = (self.periodic, self.radius);
         parallel::collect_rows(
             active,
             &mut self.rows,
@@ -236,22 +261,30 @@ impl<const D: usize> NeighbourSearch<D> {
             &mut self.list.indices,
             |i, out| {
                 let start = out.len();
-                let xi = &positions[i];
-                grid.for_each_cell_around(xi, |cell| {
-                    for &j in &sorted[cell_start[cell]..cell_start[cell + 1]] {
-                        let d2 = (xi - positions[j as usize]).norm_squared();
-                        let within = match per_pair {
-                            None => d2 < r2,
-                            Some(s) => {
-                                let reach = s.support_factor * 0.5 * (s.h[i] + s.h[j as usize]) + skin;
-                                d2 < reach * reach
+                // The candidates around `xi` (or around one of its images across a face).
+                let mut around = |xi: &Vector<D>| {
+                    grid.for_each_cell_around(xi, |cell| {
+                        for &j in &sorted[cell_start[cell]..cell_start[cell + 1]] {
+                            let d2 = (xi - positions[j as usize]).norm_squared();
+                            let within = match per_pair {
+                                None => d2 < r2,
+                                Some(s) => {
+                                    let reach = s.support_factor * 0.5 * (s.h[i] + s.h[j as usize]) + skin;
+                                    d2 < reach * reach
+                                }
+                            };
+                            if j as usize != i && within {
+                                out.push(j);
                             }
-                        };
-                        if j as usize != i && within {
-                            out.push(j);
                         }
-                    }
-                });
+                    })
+                };
+                match &periodic {
+                    None => around(&positions[i]),
+                    // With each period longer than twice the radius, a neighbour is within the
+                    // radius of one image of `x_i` at most: no pair is listed twice.
+                    Some(b) => b.for_each_image(&positions[i], radius, |y| around(&y)),
+                }
                 // Rows in id order (index order while the two are the same): the pair sums then
                 // add the same terms in the same order whenever the list was built and however
                 // the particles are stored, so a restarted or re-sorted run repeats the
@@ -418,6 +451,52 @@ mod tests {
         check_against_brute_force::<1>(400, 3.0, 0.05, 1);
         check_against_brute_force::<2>(900, 2.0, 0.13, 2);
         check_against_brute_force::<3>(1200, 1.5, 0.21, 3);
+    }
+
+    /// In a box periodic along some axes the list holds exactly the pairs whose nearest image is
+    /// within the radius, each once, in 1D, 2D and 3D, with points on and near the faces; and a
+    /// particle wrapped across a face has not moved.
+    #[test]
+    fn a_periodic_list_holds_the_nearest_images_within_the_radius() {
+        fn check<const D: usize>(axes: [Option<(Real, Real)>; D], n: usize, radius: Real, seed: u64) {
+            let b = Periodic::<D>::new(axes).unwrap();
+            let mut s = seed;
+            let x: Vec<Vector<D>> = (0..n)
+                .map(|_| {
+                    Vector::<D>::from_fn(|a, _| match axes[a] {
+                        Some((lo, hi)) => lo + (hi - lo) * lcg(&mut s),
+                        None => 2.0 * lcg(&mut s),
+                    })
+                })
+                .collect();
+            let active = n - n / 7;
+            let mut search = NeighbourSearch::<D>::new(radius, 0.0).with_periodic(Some(b));
+            search.build(&x, active);
+            let mut across = 0;
+            for i in 0..active {
+                let want: Vec<u32> = (0..n)
+                    .filter(|&j| j != i && b.image(x[i] - x[j]).norm() < radius)
+                    .map(|j| j as u32)
+                    .collect();
+                across += want.iter().filter(|&&j| (x[i] - x[j as usize]).norm() >= radius).count();
+                assert_eq!(search.list().of(i), want.as_slice(), "particle {i} in {D}D");
+            }
+            assert!(across > 0, "some pairs meet across a face in {D}D");
+        }
+        check::<1>([Some((-0.5, 1.5))], 300, 0.05, 1);
+        check::<2>([Some((0.0, 1.0)), Some((0.0, 0.5))], 900, 0.07, 2);
+        check::<2>([None, Some((0.0, 1.0))], 900, 0.07, 3);
+        check::<3>([Some((0.0, 1.0)), None, Some((1.0, 1.6))], 1500, 0.2, 4);
+        let b = Periodic::<1>::new([Some((0.0, 1.0))]);
+        let mut x: Vec<Vector<1>> = (0..10).map(|i| Vector::<1>::new(0.095 + 0.1 * i as Real)).collect();
+        let mut search = NeighbourSearch::<1>::new(0.15, 0.02).with_periodic(b);
+        assert!(search.update(&x, 10, 0.15));
+        x[9][0] += 0.008;
+        b.unwrap().wrap(&mut x[9]);
+        assert!(x[9][0] < 0.01);
+        assert!(!search.update(&x, 10, 0.15), "a wrapped particle moved 0.008, not a period");
+        x[9][0] += 0.003;
+        assert!(search.update(&x, 10, 0.15), "0.011 is more than half the skin");
     }
 
     #[test]

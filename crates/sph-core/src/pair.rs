@@ -21,6 +21,7 @@
 //! Every loop is gather-style: iteration `i` writes only particle `i`'s sums, in the order of its
 //! neighbour row, so 1 and N threads give bit-identical results.
 
+use crate::boundary::Periodic;
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::parallel;
@@ -101,6 +102,8 @@ pub struct Input<'a, const D: usize> {
     /// Half the step: the rates loops place the pairs at `x_ij - v_ij half_dt`, and the force
     /// loop's hourglass term evaluates its rate there.
     pub half_dt: Real,
+    /// The periodic axes, if any: `x_ij` is then the nearest image of `x_i - x_j`.
+    pub periodic: Option<Periodic<D>>,
 }
 
 impl<'a, const D: usize> Input<'a, D> {
@@ -119,6 +122,7 @@ impl<'a, const D: usize> Input<'a, D> {
             artificial: &[],
             alpha: &particles.viscosity_alpha,
             half_dt,
+            periodic: particles.periodic,
         }
     }
 }
@@ -325,7 +329,12 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
     for &j in row {
         let j = j as usize;
         let v_ij = vi - v[j];
-        let x_ij = if HALF_STEP { (xi - x[j]) - v_ij * input.half_dt } else { xi - x[j] };
+        // The nearest image across a periodic face (a branch fixed for the run elsewhere).
+        let d = match &input.periodic {
+            None => xi - x[j],
+            Some(box_) => box_.image(xi - x[j]),
+        };
+        let x_ij = if HALF_STEP { d - v_ij * input.half_dt } else { d };
         let h_ij = 0.5 * (hi + h[j]);
         let r2 = x_ij.norm_squared();
         let reach = K::SUPPORT * h_ij;

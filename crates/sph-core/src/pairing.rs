@@ -63,7 +63,11 @@ pub fn closest_pair_among<const D: usize>(
                 continue;
             }
             let spacing = (0.5 * (v_i + m[k] / th[k].density)).abs().powf(exponent);
-            let ratio = (x[i] - x[k]).norm() / spacing;
+            let d = match &particles.periodic {
+                None => x[i] - x[k],
+                Some(b) => b.image(x[i] - x[k]),
+            };
+            let ratio = d.norm() / spacing;
             if ratio < best.0 || (ratio == best.0 && j < best.1) {
                 *best = (ratio, j);
             }

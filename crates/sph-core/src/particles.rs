@@ -4,6 +4,7 @@
 //! (they move only with their initial velocity). Boundary particles take part in every pair sum
 //! of the active particles near them, which is how a tube end or a wall is modelled.
 
+use crate::boundary::Periodic;
 use crate::types::{Real, Vector};
 
 /// The thermodynamic state of one particle, stored together because the pair loops read a
@@ -54,6 +55,10 @@ pub struct Particles<const D: usize> {
     pub viscosity_alpha: Vec<Real>,
     /// Number of evolving particles; they come first.
     pub active: usize,
+    /// The axes along which the space is periodic ([`crate::boundary::periodic`]), if any: the
+    /// pair loops then see each neighbour's nearest image. It belongs to the positions, which is
+    /// why it is here: every pair loop reads them through these particles.
+    pub periodic: Option<Periodic<D>>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -137,6 +142,7 @@ impl<const D: usize> Particles<D> {
             material: pick(&self.material, slots),
             viscosity_alpha: pick(&self.viscosity_alpha, slots),
             active: slots.iter().filter(|&&s| s < self.active).count(),
+            periodic: self.periodic,
         }
     }
 

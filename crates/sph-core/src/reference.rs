@@ -12,6 +12,15 @@ use crate::parallel;
 use crate::particles::Particles;
 use crate::types::{Matrix, Real, Vector};
 
+/// A separation as the pair loops see it: the nearest image where the space is periodic.
+#[inline(always)]
+fn separation<const D: usize>(particles: &Particles<D>, d: Vector<D>) -> Vector<D> {
+    match &particles.periodic {
+        None => d,
+        Some(b) => b.image(d),
+    }
+}
+
 /// Calls `f(j, X_ij, |X_ij|^2, h_ij)` for the pairs of particle `i` in the list whose reference
 /// and current separations are both inside the kernel's support and that are not in contact:
 /// the same pairs whatever the list's skin holds, so that a restarted run repeats the
@@ -29,12 +38,12 @@ fn for_reference_pairs<const D: usize, K: Kernel>(
     let (x, h, body) = (&particles.position, &particles.smoothing_length, &particles.body);
     for &j in list.of(i) {
         let j = j as usize;
-        let big_x = reference[i] - reference[j];
+        let big_x = separation(particles, reference[i] - reference[j]);
         let h_ij = 0.5 * (h[i] + h[j]);
         let (r2, reach2) = (big_x.norm_squared(), (K::SUPPORT * h_ij) * (K::SUPPORT * h_ij));
         if r2 == 0.0
             || r2 >= reach2
-            || (x[i] - x[j]).norm_squared() >= reach2
+            || separation(particles, x[i] - x[j]).norm_squared() >= reach2
             || contact.separates(body[i], body[j])
         {
             continue;
@@ -62,7 +71,7 @@ pub fn deformation_gradient<const D: usize, K: Kernel>(
         for_reference_pairs::<D, K>(particles, reference, list, contact, i, |j, big_x, r2, h_ij| {
             let g = K::gradient::<D>(&big_x, r2.sqrt(), h_ij);
             let v_j = m[j] / th[j].density;
-            a += (x[j] - x[i]) * g.transpose() * v_j;
+            a += separation(particles, x[j] - x[i]) * g.transpose() * v_j;
             b -= big_x * g.transpose() * v_j;
         });
         *o = regular_inverse(&b).map_or(a, |inverse| a * inverse);
@@ -90,7 +99,8 @@ pub fn hourglass_stiffness<const D: usize, K: Kernel>(
             let tj = th[j];
             let modulus = HourglassStiffness::modulus(&ti, &tj);
             let weight = v_i * m[j] / tj.density * K::value::<D>(r2.sqrt(), h_ij) / r2;
-            force += model.force(&(x[i] - x[j]), &big_x, &gradient[i], &gradient[j], modulus) * weight;
+            let x_ij = separation(particles, x[i] - x[j]);
+            force += model.force(&x_ij, &big_x, &gradient[i], &gradient[j], modulus) * weight;
         });
         *o = force / m[i];
     });

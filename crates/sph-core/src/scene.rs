@@ -24,7 +24,6 @@ use crate::settings::{EnergyForm, Settings};
 use crate::simulation::Simulation;
 use crate::strength::Strength;
 use crate::strength::Tensor;
-use crate::summation::summation_density;
 use crate::terms::Xsph;
 use crate::types::{Real, Vector};
 use crate::viscosity::{Monaghan, MorrisMonaghan, Viscosity, VonNeumannRichtmyer};
@@ -415,13 +414,15 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(
     let deviatoric = initial.apply(&mut particles, &materials, solid)?;
     let walls = walls::<D>(case);
     check_walls(case, &particles, &walls)?;
+    let settings = settings(case);
+    check_periodic_radius::<D, K>(&particles, &settings)?;
     let sim = Simulation::<D, K, F>::with_initial_stress(
         particles,
         materials,
         strength,
         contact_pairs(case),
         walls,
-        settings(case),
+        settings,
         deviatoric,
     )
     .map_err(|e| CaseError {
@@ -461,7 +462,13 @@ pub fn start_from_summation_density<const D: usize, K: Kernel>(
     materials: &[Eos],
 ) {
     let mut rho = vec![0.0; particles.active];
-    summation_density::<D, K>(&particles.position, &particles.mass, &particles.smoothing_length, &mut rho);
+    crate::summation::summation_density_in::<D, K>(
+        &particles.position,
+        &particles.mass,
+        &particles.smoothing_length,
+        particles.periodic,
+        &mut rho,
+    );
     let smoothed = |name: &str| case.interfaces.iter().any(|c| c.bodies.iter().any(|b| b == name));
     // A listed body keeps its particles' own energies, or their own pressures.
     let table = |k: usize| case.inputs.tables.get(&k);
@@ -614,6 +621,94 @@ fn check_walls<const D: usize>(
     Ok(())
 }
 
+/// The periodic axes of `case` (`[domain.periodic]`), if any.
+pub fn periodic<const D: usize>(case: &Case) -> Option<crate::boundary::Periodic<D>> {
+    let axes = case.domain.periodic.axes();
+    crate::boundary::Periodic::new(std::array::from_fn(|a| axes[a].map(|[min, max]| (min, max))))
+}
+
+/// Along each periodic axis every particle is inside the box, `[min, max)`, and where bodies
+/// reach both faces the lattice continues across them: the particles nearest the two faces are
+/// one spacing apart through the face (a period that is not a whole number of spacings leaves a
+/// gap or a crush there, a pressure jump the run would start with). The spacing is each
+/// particle's `(m / rho)^(1/D)`; a jittered body is allowed its jitter on either side.
+fn check_periodic<const D: usize>(case: &Case, particles: &Particles<D>) -> Result<(), CaseError> {
+    let Some(b) = particles.periodic else { return Ok(()) };
+    let axis = ["x", "y", "z"];
+    let name = |i: usize| &case.bodies[particles.body[i] as usize];
+    let spacing = |i: usize| (particles.mass[i] / particles.thermo[i].density).abs().powf(1.0 / D as Real);
+    let jitter = |i: usize| name(i).jitter.unwrap_or(0.0);
+    for a in 0..D {
+        let Some((lo, hi)) = b.faces(a) else { continue };
+        let key = format!("domain.periodic.{}", axis[a]);
+        let x = |i: usize| particles.position[i][a];
+        if let Some(i) = (0..particles.len()).find(|&i| !(x(i) >= lo && x(i) < hi)) {
+            return Err(CaseError::at(
+                key,
+                format!(
+                    "body `{}` has a particle outside the periodic box [{lo}, {hi}) along {} (at {}): \
+                     keep every body inside the box",
+                    name(i).name,
+                    axis[a],
+                    x(i)
+                ),
+            ));
+        }
+        let nearest = |gap: &dyn Fn(usize) -> Real| {
+            (0..particles.len()).min_by(|&i, &j| gap(i).total_cmp(&gap(j))).expect("particles")
+        };
+        let (first, last) = (nearest(&|i| x(i) - lo), nearest(&|i| hi - x(i)));
+        let (d_lo, d_hi) = (x(first) - lo, hi - x(last));
+        let (s_lo, s_hi) = (spacing(first), spacing(last));
+        if d_lo >= s_lo || d_hi >= s_hi {
+            continue; // a face with no material at it: vacuum across
+        }
+        let want = 0.5 * (s_lo + s_hi);
+        let tolerance = (1e-6 + jitter(first) + jitter(last)) * want;
+        if ((d_lo + d_hi) - want).abs() > tolerance {
+            return Err(CaseError::at(
+                key,
+                format!(
+                    "the period {} does not tile the bodies: across the faces the particles of `{}` \
+                     and `{}` are {:e} apart, not one spacing ({want:e}); make max - min a whole \
+                     number of spacings, with the bodies filling the box",
+                    hi - lo,
+                    name(last).name,
+                    name(first).name,
+                    d_lo + d_hi
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Each periodic length exceeds twice the neighbour search radius (the largest kernel support
+/// plus the skin), so that a pair meets through one image only.
+fn check_periodic_radius<const D: usize, K: Kernel>(
+    particles: &Particles<D>,
+    settings: &Settings,
+) -> Result<(), CaseError> {
+    let Some(b) = particles.periodic else { return Ok(()) };
+    let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
+    let radius = support * (1.0 + settings.skin_fraction);
+    for (a, key) in ["x", "y", "z"].iter().enumerate().take(D) {
+        let Some((lo, hi)) = b.faces(a) else { continue };
+        if 2.0 * radius >= hi - lo {
+            return Err(CaseError::at(
+                format!("domain.periodic.{key}"),
+                format!(
+                    "the period {} is not longer than twice the neighbour search radius {radius:e} \
+                     (the kernel support {support:e} plus the skin, simulation.neighbour_skin): \
+                     lengthen the box or use a finer spacing",
+                    hi - lo
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The particles of every body (boundary bodies last) and the materials they index.
 pub fn particles<const D: usize>(case: &Case) -> Result<(Particles<D>, Vec<Eos>), CaseError> {
     let materials: Vec<Eos> = materials(case);
@@ -628,6 +723,8 @@ pub fn particles<const D: usize>(case: &Case) -> Result<(Particles<D>, Vec<Eos>)
     if particles.active == 0 {
         return Err(CaseError::at("bodies", "every body is a boundary: at least one must evolve"));
     }
+    particles.periodic = periodic::<D>(case);
+    check_periodic(case, &particles)?;
     crate::interface::smooth(case, &mut particles, &materials);
     Ok((particles, materials))
 }
@@ -828,7 +925,10 @@ impl Visitor for Resume<'_> {
     fn visit<const D: usize, K: Kernel, F: Discretisation>(self) -> Self::Output {
         let (case, state) = (self.case, self.state);
         let materials = materials(case);
-        let checkpoint = state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;
+        let mut checkpoint =
+            state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;
+        checkpoint.particles.periodic = periodic::<D>(case);
+        check_periodic_radius::<D, K>(&checkpoint.particles, &settings(case))?;
         Ok(Box::new(Simulation::<D, K, F>::resume(
             checkpoint,
             materials,

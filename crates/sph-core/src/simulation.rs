@@ -173,7 +173,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         // The skin only decides when the list is rebuilt, never what the sums add.
-        let search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        let search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support)
+            .with_periodic(particles.periodic);
+        if let Some(b) = particles.periodic {
+            particles.position.iter_mut().for_each(|x| b.wrap(x));
+        }
         let order = ParticleOrder::new(smallest_spacing(&particles), settings.reorder_threshold);
         let mut sim = Self {
             particles,
@@ -583,6 +587,11 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             let v = p.velocity[i];
             p.position[i] += v * dt;
         }
+        // Back into the box across a periodic face: the pair loops see nearest images, the
+        // neighbour grid and the outputs the wrapped positions.
+        if let Some(b) = p.periodic {
+            parallel::for_each_mut(&mut p.position, |_, x| b.wrap(x));
+        }
     }
 
     /// With the viscosity switch, `alpha^{n+1}` of the active particles from the divergence of the
@@ -721,6 +730,24 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                          simulation.pairing_limit, is {limit}): the lattice has paired (the \
                          tensile instability) or particles passed through each other",
                         c.i, c.j, c.ratio
+                    ),
+                );
+            }
+        }
+        if let Some(b) = p.periodic {
+            let radius = self.search.radius();
+            if 2.0 * radius >= b.shortest_length() {
+                // The slot of the largest h, whose support set the radius.
+                let slot = (0..p.active).max_by(|&a, &b| {
+                    p.smoothing_length[a].total_cmp(&p.smoothing_length[b])
+                });
+                return stop(
+                    slot.map_or(0, |s| self.global_id(s)),
+                    format!(
+                        "the neighbour search radius {radius:e} (the largest kernel support plus the \
+                         skin) has grown past half the shortest periodic length {:e}: a pair would \
+                         meet through two images; this particle has the largest smoothing length",
+                        b.shortest_length()
                     ),
                 );
             }

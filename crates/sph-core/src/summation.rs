@@ -11,6 +11,7 @@
 //! - Monaghan J J, Smoothed particle hydrodynamics, *Rep. Prog. Phys.* 68 (2005) 1703-1759,
 //!   section 2.5.
 
+use crate::boundary::Periodic;
 use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, NeighbourSearch};
 use crate::pair::{self, Continuum, Input};
@@ -24,8 +25,20 @@ pub fn summation_density<const D: usize, K: Kernel>(
     smoothing_length: &[Real],
     out: &mut [Real],
 ) {
+    summation_density_in::<D, K>(position, mass, smoothing_length, None, out)
+}
+
+/// [`summation_density`] in a space periodic along `periodic`'s axes (the nearest images of the
+/// neighbours count), or open where it is `None`.
+pub fn summation_density_in<const D: usize, K: Kernel>(
+    position: &[Vector<D>],
+    mass: &[Real],
+    smoothing_length: &[Real],
+    periodic: Option<Periodic<D>>,
+    out: &mut [Real],
+) {
     let h_max = smoothing_length.iter().cloned().fold(0.0, Real::max);
-    let mut search = NeighbourSearch::<D>::new(K::SUPPORT * h_max, 0.0);
+    let mut search = NeighbourSearch::<D>::new(K::SUPPORT * h_max, 0.0).with_periodic(periodic);
     search.build(position, out.len());
     let list = search.list();
     parallel::for_each_mut(out, |i, rho| {
@@ -33,7 +46,11 @@ pub fn summation_density<const D: usize, K: Kernel>(
         for &j in list.of(i) {
             let j = j as usize;
             let h = 0.5 * (smoothing_length[i] + smoothing_length[j]);
-            sum += mass[j] * K::value::<D>((position[i] - position[j]).norm(), h);
+            let d = match &periodic {
+                None => position[i] - position[j],
+                Some(b) => b.image(position[i] - position[j]),
+            };
+            sum += mass[j] * K::value::<D>(d.norm(), h);
         }
         *rho = sum;
     });

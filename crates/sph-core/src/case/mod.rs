@@ -29,12 +29,14 @@ pub use crate::geometry::Shape;
 pub use crate::strength::Strength;
 use crate::types::Real;
 
+mod domain;
 pub mod names;
 mod parse;
 mod validate;
 
 use parse::{apply_override, deserialize_text, deserialize_value, toml_error};
 
+pub use domain::{DomainSection, PeriodicSection};
 pub use names::{CaseName, RelativePath};
 
 /// A whole case.
@@ -61,6 +63,9 @@ pub struct Case {
     /// Pairs of evolving bodies whose initial jump in state is smoothed over a width.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub interfaces: Vec<InterfaceSection>,
+    /// The boundaries of the space: periodic axes.
+    #[serde(default, skip_serializing_if = "DomainSection::is_open")]
+    pub domain: DomainSection,
     /// Monaghan's artificial stress against the tensile instability (solids); off when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub artificial_stress: Option<ArtificialStressSection>,

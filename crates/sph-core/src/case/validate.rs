@@ -15,6 +15,7 @@ impl Case {
         self.validate_pairs()?;
         self.validate_bodies()?;
         self.validate_walls_and_artificial_stress()?;
+        self.validate_domain()?;
         self.validate_output()?;
         Ok(())
     }
