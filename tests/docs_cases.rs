@@ -20,9 +20,15 @@ fn every_case_key_is_documented() {
     let tillotson =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/plate_impact_tillotson.toml"))
             .expect("case");
+    let periodic = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/periodic_flow.toml"))
+        .expect("case");
+    let mut periodic = Case::from_toml_str(&periodic, &[]).expect("valid");
+    periodic.simulation.dimension = 3;
+    periodic.domain.periodic.z = Some([0.0, 1.0]);
     let toml = case.to_toml()
         + &Case::from_toml_str(&block, &[]).expect("valid").to_toml()
-        + &Case::from_toml_str(&tillotson, &[]).expect("valid").to_toml();
+        + &Case::from_toml_str(&tillotson, &[]).expect("valid").to_toml()
+        + &periodic.to_toml();
     let mut keys = Vec::new();
     for line in toml.lines() {
         let line = line.trim();
