@@ -395,11 +395,14 @@ impl Split {
         let (lo, hi) = bounding_box(ox.chunks_exact(dim), dim);
         let boxes = all_gather_varcount(&[lo, hi].concat());
         let halo = domain::halo_width(1.1 * self.support, self.loops, self.skin);
+        // A periodic axis: the boxes' images across the faces are near too (the local run sees
+        // every ghost at its nearest image).
+        let period = self.period();
         let mut ghost_picks: Vec<Vec<usize>> = vec![Vec::new(); self.size];
         for (q, b) in boxes.iter().enumerate().filter(|&(q, _)| q != self.rank) {
             let (qlo, qhi) = b.split_at(dim);
             ghost_picks[q] = (0..owned_gids.len())
-                .filter(|&k| domain::near_box(&ox[k * dim..(k + 1) * dim], qlo, qhi, halo))
+                .filter(|&k| domain::near_box_in(&ox[k * dim..(k + 1) * dim], qlo, qhi, halo, &period))
                 .collect();
         }
         let no_weights = vec![0u64; owned_gids.len()];
@@ -452,6 +455,12 @@ impl Split {
         Ok(())
     }
 
+    /// The period along each axis (infinite where the case's space is open).
+    fn period(&self) -> Vec<f64> {
+        let axes = self.case.domain.periodic.axes();
+        (0..self.local.dimension()).map(|d| axes[d].map_or(f64::INFINITY, |[lo, hi]| hi - lo)).collect()
+    }
+
     /// Refreshes the ghosts from their owners (every rank together).
     fn refresh(&mut self) {
         if std::mem::take(&mut self.fresh) {
@@ -501,8 +510,18 @@ impl Split {
                 .filter(|(_, &o)| o)
                 .map(|((a, b), _)| (a, b))
         };
-        let displacements: Vec<f64> =
-            moves().flat_map(|(a, b)| a.iter().zip(b).map(|(a, b)| a - b)).collect();
+        // Along a periodic axis to the nearest image: a particle wrapped across a face has
+        // moved by what it travelled, not by the period.
+        let period = self.period();
+        let displacements: Vec<f64> = moves()
+            .flat_map(|(a, b)| {
+                let period = &period;
+                a.iter().zip(b).enumerate().map(move |(d, (a, b))| match period[d] {
+                    l if l.is_finite() => (a - b) - l * ((a - b) / l).round(),
+                    _ => a - b,
+                })
+            })
+            .collect();
         let (lo, hi) = bounding_box(displacements.chunks_exact(dim), dim);
         let (glo, ghi) = global_box(&lo, &hi);
         let middle: Vec<f64> = glo.iter().zip(&ghi).map(|(a, b)| 0.5 * (a + b)).collect();

@@ -169,6 +169,26 @@ fn the_block_impact_on_2_and_3_ranks_equals_one_process() {
     }
 }
 
+/// A periodic box (`cases/periodic_flow.toml`, jittered so that it evolves, the flow carrying
+/// every particle across the faces): each rank's region touches the faces, the ghosts come
+/// through them, particles migrate as they wrap; the run on 2 and 3 ranks is the one process's.
+#[test]
+fn a_periodic_box_on_2_and_3_ranks_equals_one_process() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let set = ["bodies.0.jitter=0.1", "bodies.0.seed=5", "simulation.end_time=2.5"];
+    let reference = dir.path().join("alone");
+    alone("cases/periodic_flow.toml", &set, &reference);
+    for n in [2, 3] {
+        let out = dir.path().join(format!("n{n}"));
+        let file = dir.path().join(format!("stats{n}"));
+        let o = mpirun(n, &args("cases/periodic_flow.toml", &out, &set), Some(&file));
+        assert!(o.status.success(), "periodic box on {n} ranks: {}", stderr(&o));
+        same_output(&reference, &out);
+        let s = stats(&file);
+        assert!(s.iter().all(|r| r[0] > 1 && r[2] > 0), "split again, particles migrating, as the flow moves them: {s:?}");
+    }
+}
+
 /// A small 3D Taylor bar (hypoelastic-plastic, the gradient correction, a wall): identical on
 /// 2 and 3 ranks.
 #[test]

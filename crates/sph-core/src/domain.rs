@@ -130,9 +130,22 @@ pub fn split_bins(weights: &[u64], processes: usize) -> Vec<u32> {
 
 /// Whether `x` is within `width` of the box `lo..hi` (inside it included).
 pub fn near_box(x: &[Real], lo: &[Real], hi: &[Real], width: Real) -> bool {
+    near_box_in(x, lo, hi, width, &[])
+}
+
+/// [`near_box`] in a space periodic along the axes `d` where `period[d]` is finite (all open
+/// where `period` is empty): within `width` of any image of the box, `x + k period` for whole
+/// `k`. The gaps along the axes add in squares, so the nearest image is the nearest one along
+/// each axis, and with `x` and the box inside one period that is the box shifted by at most one
+/// period either way.
+pub fn near_box_in(x: &[Real], lo: &[Real], hi: &[Real], width: Real, period: &[Real]) -> bool {
     let d2: Real = (0..x.len())
         .map(|d| {
-            let gap = (lo[d] - x[d]).max(x[d] - hi[d]).max(0.0);
+            let gap = |x: Real| (lo[d] - x).max(x - hi[d]).max(0.0);
+            let gap = match period.get(d) {
+                Some(&l) if l.is_finite() => gap(x[d]).min(gap(x[d] - l)).min(gap(x[d] + l)),
+                _ => gap(x[d]),
+            };
             gap * gap
         })
         .sum();
@@ -364,5 +377,9 @@ mod tests {
         assert!(near_box(&[0.5, 0.5], &lo, &hi, 0.0));
         assert!(near_box(&[1.3, 0.5], &lo, &hi, 0.3 + 1e-12));
         assert!(!near_box(&[1.3, 1.3], &lo, &hi, 0.4), "the corner is 0.42 away");
+        // Periodic along x with period 2: x = 1.9 is 0.1 from the box's image at [-2, -1] + 2.
+        assert!(!near_box(&[1.9, 0.5], &[0.0, 0.0], &[0.5, 1.0], 0.2));
+        assert!(near_box_in(&[1.9, 0.5], &[0.0, 0.0], &[0.5, 1.0], 0.2, &[2.0, Real::INFINITY]));
+        assert!(!near_box_in(&[1.9, 1.5], &[0.0, 0.0], &[0.5, 1.0], 0.2, &[2.0, Real::INFINITY]));
     }
 }

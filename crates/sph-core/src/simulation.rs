@@ -735,14 +735,21 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             }
         }
         if let Some(b) = p.periodic {
-            let radius = self.search.radius();
+            // Agreed over the ranks of a split run: the largest radius, and the particle of the
+            // largest h (whose support set it) of smallest id among the ranks that have it.
+            let own = self.search.radius();
+            let radius = collective.map_or(own, |c| c.max(own));
             if 2.0 * radius >= b.shortest_length() {
-                // The slot of the largest h, whose support set the radius.
-                let slot = (0..p.active).max_by(|&a, &b| {
-                    p.smoothing_length[a].total_cmp(&p.smoothing_length[b])
-                });
+                let slot = (0..p.active)
+                    .filter(|&i| self.counted(i))
+                    .max_by(|&a, &b| p.smoothing_length[a].total_cmp(&p.smoothing_length[b]));
+                let mut particle = slot.map_or(0, |s| self.global_id(s));
+                if let Some(c) = collective {
+                    let key = if own == radius && slot.is_some() { particle as u64 } else { u64::MAX };
+                    particle = c.min_key(key).min(usize::MAX as u64) as usize;
+                }
                 return stop(
-                    slot.map_or(0, |s| self.global_id(s)),
+                    particle,
                     format!(
                         "the neighbour search radius {radius:e} (the largest kernel support plus the \
                          skin) has grown past half the shortest periodic length {:e}: a pair would \
