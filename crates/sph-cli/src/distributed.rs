@@ -209,6 +209,13 @@ impl Spread for Ranks {
         World.max(if flag { 1.0 } else { 0.0 }) > 0.0
     }
     fn refuse(&self, case: &Case) -> Result<(), RunError> {
+        if !case.domain.symmetry.is_empty() && self.size > 1 {
+            return Err(RunError::Case(sph_core::case::CaseError::at(
+                "domain.symmetry",
+                "symmetry planes do not run on more than one MPI rank yet (the mirror images of \
+                 another rank's particles are not in the halo): run on one rank",
+            )));
+        }
         if case.simulation.formulation == sph_core::case::FormulationName::TotalLagrangian && self.size > 1 {
             return Err(RunError::Case(sph_core::case::CaseError::at(
                 "simulation.formulation",

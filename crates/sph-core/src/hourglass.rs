@@ -105,7 +105,7 @@ impl Hourglass {
         let c = 0.5 * (ti.sound_speed + tj.sound_speed);
         let rho = 0.5 * (ti.density + tj.density);
         let l = input.gradient;
-        self.pi(&pair.v_ij, x_ij, &l[own.i], &l[pair.j], pair.h_ij, c, rho)
+        self.pi(&pair.v_ij, x_ij, &l[own.i], &pair.mirrored(l[pair.j]), pair.h_ij, c, rho)
     }
 }
 

@@ -28,7 +28,8 @@
 //!   the cell (linked-list) method.
 //! - Verlet L, Computer "experiments" on classical fluids, *Phys. Rev.* 159 (1967) 98: the skin.
 
-use crate::boundary::Periodic;
+use crate::boundary::symmetry::{INDEX_MASK, MIRROR_SHIFT};
+use crate::boundary::{Mirrors, Periodic};
 use crate::parallel;
 use crate::types::{Real, Vector};
 
@@ -75,6 +76,8 @@ pub struct NeighbourSearch<const D: usize> {
     builds: u64,
     /// The periodic axes, if any.
     periodic: Option<Periodic<D>>,
+    /// The symmetry planes, if any.
+    symmetry: Option<Mirrors<D>>,
 }
 
 /// The pair radius of a list built for kernels of support `support_factor h_ij`, `h_ij` the
@@ -104,6 +107,14 @@ impl<const D: usize> NeighbourSearch<D> {
     /// be wrapped into the box, and each period longer than twice the radius).
     pub fn with_periodic(mut self, periodic: Option<Periodic<D>>) -> Self {
         self.periodic = periodic;
+        self
+    }
+
+    /// The search with the mirror images across symmetry planes: a particle near a plane also
+    /// lists the images of its neighbours (its own included) within the radius, as entries
+    /// `j | mask << MIRROR_SHIFT` ([`crate::boundary::symmetry`]).
+    pub fn with_symmetry(mut self, symmetry: Option<Mirrors<D>>) -> Self {
+        self.symmetry = symmetry;
         self
     }
 
@@ -253,7 +264,8 @@ impl<const D: usize> NeighbourSearch<D> {
         let skin = self.skin;
         let (cell_start, sorted) = (&self.cell_start, &self.sorted);
         let ids = per_pair.map_or(&[][..], |s| s.ids);
-        let (periodic, radius) = (self.periodic, self.radius);
+        let (periodic, symmetry, radius) = (self.periodic, self.symmetry, self.radius);
+        assert!(symmetry.is_none() || n <= INDEX_MASK as usize, "too many particles for mirror entries");
         parallel::collect_rows(
             active,
             &mut self.rows,
@@ -261,8 +273,9 @@ impl<const D: usize> NeighbourSearch<D> {
             &mut self.list.indices,
             |i, out| {
                 let start = out.len();
-                // The candidates around `xi` (or around one of its images across a face).
-                let mut around = |xi: &Vector<D>| {
+                // The candidates around `xi` (or around one of its images across a face or a
+                // plane: `mask` the mirrored axes, whose entries may be `i`'s own image).
+                let mut around = |xi: &Vector<D>, mask: u32| {
                     grid.for_each_cell_around(xi, |cell| {
                         for &j in &sorted[cell_start[cell]..cell_start[cell + 1]] {
                             let d2 = (xi - positions[j as usize]).norm_squared();
@@ -273,25 +286,35 @@ impl<const D: usize> NeighbourSearch<D> {
                                     d2 < reach * reach
                                 }
                             };
-                            if j as usize != i && within {
-                                out.push(j);
+                            if (j as usize != i || mask != 0) && within {
+                                out.push(j | mask << MIRROR_SHIFT);
                             }
                         }
                     })
                 };
-                match &periodic {
-                    None => around(&positions[i]),
+                let mut images = |xi: &Vector<D>, mask: u32| match &periodic {
+                    None => around(xi, mask),
                     // With each period longer than twice the radius, a neighbour is within the
                     // radius of one image of `x_i` at most: no pair is listed twice.
-                    Some(b) => b.for_each_image(&positions[i], radius, |y| around(&y)),
+                    Some(b) => b.for_each_image(xi, radius, |y| around(&y, mask)),
+                };
+                images(&positions[i], 0);
+                // Reflecting `x_i` is reflecting each neighbour (an isometry): the neighbours
+                // near the mirror image of `x_i` are the images near `x_i`.
+                if let Some(m) = &symmetry {
+                    m.for_each_image(&positions[i], radius, |y, mask| images(&y, mask));
                 }
                 // Rows in id order (index order while the two are the same): the pair sums then
                 // add the same terms in the same order whenever the list was built and however
                 // the particles are stored, so a restarted or re-sorted run repeats the
                 // uninterrupted one bit for bit (pairs in the skin contribute nothing).
-                match ids {
-                    [] => out[start..].sort_unstable(),
-                    ids => out[start..].sort_unstable_by_key(|&j| ids[j as usize]),
+                match (ids, &symmetry) {
+                    ([], None) => out[start..].sort_unstable(),
+                    (ids, None) => out[start..].sort_unstable_by_key(|&j| ids[j as usize]),
+                    // Images after their particle, by id then by mirrored axes.
+                    ([], Some(_)) => out[start..].sort_unstable_by_key(|&e| (e & INDEX_MASK, e >> MIRROR_SHIFT)),
+                    (ids, Some(_)) => out[start..]
+                        .sort_unstable_by_key(|&e| (ids[(e & INDEX_MASK) as usize], e >> MIRROR_SHIFT)),
                 }
             },
         );

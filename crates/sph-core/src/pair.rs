@@ -21,7 +21,8 @@
 //! Every loop is gather-style: iteration `i` writes only particle `i`'s sums, in the order of its
 //! neighbour row, so 1 and N threads give bit-identical results.
 
-use crate::boundary::Periodic;
+use crate::boundary::symmetry::{self, INDEX_MASK, MIRROR_SHIFT};
+use crate::boundary::{Mirrors, Periodic};
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::parallel;
@@ -51,6 +52,19 @@ pub struct Pair<const D: usize> {
     /// Whether the two particles interact as one continuum: false for particles of two bodies
     /// that meet through contact (see [`crate::contact`]).
     pub coupled: bool,
+    /// The axes across which `j` is a mirror image ([`crate::boundary::symmetry`]; zero for
+    /// `j` itself): `x_ij` and `v_ij` are the image's already, a tensor of `j` a term reads is
+    /// seen through [`Pair::mirrored`].
+    pub mirror: u32,
+}
+
+impl<const D: usize> Pair<D> {
+    /// A tensor of particle `j` (its stress, velocity gradient, ...) as its image in this pair
+    /// holds it: `M T M` across the mirrored axes, `T` itself for `j`.
+    #[inline(always)]
+    pub fn mirrored(&self, t: Matrix<D>) -> Matrix<D> {
+        symmetry::reflect(self.mirror, t)
+    }
 }
 
 /// What particle `i` brings to its pairs, read once before its neighbour row.
@@ -104,6 +118,8 @@ pub struct Input<'a, const D: usize> {
     pub half_dt: Real,
     /// The periodic axes, if any: `x_ij` is then the nearest image of `x_i - x_j`.
     pub periodic: Option<Periodic<D>>,
+    /// The symmetry planes, if any (the list's entries with mirrored axes are images).
+    pub symmetry: Option<Mirrors<D>>,
 }
 
 impl<'a, const D: usize> Input<'a, D> {
@@ -123,6 +139,7 @@ impl<'a, const D: usize> Input<'a, D> {
             alpha: &particles.viscosity_alpha,
             half_dt,
             periodic: particles.periodic,
+            symmetry: particles.symmetry,
         }
     }
 }
@@ -326,13 +343,18 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
 ) {
     let (x, v, h) = (input.x, input.v, input.h);
     let (xi, vi, hi, body_i) = (x[i], v[i], h[i], input.body[i]);
-    for &j in row {
-        let j = j as usize;
-        let v_ij = vi - v[j];
+    for &entry in row {
+        let (j, mirror) = ((entry & INDEX_MASK) as usize, entry >> MIRROR_SHIFT);
+        // A mirror image across symmetry planes: `j`'s position and velocity reflected.
+        let (xj, vj) = match (&input.symmetry, mirror) {
+            (Some(m), 1..) => (m.reflect_point(mirror, &xi, x[j]), symmetry::reflect_vector(mirror, v[j])),
+            _ => (x[j], v[j]),
+        };
+        let v_ij = vi - vj;
         // The nearest image across a periodic face (a branch fixed for the run elsewhere).
         let d = match &input.periodic {
-            None => xi - x[j],
-            Some(box_) => box_.image(xi - x[j]),
+            None => xi - xj,
+            Some(box_) => box_.image(xi - xj),
         };
         let x_ij = if HALF_STEP { d - v_ij * input.half_dt } else { d };
         let h_ij = 0.5 * (hi + h[j]);
@@ -352,6 +374,7 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
             w: if value { K::value::<D>(r, h_ij) } else { 0.0 },
             g: K::gradient::<D>(&x_ij, r, h_ij),
             coupled: coupling.coupled(body_i, input.body, j),
+            mirror,
         });
     }
 }

@@ -57,8 +57,12 @@ pub fn closest_pair_among<const D: usize>(
             return;
         }
         let v_i = m[i] / th[i].density;
-        for &j in list.of(i) {
-            let k = j as usize;
+        for &entry in list.of(i) {
+            // A mirror image across a symmetry plane is not a particle to pair with.
+            if entry >> crate::boundary::symmetry::MIRROR_SHIFT != 0 {
+                continue;
+            }
+            let (j, k) = (entry, entry as usize);
             if contact.is_some_and(|c| c.separates(body[i], body[k])) {
                 continue;
             }

@@ -4,7 +4,7 @@
 //! (they move only with their initial velocity). Boundary particles take part in every pair sum
 //! of the active particles near them, which is how a tube end or a wall is modelled.
 
-use crate::boundary::Periodic;
+use crate::boundary::{Mirrors, Periodic};
 use crate::types::{Real, Vector};
 
 /// The thermodynamic state of one particle, stored together because the pair loops read a
@@ -59,6 +59,9 @@ pub struct Particles<const D: usize> {
     /// pair loops then see each neighbour's nearest image. It belongs to the positions, which is
     /// why it is here: every pair loop reads them through these particles.
     pub periodic: Option<Periodic<D>>,
+    /// The symmetry planes ([`crate::boundary::symmetry`]), if any: the pair loops then see the
+    /// mirror images of the neighbours near them.
+    pub symmetry: Option<Mirrors<D>>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -143,6 +146,7 @@ impl<const D: usize> Particles<D> {
             viscosity_alpha: pick(&self.viscosity_alpha, slots),
             active: slots.iter().filter(|&&s| s < self.active).count(),
             periodic: self.periodic,
+            symmetry: self.symmetry,
         }
     }
 

@@ -467,6 +467,7 @@ pub fn start_from_summation_density<const D: usize, K: Kernel>(
         &particles.mass,
         &particles.smoothing_length,
         particles.periodic,
+        particles.symmetry,
         &mut rho,
     );
     let smoothed = |name: &str| case.interfaces.iter().any(|c| c.bodies.iter().any(|b| b == name));
@@ -683,15 +684,67 @@ fn check_periodic<const D: usize>(case: &Case, particles: &Particles<D>) -> Resu
     Ok(())
 }
 
+/// The symmetry planes of `case` (`[domain] symmetry`), each on the side of the bodies' particles
+/// found: a plane with particles on both sides cuts a body (its mirror image would overlap it),
+/// and of two planes normal to one axis the bodies must lie between.
+pub fn symmetry<const D: usize>(
+    case: &Case,
+    particles: &Particles<D>,
+) -> Result<Option<crate::boundary::Mirrors<D>>, CaseError> {
+    let (mut lower, mut upper) = ([None; D], [None; D]);
+    for (k, plane) in case.domain.symmetry.iter().enumerate() {
+        let (a, at) = (plane.axis.index(), plane.at);
+        let key = format!("domain.symmetry[{k}].at");
+        let x = |i: usize| particles.position[i][a];
+        let above = (0..particles.len()).filter(|&i| x(i) > at).count();
+        let below = (0..particles.len()).filter(|&i| x(i) < at).count();
+        let on = particles.len() - above - below;
+        if on > 0 || (above > 0 && below > 0) {
+            let i = (0..particles.len()).find(|&i| x(i) == at).or_else(|| (0..particles.len()).find(|&i| x(i) < at));
+            let body = i.map_or("", |i| case.bodies[particles.body[i] as usize].name.as_str());
+            return Err(CaseError::at(
+                key,
+                format!(
+                    "the plane cuts body `{body}` ({above} particles above it, {below} below, {on} on it): \
+                     put the plane at the body's face, with the bodies on one side"
+                ),
+            ));
+        }
+        let side = if above > 0 { &mut lower } else { &mut upper };
+        if side[a].is_some() {
+            return Err(CaseError::at(key, "two planes with the bodies on the same side of both: keep one"));
+        }
+        side[a] = Some(at);
+    }
+    Ok(crate::boundary::Mirrors::new(lower, upper))
+}
+
 /// Each periodic length exceeds twice the neighbour search radius (the largest kernel support
 /// plus the skin), so that a pair meets through one image only.
 fn check_periodic_radius<const D: usize, K: Kernel>(
     particles: &Particles<D>,
     settings: &Settings,
 ) -> Result<(), CaseError> {
-    let Some(b) = particles.periodic else { return Ok(()) };
     let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
     let radius = support * (1.0 + settings.skin_fraction);
+    // Two planes normal to one axis: each pair meets the image across the nearer one only.
+    if let Some(m) = particles.symmetry {
+        for a in 0..D {
+            if let Some((lo, hi)) = m.slab(a) {
+                if 2.0 * radius >= hi - lo {
+                    return Err(CaseError::at(
+                        "domain.symmetry",
+                        format!(
+                            "two planes normal to axis {a} are {} apart, not more than twice the \
+                             neighbour search radius {radius:e}: move them apart or refine the spacing",
+                            hi - lo
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    let Some(b) = particles.periodic else { return Ok(()) };
     for (a, key) in ["x", "y", "z"].iter().enumerate().take(D) {
         let Some((lo, hi)) = b.faces(a) else { continue };
         if 2.0 * radius >= hi - lo {
@@ -725,6 +778,7 @@ pub fn particles<const D: usize>(case: &Case) -> Result<(Particles<D>, Vec<Eos>)
     }
     particles.periodic = periodic::<D>(case);
     check_periodic(case, &particles)?;
+    particles.symmetry = symmetry::<D>(case, &particles)?;
     crate::interface::smooth(case, &mut particles, &materials);
     Ok((particles, materials))
 }
@@ -928,6 +982,7 @@ impl Visitor for Resume<'_> {
         let mut checkpoint =
             state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;
         checkpoint.particles.periodic = periodic::<D>(case);
+        checkpoint.particles.symmetry = symmetry::<D>(case, &checkpoint.particles)?;
         check_periodic_radius::<D, K>(&checkpoint.particles, &settings(case))?;
         Ok(Box::new(Simulation::<D, K, F>::resume(
             checkpoint,

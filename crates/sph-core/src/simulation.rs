@@ -174,7 +174,8 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         // The skin only decides when the list is rebuilt, never what the sums add.
         let search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support)
-            .with_periodic(particles.periodic);
+            .with_periodic(particles.periodic)
+            .with_symmetry(particles.symmetry);
         if let Some(b) = particles.periodic {
             particles.position.iter_mut().for_each(|x| b.wrap(x));
         }
@@ -586,6 +587,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         for i in active..p.len() {
             let v = p.velocity[i];
             p.position[i] += v * dt;
+        }
+        // Back across a symmetry plane a particle has crossed, reflected (velocity too).
+        if let Some(m) = p.symmetry {
+            parallel::for_each_mut2(&mut p.position, &mut p.velocity, |_, x, v| m.fold(x, v));
         }
         // Back into the box across a periodic face: the pair loops see nearest images, the
         // neighbour grid and the outputs the wrapped positions.

@@ -11,7 +11,8 @@
 //! - Monaghan J J, Smoothed particle hydrodynamics, *Rep. Prog. Phys.* 68 (2005) 1703-1759,
 //!   section 2.5.
 
-use crate::boundary::Periodic;
+use crate::boundary::symmetry::{INDEX_MASK, MIRROR_SHIFT};
+use crate::boundary::{Mirrors, Periodic};
 use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, NeighbourSearch};
 use crate::pair::{self, Continuum, Input};
@@ -25,30 +26,37 @@ pub fn summation_density<const D: usize, K: Kernel>(
     smoothing_length: &[Real],
     out: &mut [Real],
 ) {
-    summation_density_in::<D, K>(position, mass, smoothing_length, None, out)
+    summation_density_in::<D, K>(position, mass, smoothing_length, None, None, out)
 }
 
 /// [`summation_density`] in a space periodic along `periodic`'s axes (the nearest images of the
-/// neighbours count), or open where it is `None`.
+/// neighbours count), or open where it is `None`, and with the mirror images across the
+/// `symmetry` planes.
 pub fn summation_density_in<const D: usize, K: Kernel>(
     position: &[Vector<D>],
     mass: &[Real],
     smoothing_length: &[Real],
     periodic: Option<Periodic<D>>,
+    symmetry: Option<Mirrors<D>>,
     out: &mut [Real],
 ) {
     let h_max = smoothing_length.iter().cloned().fold(0.0, Real::max);
-    let mut search = NeighbourSearch::<D>::new(K::SUPPORT * h_max, 0.0).with_periodic(periodic);
+    let mut search =
+        NeighbourSearch::<D>::new(K::SUPPORT * h_max, 0.0).with_periodic(periodic).with_symmetry(symmetry);
     search.build(position, out.len());
     let list = search.list();
     parallel::for_each_mut(out, |i, rho| {
         let mut sum = mass[i] * K::value::<D>(0.0, smoothing_length[i]);
-        for &j in list.of(i) {
-            let j = j as usize;
+        for &entry in list.of(i) {
+            let (j, mirror) = ((entry & INDEX_MASK) as usize, entry >> MIRROR_SHIFT);
             let h = 0.5 * (smoothing_length[i] + smoothing_length[j]);
+            let xj = match &symmetry {
+                Some(m) if mirror != 0 => m.reflect_point(mirror, &position[i], position[j]),
+                _ => position[j],
+            };
             let d = match &periodic {
-                None => position[i] - position[j],
-                Some(b) => b.image(position[i] - position[j]),
+                None => position[i] - xj,
+                Some(b) => b.image(position[i] - xj),
             };
             sum += mass[j] * K::value::<D>(d.norm(), h);
         }

@@ -1,6 +1,10 @@
-//! `[domain]`: the boundaries of the space the bodies are in (periodic axes), and their checks.
+//! `[domain]`: the boundaries of the space the bodies are in (periodic axes, symmetry planes),
+//! and their checks.
 //!
 //! ```toml
+//! [domain]
+//! symmetry = [{ axis = "y", at = 0.0 }]   # the bodies are half of a problem symmetric about y = 0
+//!
 //! [domain.periodic]
 //! x = [0.0, 1.0]   # x and x + 1 are the same point
 //! ```
@@ -17,12 +21,45 @@ pub struct DomainSection {
     /// `[domain.periodic]`: the axes along which the space is periodic, each with its faces.
     #[serde(default, skip_serializing_if = "PeriodicSection::is_open")]
     pub periodic: PeriodicSection,
+    /// `symmetry = [{ axis, at }, ...]`: planes of mirror symmetry, normal to an axis.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub symmetry: Vec<SymmetryPlane>,
 }
 
 impl DomainSection {
-    /// Whether the space is open along every axis (nothing to write).
+    /// Whether the space is open along every axis with no plane (nothing to write).
     pub fn is_open(&self) -> bool {
-        self.periodic.is_open()
+        self.periodic.is_open() && self.symmetry.is_empty()
+    }
+}
+
+/// A symmetry plane, `axis = at`: the bodies are on one side, and the run is that of the bodies
+/// and their mirror images.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SymmetryPlane {
+    /// The axis normal to the plane.
+    pub axis: Axis,
+    /// Where the plane crosses it.
+    pub at: Real,
+}
+
+/// An axis by name.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z.
+    Z,
+}
+
+impl Axis {
+    /// Its index, 0 to 2.
+    pub fn index(self) -> usize {
+        self as usize
     }
 }
 
@@ -74,6 +111,46 @@ impl Case {
             }
             if !(min.is_finite() && max.is_finite() && min < max) {
                 return Err(CaseError::at(key, format!("must be [min, max] with min < max, finite, not [{min}, {max}]")));
+            }
+        }
+        for (k, plane) in self.domain.symmetry.iter().enumerate() {
+            let (a, key) = (plane.axis.index(), format!("domain.symmetry[{k}]"));
+            if a >= d {
+                return Err(CaseError::at(
+                    format!("{key}.axis"),
+                    format!("names an axis a {d}D case does not have"),
+                ));
+            }
+            if !plane.at.is_finite() {
+                return Err(CaseError::at(format!("{key}.at"), format!("must be finite, not {}", plane.at)));
+            }
+            if self.domain.periodic.axes()[a].is_some() {
+                return Err(CaseError::at(
+                    format!("{key}.axis"),
+                    format!("{} is periodic: a symmetry plane needs an open axis", AXES[a]),
+                ));
+            }
+            if self.domain.symmetry.iter().filter(|p| p.axis == plane.axis).count() > 2 {
+                return Err(CaseError::at(
+                    format!("{key}.axis"),
+                    format!("more than two planes normal to {}: at most one on each side of the bodies", AXES[a]),
+                ));
+            }
+        }
+        if !self.domain.symmetry.is_empty() {
+            if self.simulation.formulation == FormulationName::TotalLagrangian {
+                return Err(CaseError::at(
+                    "domain.symmetry",
+                    "the total-Lagrangian formulation keeps its pairs on the reference configuration, \
+                     which has no mirror images yet: use \"conventional\" or a moving-frame form",
+                ));
+            }
+            if self.simulation.hourglass_stiffness > 0.0 {
+                return Err(CaseError::at(
+                    "simulation.hourglass_stiffness",
+                    "the hourglass stiffness's reference pairs have no mirror images yet: remove it \
+                     with [domain] symmetry (the hourglass viscosity works)",
+                ));
             }
         }
         if !self.domain.periodic.is_open() && self.simulation.formulation == FormulationName::TotalLagrangian {

@@ -36,7 +36,7 @@ mod validate;
 
 use parse::{apply_override, deserialize_text, deserialize_value, toml_error};
 
-pub use domain::{DomainSection, PeriodicSection};
+pub use domain::{Axis, DomainSection, PeriodicSection, SymmetryPlane};
 pub use names::{CaseName, RelativePath};
 
 /// A whole case.

@@ -34,7 +34,7 @@ impl<const D: usize, F: Discretisation> PairTerm<D> for StressForce<F> {
     fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
         if pair.coupled {
             let (wa, wb) = F::stress_weights(own.thermo.density, input.thermo[pair.j].density);
-            *sum += (own.stress * wa + input.stress[pair.j] * wb) * pair.g * input.m[pair.j];
+            *sum += (own.stress * wa + pair.mirrored(input.stress[pair.j]) * wb) * pair.g * input.m[pair.j];
         }
     }
 }
