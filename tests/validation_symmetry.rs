@@ -147,6 +147,13 @@ fn a_half_block_impact_equals_the_full_one() {
         "domain.symmetry=[{ axis = \"x\", at = 0.5 }]",
     ];
     let (x_half, part, half_steps) = run(&half);
+    // The full blocks with the plane through their middle: the plane keeps the half above it
+    // (on the full lattice, whose sites round differently from the half's by an ulp).
+    let (x_cut, cut, _) = run(&half[2..]);
+    assert_eq!(x_cut.len(), x_half.len(), "the cut keeps the particles of the half");
+    let cut_worst = largest_difference(&cut, &full, &matching(&x_cut, &x_full, 2, 0.02));
+    eprintln!("block cut through its middle: largest difference {cut_worst:e}");
+    assert!(cut_worst < 1e-10, "{cut_worst:e}");
     let map = matching(&x_half, &x_full, 2, 0.02);
     let worst = largest_difference(&part, &full, &map);
     eprintln!("block half: {} particles, {half_steps} steps (full {steps}), largest difference {worst:e}", map.len());
@@ -158,8 +165,9 @@ fn a_half_block_impact_equals_the_full_one() {
     assert!(worst > 1e-2, "the plane matters: {worst:e}");
 }
 
-/// Planes are refused where they cut a body, name an axis the case does not have, or lie on a
-/// periodic axis.
+/// Planes are refused where they cut a body off-centre (through its middle they keep the half
+/// above them, see the block test), name an axis the case does not have, or lie on a periodic
+/// axis.
 #[test]
 fn bad_planes_are_refused_naming_the_key() {
     let text =
@@ -170,7 +178,8 @@ fn bad_planes_are_refused_naming_the_key() {
         assert_eq!(e.key.as_deref(), Some(key), "{o:?}: {e}");
         assert!(e.message.contains(says), "{o:?}: {e}");
     };
-    refused(&["domain.symmetry=[{ axis = \"x\", at = 0.5 }]"], "domain.symmetry[0].at", "cuts body");
+    refused(&["domain.symmetry=[{ axis = \"x\", at = 0.3 }]"], "domain.symmetry[0].at", "off-centre");
+    refused(&["domain.symmetry=[{ axis = \"x\", at = 0.51 }]"], "domain.symmetry[0].at", "off-centre");
     refused(&["domain.symmetry=[{ axis = \"z\", at = 0.0 }]"], "domain.symmetry[0].axis", "axis");
     refused(
         &["domain.symmetry=[{ axis = \"x\", at = 0.0 }]", "domain.periodic.x=[0.0, 1.0]"],

@@ -684,39 +684,68 @@ fn check_periodic<const D: usize>(case: &Case, particles: &Particles<D>) -> Resu
     Ok(())
 }
 
-/// The symmetry planes of `case` (`[domain] symmetry`), each on the side of the bodies' particles
-/// found: a plane with particles on both sides cuts a body (its mirror image would overlap it),
-/// and of two planes normal to one axis the bodies must lie between.
-pub fn symmetry<const D: usize>(
+/// The symmetry planes of `case` (`[domain] symmetry`), each on the side of the bodies'
+/// particles, and the particles kept: a plane at the bodies' face has them all on one side; a
+/// plane through their middle (no particle on it, and the particles below it the mirror images
+/// of those above) keeps those above it, the others being their images. A plane with particles
+/// on both sides otherwise cuts a body off-centre, an error; of two planes normal to one axis
+/// the bodies must lie between.
+fn symmetry<const D: usize>(
     case: &Case,
-    particles: &Particles<D>,
+    particles: &mut Particles<D>,
 ) -> Result<Option<crate::boundary::Mirrors<D>>, CaseError> {
     let (mut lower, mut upper) = ([None; D], [None; D]);
     for (k, plane) in case.domain.symmetry.iter().enumerate() {
         let (a, at) = (plane.axis.index(), plane.at);
         let key = format!("domain.symmetry[{k}].at");
-        let x = |i: usize| particles.position[i][a];
-        let above = (0..particles.len()).filter(|&i| x(i) > at).count();
-        let below = (0..particles.len()).filter(|&i| x(i) < at).count();
-        let on = particles.len() - above - below;
-        if on > 0 || (above > 0 && below > 0) {
-            let i = (0..particles.len()).find(|&i| x(i) == at).or_else(|| (0..particles.len()).find(|&i| x(i) < at));
-            let body = i.map_or("", |i| case.bodies[particles.body[i] as usize].name.as_str());
-            return Err(CaseError::at(
-                key,
-                format!(
-                    "the plane cuts body `{body}` ({above} particles above it, {below} below, {on} on it): \
-                     put the plane at the body's face, with the bodies on one side"
-                ),
-            ));
+        let x = |p: &Particles<D>, i: usize| p.position[i][a];
+        let above: Vec<usize> = (0..particles.len()).filter(|&i| x(particles, i) > at).collect();
+        let below = (0..particles.len()).filter(|&i| x(particles, i) < at).count();
+        if above.len() + below < particles.len() || (!above.is_empty() && below > 0) {
+            if !is_mirror_symmetric(particles, a, at) {
+                let i = (0..particles.len()).find(|&i| x(particles, i) <= at).unwrap_or(0);
+                let body = &case.bodies[particles.body[i] as usize].name;
+                return Err(CaseError::at(
+                    key,
+                    format!(
+                        "the plane cuts body `{body}` off-centre ({} particles above it, {below} below, \
+                         {} on it): put it at the bodies' face, or through their middle where the \
+                         particles on one side are the mirror images of those on the other",
+                        above.len(),
+                        particles.len() - above.len() - below
+                    ),
+                ));
+            }
+            *particles = particles.select(&above);
         }
-        let side = if above > 0 { &mut lower } else { &mut upper };
+        let side = if !particles.is_empty() && x(particles, 0) > at { &mut lower } else { &mut upper };
         if side[a].is_some() {
             return Err(CaseError::at(key, "two planes with the bodies on the same side of both: keep one"));
         }
         side[a] = Some(at);
     }
     Ok(crate::boundary::Mirrors::new(lower, upper))
+}
+
+/// Whether the particles are mirror images of each other across the plane `x_a = at`, none on
+/// it: each particle's image is a particle of the same body, to 1e-9 of the smallest spacing.
+fn is_mirror_symmetric<const D: usize>(particles: &Particles<D>, a: usize, at: Real) -> bool {
+    let spacing = (0..particles.len())
+        .map(|i| (particles.mass[i] / particles.thermo[i].density).abs().powf(1.0 / D as Real))
+        .fold(Real::INFINITY, Real::min);
+    if !(spacing > 0.0 && spacing.is_finite()) {
+        return false;
+    }
+    let cell = |x: &crate::types::Vector<D>, body: i32| -> (Vec<i64>, i32) {
+        (x.iter().map(|c| (c / (1e-6 * spacing)).round() as i64).collect(), body)
+    };
+    let sites: std::collections::HashSet<(Vec<i64>, i32)> =
+        (0..particles.len()).map(|i| cell(&particles.position[i], particles.body[i])).collect();
+    (0..particles.len()).all(|i| {
+        let mut y = particles.position[i];
+        y[a] = 2.0 * at - y[a];
+        (y[a] - particles.position[i][a]).abs() > 1e-6 * spacing && sites.contains(&cell(&y, particles.body[i]))
+    })
 }
 
 /// Each periodic length exceeds twice the neighbour search radius (the largest kernel support
@@ -778,7 +807,7 @@ pub fn particles<const D: usize>(case: &Case) -> Result<(Particles<D>, Vec<Eos>)
     }
     particles.periodic = periodic::<D>(case);
     check_periodic(case, &particles)?;
-    particles.symmetry = symmetry::<D>(case, &particles)?;
+    particles.symmetry = symmetry::<D>(case, &mut particles)?;
     crate::interface::smooth(case, &mut particles, &materials);
     Ok((particles, materials))
 }
@@ -982,7 +1011,7 @@ impl Visitor for Resume<'_> {
         let mut checkpoint =
             state.checkpoint::<D>(materials.len()).map_err(|m| CaseError::at("restart", m))?;
         checkpoint.particles.periodic = periodic::<D>(case);
-        checkpoint.particles.symmetry = symmetry::<D>(case, &checkpoint.particles)?;
+        checkpoint.particles.symmetry = symmetry::<D>(case, &mut checkpoint.particles)?;
         check_periodic_radius::<D, K>(&checkpoint.particles, &settings(case))?;
         Ok(Box::new(Simulation::<D, K, F>::resume(
             checkpoint,
