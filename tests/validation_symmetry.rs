@@ -187,3 +187,33 @@ fn bad_planes_are_refused_naming_the_key() {
         "periodic",
     );
 }
+
+/// `cases/taylor_bar_quarter.toml` (3D, J2 plasticity, the gradient correction, a wall; two
+/// planes through the bar's axis) against `cases/taylor_bar.toml`, coarse (dx = 0.8 mm) to 20 us,
+/// when the foot has formed: every particle of the quarter matches the full bar's to 1e-10 of
+/// each field's scale (the reason as for the blast), so its length and face radius are the full
+/// bar's.
+#[test]
+fn the_quarter_taylor_bar_equals_the_full_bar() {
+    let read = |name: &str| {
+        std::fs::read_to_string(format!("{}/cases/{name}", env!("CARGO_MANIFEST_DIR"))).expect("the case")
+    };
+    let run = |text: &str| {
+        let set = ["simulation.spacing=0.08".to_string(), "simulation.end_time=20.0".to_string()];
+        let case = Case::from_toml_str(text, &set).expect("valid");
+        let mut s = scene::build(&case).expect("build");
+        let x0 = s.state().position().to_vec();
+        s.advance_to(20.0).expect("stable");
+        (x0, s.state(), s.steps())
+    };
+    let (x_full, full, steps) = run(&read("taylor_bar.toml"));
+    let (x_quarter, quarter, quarter_steps) = run(&read("taylor_bar_quarter.toml"));
+    assert_eq!(4 * x_quarter.len(), x_full.len(), "a quarter of the particles");
+    let map = matching(&x_quarter, &x_full, 3, 0.08);
+    let worst = largest_difference(&quarter, &full, &map);
+    eprintln!(
+        "Taylor bar quarter: {} particles, {quarter_steps} steps (full {steps}), largest difference {worst:e}",
+        map.len()
+    );
+    assert!(worst < 1e-10, "{worst:e}");
+}
