@@ -25,6 +25,7 @@ fn every_case_key_is_documented() {
     let mut periodic = Case::from_toml_str(&periodic, &[]).expect("valid");
     periodic.simulation.dimension = 3;
     periodic.domain.periodic.z = Some([0.0, 1.0]);
+    periodic.domain.symmetry.push(sph_core::case::SymmetryPlane { axis: sph_core::case::Axis::Z, at: 0.0 });
     let toml = case.to_toml()
         + &Case::from_toml_str(&block, &[]).expect("valid").to_toml()
         + &Case::from_toml_str(&tillotson, &[]).expect("valid").to_toml()
