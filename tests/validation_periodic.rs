@@ -267,8 +267,8 @@ fn a_wave_carried_by_a_uniform_flow_is_the_wave_at_rest_moved_with_it() {
     let (mut density, mut velocity): (Real, Real) = (0.0, 0.0);
     for i in 0..a.active {
         density = density.max((a.density()[i] - b.density()[i]).abs());
-        for q in 0..2 {
-            velocity = velocity.max((a.velocity()[2 * i + q] - (b.velocity()[2 * i + q] - flow[q])).abs());
+        for (q, u) in flow.iter().enumerate() {
+            velocity = velocity.max((a.velocity()[2 * i + q] - (b.velocity()[2 * i + q] - u)).abs());
         }
     }
     eprintln!("Galilean: largest density difference {density:e}, velocity {velocity:e}");
@@ -291,7 +291,8 @@ fn a_wave_carried_by_a_uniform_flow_is_the_wave_at_rest_moved_with_it() {
 #[test]
 fn mass_momentum_and_energy_are_conserved_in_a_periodic_box() {
     let drift = |courant: &str| {
-        let case = gas_box(2, 32, &["simulation.energy=\"symmetric\"", &format!("simulation.courant={courant}")]);
+        let case =
+            gas_box(2, 32, &["simulation.energy=\"symmetric\"", &format!("simulation.courant={courant}")]);
         let wave = sound([2.0 * PI, 2.0 * PI], 1e-3, &[0.0, 0.0], &isentropic);
         let mut solver = wave.start(&case);
         let d0 = solver.diagnostics();
@@ -359,7 +360,10 @@ fn a_uniform_flow_stays_uniform_through_the_wrap_in_every_formulation() {
             })
             .fold(0.0, Real::max);
         let inside = st.position().iter().all(|&p| (0.0..1.0).contains(&p));
-        eprintln!("{formulation} {extra:?}: {} steps, density {rho:e}, velocity {v:e}, position {x:e}", solver.steps());
+        eprintln!(
+            "{formulation} {extra:?}: {} steps, density {rho:e}, velocity {v:e}, position {x:e}",
+            solver.steps()
+        );
         assert!(inside, "{formulation}: positions wrapped into the box");
         assert!(rho < 1e-12 && v < 1e-12, "{formulation} {extra:?}: density {rho:e}, velocity {v:e}");
         assert!(x < 1e-9, "{formulation} {extra:?}: position {x:e}");
@@ -414,7 +418,10 @@ fn elastic_waves_in_a_periodic_solid_keep_their_speeds() {
             );
             let x = 0.5 * k * h;
             let predicted = (x.sin() / x).powi(4) - 1.0;
-            assert!((error - predicted).abs() < 1e-3, "{formulation} {name}: speed error {error:e}, predicted {predicted:e}");
+            assert!(
+                (error - predicted).abs() < 1e-3,
+                "{formulation} {name}: speed error {error:e}, predicted {predicted:e}"
+            );
             assert!((amplitude - 1.0).abs() < 0.02, "{formulation} {name}: amplitude {amplitude}");
         }
     }
@@ -458,7 +465,6 @@ fn bad_periodic_boxes_are_refused_naming_the_key() {
     assert!(build(&["domain.periodic.y=[0.0, 1.5]"]).is_ok());
 }
 
-
 /// A periodic run continued from its restart state repeats the uninterrupted one bit for bit
 /// (the restart carries the wrapped positions; the box comes from the case), on a jittered
 /// lattice whose particles cross the faces.
@@ -466,7 +472,8 @@ fn bad_periodic_boxes_are_refused_naming_the_key() {
 fn a_periodic_run_restarts_bit_for_bit() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/periodic_flow.toml"))
         .expect("case");
-    let case = Case::from_toml_str(&text, &["bodies.0.jitter=0.1".into(), "bodies.0.seed=3".into()]).expect("valid");
+    let case =
+        Case::from_toml_str(&text, &["bodies.0.jitter=0.1".into(), "bodies.0.seed=3".into()]).expect("valid");
     let mut whole = scene::build(&case).expect("build");
     whole.advance_to(0.5).expect("stable");
     let mut resumed = scene::resume(&case, &whole.restart()).expect("resume");

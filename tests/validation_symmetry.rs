@@ -38,7 +38,8 @@ symmetry = [{planes}]
     );
     let case = Case::from_toml_str(&text, &[]).expect("valid");
     let x = scene::build(&case).expect("build").state().position().to_vec();
-    let pressure = x.chunks_exact(2).map(|p| 1.0 + 9.0 * (-(p[0] * p[0] + p[1] * p[1]) / 0.0225).exp()).collect();
+    let pressure =
+        x.chunks_exact(2).map(|p| 1.0 + 9.0 * (-(p[0] * p[0] + p[1] * p[1]) / 0.0225).exp()).collect();
     let mut solver =
         scene::build_with(&case, &Initial { pressure: Some(pressure), ..Initial::default() }).expect("build");
     solver.advance_to(case.simulation.end_time).expect("stable");
@@ -113,7 +114,10 @@ fn a_quarter_and_a_half_blast_equal_the_full_blast() {
         let map = matching(&x_part, &x_full, 2, 0.025);
         // Positions at the end: each particle of the part where the whole's is.
         let worst = largest_difference(&part, &full, &map);
-        eprintln!("blast {name}: {} particles, largest difference {worst:e} of the fields' scales", map.len());
+        eprintln!(
+            "blast {name}: {} particles, largest difference {worst:e} of the fields' scales",
+            map.len()
+        );
         if planes.is_empty() {
             assert!(worst > 1e-2, "{name}: the planes matter: {worst:e}");
         } else {
@@ -129,8 +133,8 @@ fn a_quarter_and_a_half_blast_equal_the_full_blast() {
 /// (the reason as for the blast; here the plane's reflection 2 x 0.5 - x rounds too, 1e-16).
 #[test]
 fn a_half_block_impact_equals_the_full_one() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/block.toml")).expect("cases/block.toml");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/block.toml"))
+        .expect("cases/block.toml");
     let run = |o: &[&str]| {
         let mut set: Vec<String> = vec!["simulation.end_time=1.0".into()];
         set.extend(o.iter().map(|s| s.to_string()));
@@ -156,7 +160,10 @@ fn a_half_block_impact_equals_the_full_one() {
     assert!(cut_worst < 1e-10, "{cut_worst:e}");
     let map = matching(&x_half, &x_full, 2, 0.02);
     let worst = largest_difference(&part, &full, &map);
-    eprintln!("block half: {} particles, {half_steps} steps (full {steps}), largest difference {worst:e}", map.len());
+    eprintln!(
+        "block half: {} particles, {half_steps} steps (full {steps}), largest difference {worst:e}",
+        map.len()
+    );
     assert!(worst < 1e-10, "{worst:e}");
     let (x_open, open, _) = run(&half[..2]);
     let map = matching(&x_open, &x_full, 2, 0.02);
@@ -170,11 +177,12 @@ fn a_half_block_impact_equals_the_full_one() {
 /// axis.
 #[test]
 fn bad_planes_are_refused_naming_the_key() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/block.toml")).expect("cases/block.toml");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/block.toml"))
+        .expect("cases/block.toml");
     let refused = |o: &[&str], key: &str, says: &str| {
         let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
-        let e = Case::from_toml_str(&text, &o).and_then(|c| scene::build(&c).map(|_| ())).expect_err("refused");
+        let e =
+            Case::from_toml_str(&text, &o).and_then(|c| scene::build(&c).map(|_| ())).expect_err("refused");
         assert_eq!(e.key.as_deref(), Some(key), "{o:?}: {e}");
         assert!(e.message.contains(says), "{o:?}: {e}");
     };

@@ -185,7 +185,10 @@ fn a_periodic_box_on_2_and_3_ranks_equals_one_process() {
         assert!(o.status.success(), "periodic box on {n} ranks: {}", stderr(&o));
         same_output(&reference, &out);
         let s = stats(&file);
-        assert!(s.iter().all(|r| r[0] > 1 && r[2] > 0), "split again, particles migrating, as the flow moves them: {s:?}");
+        assert!(
+            s.iter().all(|r| r[0] > 1 && r[2] > 0),
+            "split again, particles migrating, as the flow moves them: {s:?}"
+        );
     }
 }
 
@@ -303,5 +306,11 @@ fn a_bad_case_is_reported_once() {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.matches("does not run on more than one MPI rank").count(), 1, "once: {err}");
+    assert!(!out.exists(), "nothing written");
+    // Symmetry planes: not split yet.
+    let o = mpirun(2, &args("cases/taylor_bar_quarter.toml", &out, &["simulation.spacing=0.08"]), None);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.matches("symmetry planes do not run on more than one MPI rank").count(), 1, "once: {err}");
     assert!(!out.exists(), "nothing written");
 }

@@ -76,7 +76,9 @@ impl<const D: usize> PairTerm<D> for ArtificialStress {
     fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
         if pair.coupled {
             let f = self.factor(pair.w, K::value::<D>(self.spacing, pair.h_ij));
-            *sum += (input.artificial[own.i] + pair.mirrored(input.artificial[pair.j])) * pair.g * (input.m[pair.j] * f);
+            *sum += (input.artificial[own.i] + pair.mirrored(input.artificial[pair.j]))
+                * pair.g
+                * (input.m[pair.j] * f);
         }
     }
 }

@@ -152,7 +152,8 @@ impl<const D: usize> NeighbourSearch<D> {
         self.h_reference.clear();
         let stale = self.reference.len() != positions.len() || self.list.rows() != active || {
             let reference = &self.reference;
-            let moved = parallel::max_of(positions.len(), |i| self.displacement2(&positions[i], &reference[i]));
+            let moved =
+                parallel::max_of(positions.len(), |i| self.displacement2(&positions[i], &reference[i]));
             support + 2.0 * moved.sqrt() > self.radius
         };
         if stale {
@@ -312,7 +313,9 @@ impl<const D: usize> NeighbourSearch<D> {
                     ([], None) => out[start..].sort_unstable(),
                     (ids, None) => out[start..].sort_unstable_by_key(|&j| ids[j as usize]),
                     // Images after their particle, by id then by mirrored axes.
-                    ([], Some(_)) => out[start..].sort_unstable_by_key(|&e| (e & INDEX_MASK, e >> MIRROR_SHIFT)),
+                    ([], Some(_)) => {
+                        out[start..].sort_unstable_by_key(|&e| (e & INDEX_MASK, e >> MIRROR_SHIFT))
+                    }
                     (ids, Some(_)) => out[start..]
                         .sort_unstable_by_key(|&e| (ids[(e & INDEX_MASK) as usize], e >> MIRROR_SHIFT)),
                 }

@@ -639,9 +639,9 @@ fn check_periodic<const D: usize>(case: &Case, particles: &Particles<D>) -> Resu
     let name = |i: usize| &case.bodies[particles.body[i] as usize];
     let spacing = |i: usize| (particles.mass[i] / particles.thermo[i].density).abs().powf(1.0 / D as Real);
     let jitter = |i: usize| name(i).jitter.unwrap_or(0.0);
-    for a in 0..D {
+    for (a, name_of_axis) in axis.iter().enumerate().take(D) {
         let Some((lo, hi)) = b.faces(a) else { continue };
-        let key = format!("domain.periodic.{}", axis[a]);
+        let key = format!("domain.periodic.{name_of_axis}");
         let x = |i: usize| particles.position[i][a];
         if let Some(i) = (0..particles.len()).find(|&i| !(x(i) >= lo && x(i) < hi)) {
             return Err(CaseError::at(
@@ -650,7 +650,7 @@ fn check_periodic<const D: usize>(case: &Case, particles: &Particles<D>) -> Resu
                     "body `{}` has a particle outside the periodic box [{lo}, {hi}) along {} (at {}): \
                      keep every body inside the box",
                     name(i).name,
-                    axis[a],
+                    name_of_axis,
                     x(i)
                 ),
             ));
@@ -744,7 +744,8 @@ fn is_mirror_symmetric<const D: usize>(particles: &Particles<D>, a: usize, at: R
     (0..particles.len()).all(|i| {
         let mut y = particles.position[i];
         y[a] = 2.0 * at - y[a];
-        (y[a] - particles.position[i][a]).abs() > 1e-6 * spacing && sites.contains(&cell(&y, particles.body[i]))
+        (y[a] - particles.position[i][a]).abs() > 1e-6 * spacing
+            && sites.contains(&cell(&y, particles.body[i]))
     })
 }
 

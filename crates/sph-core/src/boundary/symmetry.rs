@@ -153,6 +153,9 @@ mod tests {
         assert_eq!((x, v), (Vector::<2>::new(0.01, 0.3), Vector::<2>::new(1.0, 2.0)));
         // A slab: the nearest plane reflects.
         let slab = Mirrors::<1>::new([Some(0.0)], [Some(1.0)]).unwrap();
-        assert_eq!(slab.reflect_point(1, &Vector::<1>::new(0.9), Vector::<1>::new(0.95)), Vector::<1>::new(1.05));
+        assert_eq!(
+            slab.reflect_point(1, &Vector::<1>::new(0.9), Vector::<1>::new(0.95)),
+            Vector::<1>::new(1.05)
+        );
     }
 }

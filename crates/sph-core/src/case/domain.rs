@@ -106,11 +106,16 @@ impl Case {
             if a >= d {
                 return Err(CaseError::at(
                     key,
-                    format!("names an axis a {d}D case does not have: remove it or raise simulation.dimension"),
+                    format!(
+                        "names an axis a {d}D case does not have: remove it or raise simulation.dimension"
+                    ),
                 ));
             }
             if !(min.is_finite() && max.is_finite() && min < max) {
-                return Err(CaseError::at(key, format!("must be [min, max] with min < max, finite, not [{min}, {max}]")));
+                return Err(CaseError::at(
+                    key,
+                    format!("must be [min, max] with min < max, finite, not [{min}, {max}]"),
+                ));
             }
         }
         for (k, plane) in self.domain.symmetry.iter().enumerate() {
@@ -133,7 +138,10 @@ impl Case {
             if self.domain.symmetry.iter().filter(|p| p.axis == plane.axis).count() > 2 {
                 return Err(CaseError::at(
                     format!("{key}.axis"),
-                    format!("more than two planes normal to {}: at most one on each side of the bodies", AXES[a]),
+                    format!(
+                        "more than two planes normal to {}: at most one on each side of the bodies",
+                        AXES[a]
+                    ),
                 ));
             }
         }
@@ -153,7 +161,8 @@ impl Case {
                 ));
             }
         }
-        if !self.domain.periodic.is_open() && self.simulation.formulation == FormulationName::TotalLagrangian {
+        if !self.domain.periodic.is_open() && self.simulation.formulation == FormulationName::TotalLagrangian
+        {
             return Err(CaseError::at(
                 "domain.periodic",
                 "the total-Lagrangian formulation keeps its pairs on the reference configuration, \
