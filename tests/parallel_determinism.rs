@@ -55,3 +55,34 @@ fn one_and_two_threads_give_identical_total_lagrangian_states() {
     assert_eq!(steps1, steps2);
     assert_eq!(one, two, "1 and 2 threads differ");
 }
+
+/// The same for the space's boundaries: a jittered periodic box whose flow crosses the faces
+/// (`cases/periodic_flow.toml`) and the block impact as a half with a symmetry plane, whose
+/// neighbour rows hold mirror images.
+#[test]
+fn one_and_two_threads_give_identical_states_with_periodic_axes_and_symmetry_planes() {
+    let read = |name: &str| {
+        std::fs::read_to_string(format!("{}/cases/{name}", env!("CARGO_MANIFEST_DIR"))).expect("the case")
+    };
+    let scenes = [
+        (read("periodic_flow.toml"), vec!["bodies.0.jitter=0.1", "simulation.end_time=0.5"]),
+        (read("block.toml"), vec!["domain.symmetry=[{ axis = \"x\", at = 0.5 }]", "simulation.end_time=0.5"]),
+    ];
+    for (text, set) in &scenes {
+        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        let case = Case::from_toml_str(text, &set).expect("valid case");
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+            pool.install(|| {
+                let mut s = scene::build(&case).expect("build");
+                s.advance_to(case.simulation.end_time).expect("stable");
+                (s.steps(), s.state())
+            })
+        };
+        let (steps1, one) = run(1);
+        let (steps2, two) = run(2);
+        assert!(steps1 > 10, "{set:?}");
+        assert_eq!(steps1, steps2, "{set:?}");
+        assert_eq!(one, two, "{set:?}: 1 and 2 threads differ");
+    }
+}
