@@ -32,10 +32,17 @@ fn every_case_key_is_documented() {
         reference_strain_rate: 1.0,
     }));
     failing.materials[0].pressure_cutoff = Some(-0.01);
+    let periodic = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/periodic_flow.toml"))
+        .expect("case");
+    let mut periodic = Case::from_toml_str(&periodic, &[]).expect("valid");
+    periodic.simulation.dimension = 3;
+    periodic.domain.periodic.z = Some([0.0, 1.0]);
+    periodic.domain.symmetry.push(sph_core::case::SymmetryPlane { axis: sph_core::case::Axis::Z, at: 0.0 });
     let toml = case.to_toml()
         + &failing.to_toml()
         + &Case::from_toml_str(&block, &[]).expect("valid").to_toml()
-        + &Case::from_toml_str(&tillotson, &[]).expect("valid").to_toml();
+        + &Case::from_toml_str(&tillotson, &[]).expect("valid").to_toml()
+        + &periodic.to_toml();
     let mut keys = Vec::new();
     for line in toml.lines() {
         let line = line.trim();

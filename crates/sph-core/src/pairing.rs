@@ -57,13 +57,21 @@ pub fn closest_pair_among<const D: usize>(
             return;
         }
         let v_i = m[i] / th[i].density;
-        for &j in list.of(i) {
-            let k = j as usize;
+        for &entry in list.of(i) {
+            // A mirror image across a symmetry plane is not a particle to pair with.
+            if entry >> crate::boundary::symmetry::MIRROR_SHIFT != 0 {
+                continue;
+            }
+            let (j, k) = (entry, entry as usize);
             if contact.is_some_and(|c| c.separates(body[i], body[k])) {
                 continue;
             }
             let spacing = (0.5 * (v_i + m[k] / th[k].density)).abs().powf(exponent);
-            let ratio = (x[i] - x[k]).norm() / spacing;
+            let d = match &particles.periodic {
+                None => x[i] - x[k],
+                Some(b) => b.image(x[i] - x[k]),
+            };
+            let ratio = d.norm() / spacing;
             if ratio < best.0 || (ratio == best.0 && j < best.1) {
                 *best = (ratio, j);
             }

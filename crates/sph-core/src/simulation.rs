@@ -184,7 +184,12 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         }
         let support = K::SUPPORT * particles.smoothing_length.iter().cloned().fold(0.0, Real::max);
         // The skin only decides when the list is rebuilt, never what the sums add.
-        let search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support);
+        let search = NeighbourSearch::new(support.max(Real::MIN_POSITIVE), settings.skin_fraction * support)
+            .with_periodic(particles.periodic)
+            .with_symmetry(particles.symmetry);
+        if let Some(b) = particles.periodic {
+            particles.position.iter_mut().for_each(|x| b.wrap(x));
+        }
         let order = ParticleOrder::new(smallest_spacing(&particles), settings.reorder_threshold);
         let mut sim = Self {
             particles,
@@ -589,6 +594,15 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             let v = p.velocity[i];
             p.position[i] += v * dt;
         }
+        // Back across a symmetry plane a particle has crossed, reflected (velocity too).
+        if let Some(m) = p.symmetry {
+            parallel::for_each_mut2(&mut p.position, &mut p.velocity, |_, x, v| m.fold(x, v));
+        }
+        // Back into the box across a periodic face: the pair loops see nearest images, the
+        // neighbour grid and the outputs the wrapped positions.
+        if let Some(b) = p.periodic {
+            parallel::for_each_mut(&mut p.position, |_, x| b.wrap(x));
+        }
     }
 
     /// With the viscosity switch, `alpha^{n+1}` of the active particles from the divergence of the
@@ -727,6 +741,31 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
                          simulation.pairing_limit, is {limit}): the lattice has paired (the \
                          tensile instability) or particles passed through each other",
                         c.i, c.j, c.ratio
+                    ),
+                );
+            }
+        }
+        if let Some(b) = p.periodic {
+            // Agreed over the ranks of a split run: the largest radius, and the particle of the
+            // largest h (whose support set it) of smallest id among the ranks that have it.
+            let own = self.search.radius();
+            let radius = collective.map_or(own, |c| c.max(own));
+            if 2.0 * radius >= b.shortest_length() {
+                let slot = (0..p.active)
+                    .filter(|&i| self.counted(i))
+                    .max_by(|&a, &b| p.smoothing_length[a].total_cmp(&p.smoothing_length[b]));
+                let mut particle = slot.map_or(0, |s| self.global_id(s));
+                if let Some(c) = collective {
+                    let key = if own == radius && slot.is_some() { particle as u64 } else { u64::MAX };
+                    particle = c.min_key(key).min(usize::MAX as u64) as usize;
+                }
+                return stop(
+                    particle,
+                    format!(
+                        "the neighbour search radius {radius:e} (the largest kernel support plus the \
+                         skin) has grown past half the shortest periodic length {:e}: a pair would \
+                         meet through two images; this particle has the largest smoothing length",
+                        b.shortest_length()
                     ),
                 );
             }
