@@ -137,6 +137,9 @@ pub struct Rates<const D: usize> {
     pub max_speed2: Real,
     /// Pairwise energy rates `de_i/dt`.
     pub energy: Real,
+    /// The compatible energy equation's work per unit pressure, `sum_j m_j a_ij v_ij . gW`
+    /// ([`crate::terms::CompatibleWork`]).
+    pub pressure_work: Real,
 }
 
 impl<const D: usize> Default for Rates<D> {
@@ -147,6 +150,7 @@ impl<const D: usize> Default for Rates<D> {
             correction: Matrix::<D>::zeros(),
             max_speed2: 0.0,
             energy: 0.0,
+            pressure_work: 0.0,
         }
     }
 }

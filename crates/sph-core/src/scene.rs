@@ -499,6 +499,7 @@ pub fn settings(case: &Case) -> Settings {
         energy: match case.simulation.energy {
             EnergyName::Formulation => EnergyForm::Formulation,
             EnergyName::Symmetric => EnergyForm::Symmetric,
+            EnergyName::Compatible => EnergyForm::Compatible,
         },
         summation_density: case.simulation.density == DensityName::Summation,
         viscosity: match v.model {

@@ -21,6 +21,12 @@ pub enum EnergyForm {
     /// The symmetric conventional form
     /// `de_i/dt = -1/2 sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) : (v_ij (x) gW)`.
     Symmetric,
+    /// The energy equation dual to the formulation's momentum equation (fluids):
+    /// `de_i/dt = P_i sum_j m_j a_ij v_ij . gW` with the momentum equation's own weight `a_ij`
+    /// of `P_i` ([`crate::terms::CompatibleWork`]), integrated with the time-centred pressure.
+    /// The pairs' work is then exactly the kinetic energy they lose (as with
+    /// [`EnergyForm::Symmetric`]), and each particle is paid its own `p dV`.
+    Compatible,
 }
 
 /// Integration settings of a run.

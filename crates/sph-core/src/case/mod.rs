@@ -248,6 +248,8 @@ pub enum EnergyName {
     Formulation,
     /// The symmetric conventional pair form.
     Symmetric,
+    /// The energy equation dual to the formulation's momentum equation (fluids only).
+    Compatible,
 }
 
 /// Density evolution names in case files.

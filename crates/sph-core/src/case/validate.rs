@@ -188,6 +188,12 @@ impl Case {
                 "the symmetric energy equation is for fluids only: use \"formulation\"",
             ));
         }
+        if solid && self.simulation.energy == EnergyName::Compatible {
+            return Err(CaseError::at(
+                "simulation.energy",
+                "the compatible energy equation is for fluids only: use \"formulation\"",
+            ));
+        }
         if !solid && !self.contact.is_empty() {
             // The gas pair loops couple every pair as one continuum; contact would be ignored.
             return Err(CaseError::at(

@@ -25,7 +25,7 @@ use crate::pair::{self, Continuum, Input, PairTerm, Rates};
 use crate::parallel;
 use crate::particles::{permute, Particles, Thermo};
 use crate::settings::{EnergyForm, Settings};
-use crate::terms::{Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
+use crate::terms::{CompatibleWork, Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
 use crate::types::{Real, Vector};
 
 /// The fluid scheme with the rates loop's terms `R` and the force loop's terms `A`.
@@ -71,9 +71,10 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
     };
     let (monaghan, switched) = super::monaghan_terms(settings);
     let symmetric = (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy);
+    let compatible = (settings.energy == EnergyForm::Compatible).then(CompatibleWork::<F>::default);
     let (rates, forces) = ((Divergence::<F>::default(), MaxSpeed), PressureForce::<F>::default());
     let (rate_options, force_options) =
-        ((symmetric, monaghan, switched, settings.conductivity), (monaghan, switched));
+        ((symmetric, compatible, monaghan, switched, settings.conductivity), (monaghan, switched));
     let moving_frame = MovingFrame::<F>::default();
     if PairTerm::<D>::is_on(&rate_options) || PairTerm::<D>::is_on(&force_options) {
         let (rates, forces) = ((rates, rate_options), ((forces, force_options), moving_frame));
@@ -90,6 +91,7 @@ impl<const D: usize> Core<D> {
             density_rate: s.density_rate,
             max_relative_speed: s.max_speed2.sqrt(),
             pair_energy_rate: s.energy,
+            pressure_work: s.pressure_work,
             gradient_gain: 1.0,
         };
     }
@@ -107,7 +109,7 @@ impl<const D: usize> Core<D> {
         let adaptive = self.settings.adaptive_smoothing;
         let vnr = self.settings.viscosity.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
-        let symmetric = self.settings.energy == EnergyForm::Symmetric;
+        let energy = self.settings.energy;
         let courant = self.settings.courant;
         let materials = &self.materials;
         let kin = &self.kinematics;
@@ -133,15 +135,24 @@ impl<const D: usize> Core<D> {
             let div_v =
                 if summed.is_empty() { -k.density_rate / rho_old } else { -(rho - rho_old) / (dt * rho_mid) };
             let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h));
-            let e = if symmetric {
+            let e0 = th.internal_energy;
+            let e = match energy {
                 // The symmetric pair sum already holds the (lagged) pressure work.
-                th.internal_energy + dt * k.pair_energy_rate
-            } else {
-                let kappa = 0.5 * dt * div_v / rho_mid;
-                solve_energy(eos, rho, th.internal_energy, |a, b| {
-                    (th.internal_energy - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate)
-                        / (1.0 + kappa * b)
-                })
+                EnergyForm::Symmetric => e0 + dt * k.pair_energy_rate,
+                // `de = dt s ((p^n + q) / rho_n^2 + (p^{n+1} + q) / rho^2) / 2`.
+                EnergyForm::Compatible => {
+                    let (w0, w1) = (0.5 * dt * k.pressure_work / (rho_old * rho_old), 0.5 * dt * k.pressure_work / (rho * rho));
+                    solve_energy(eos, rho, e0, |a, b| {
+                        (e0 + w0 * (th.pressure + q) + w1 * (a + q) + dt * k.pair_energy_rate) / (1.0 - w1 * b)
+                    })
+                }
+                // `de = -(p_mid + q) div v dt / rho_mid`.
+                EnergyForm::Formulation => {
+                    let kappa = 0.5 * dt * div_v / rho_mid;
+                    solve_energy(eos, rho, e0, |a, b| {
+                        (e0 - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate) / (1.0 + kappa * b)
+                    })
+                }
             };
             let pressure = eos.pressure(rho, e);
             let c = eos.sound_speed(rho, e, pressure);

@@ -43,6 +43,9 @@ pub struct Kinematics {
     pub max_relative_speed: Real,
     /// The energy rate of the pair terms (the symmetric energy equation, viscous heating).
     pub pair_energy_rate: Real,
+    /// The compatible energy equation's work per unit pressure (`de_i/dt = P_i` times this; zero
+    /// unless the run integrates that equation).
+    pub pressure_work: Real,
     /// How much the gradient correction amplifies the kernel gradient (the spectral norm of
     /// `C_i`; 1 without it). The stable step shrinks by its square root.
     pub gradient_gain: Real,

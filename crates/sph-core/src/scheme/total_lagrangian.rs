@@ -355,6 +355,7 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
                 density_rate: 0.0,
                 max_relative_speed: s.max_speed2.sqrt(),
                 pair_energy_rate: s.energy,
+                pressure_work: 0.0,
                 gradient_gain: 1.0,
             };
         };

@@ -7,6 +7,7 @@
 //! | [`VelocityGradient`] | rates | `-sum_j w_ij v_ij (x) gW`, a solid's `rho_i L_i` | [`continuity`] |
 //! | [`MaxSpeed`] | rates | the largest `|v_ij|` within the support, for the stable step | [`max_speed`] |
 //! | [`SymmetricEnergy`] | rates | the symmetric energy equation's pair sum (fluids) | [`symmetric_energy`] |
+//! | [`CompatibleWork`] | rates | the compatible energy equation's `sum_j m_j a_ij v_ij . gW` (fluids) | [`compatible_energy`] |
 //! | [`PressureForce`] | force | `-sum_j m_j (a_ij P_i + b_ij P_j) gW` (fluids) | [`momentum`] |
 //! | [`StressForce`] | force | `sum_j m_j (a_ij T_i + b_ij T_j) gW`, `T = sigma C` (solids) | [`momentum`] |
 //! | [`MovingFrame`] | force | the moving-frame term `-sum_j (m_j/rho_j) v_ij (v_ij . gW)` | [`moving_frame`] |
@@ -22,6 +23,7 @@
 //! in a file of its own; one line in the scheme builder that appends it to the list when the case
 //! asks for it ([`crate::scheme`]); its case key. See ARCHITECTURE.md.
 
+pub mod compatible_energy;
 pub mod continuity;
 pub mod max_speed;
 pub mod momentum;
@@ -29,6 +31,7 @@ pub mod moving_frame;
 pub mod symmetric_energy;
 pub mod xsph;
 
+pub use compatible_energy::CompatibleWork;
 pub use continuity::{Divergence, VelocityGradient};
 pub use max_speed::MaxSpeed;
 pub use momentum::{PressureForce, StressForce};
