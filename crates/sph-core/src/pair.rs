@@ -101,6 +101,10 @@ pub struct Input<'a, const D: usize> {
     /// Half the step: the rates loops place the pairs at `x_ij - v_ij half_dt`, and the force
     /// loop's hourglass term evaluates its rate there.
     pub half_dt: Real,
+    /// The velocities at the force loop's time, `v^{n+1/2} + a^n dt/2` (the leapfrog's
+    /// prediction of `v^{n+1}`), which the artificial viscosity's force reads where the scheme
+    /// gives them (fluids; empty elsewhere: then [`Pair::v_ij`]).
+    pub predicted: &'a [Vector<D>],
 }
 
 impl<'a, const D: usize> Input<'a, D> {
@@ -119,6 +123,7 @@ impl<'a, const D: usize> Input<'a, D> {
             artificial: &[],
             alpha: &particles.viscosity_alpha,
             half_dt,
+            predicted: &[],
         }
     }
 }

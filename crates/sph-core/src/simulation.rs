@@ -144,7 +144,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
             build_scheme::<D, K, F>(&particles, materials, strength, contact, state, reference, &settings);
         let mut sim = Self::around(particles, scheme, walls, settings, h_cap);
         // The rates first: they find the gradient correction the forces use.
-        sim.scheme.rates(&sim.particles, sim.search.list(), 0.0);
+        sim.scheme.rates(&sim.particles, sim.search.list(), 0.0, &sim.h_cap);
         sim.forces(0.0);
         sim.next_dt = sim.scheme.start_step(&sim.particles);
         sim.initial_dt = sim.next_dt;
@@ -528,7 +528,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.scheme.before_kick(&self.particles, kick);
         self.kick_and_drift(kick, dt);
         self.update_list();
-        self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
+        self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt, &self.h_cap);
         self.next_dt = self.scheme.update(&mut self.particles, dt, &self.h_cap);
         if let Some(d) = &self.domain {
             let stable = self.scheme.stable_steps();

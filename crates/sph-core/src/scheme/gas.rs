@@ -49,6 +49,12 @@ struct Core<const D: usize> {
     /// The summation densities at the step's new positions (empty unless the case asks for
     /// them); written by the rates stage and read by the update of the same step.
     summed: Vec<Real>,
+    /// The predicted velocities `v^{n+1/2} + a^n dt/2` of every particle that the viscosity's
+    /// force reads (empty without a pairwise viscosity); written by the forces stage.
+    predicted: Vec<Vector<D>>,
+    /// `h^{n+1/2}` of every particle for the rates loop, where the summation density gives
+    /// `h^{n+1}` before it (empty otherwise); written by the rates stage.
+    midpoint_h: Vec<Real>,
 }
 
 /// Builds the fluid scheme of `settings` for `active` evolving particles. Each loop's term list
@@ -68,6 +74,8 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         kinematics: vec![Kinematics::default(); active],
         stable_dt: vec![Real::INFINITY; active],
         summed: if settings.summation_density { vec![0.0; active] } else { Vec::new() },
+        predicted: Vec::new(),
+        midpoint_h: Vec::new(),
     };
     let (monaghan, switched) = super::monaghan_terms(settings);
     let symmetric = (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy);
@@ -198,7 +206,11 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         // The rates (and the summation density, at the same depth) and the forces, and the drift
         // loop ahead of them where it runs. The pairwise energy terms (conductivity, symmetric
         // energy, Monaghan's heating) are in the rates loop and add no depth.
-        2 + usize::from(self.core.settings.xsph.is_some())
+        // With the summation density and adaptive smoothing, the rates loop reads the neighbours'
+        // `h^{n+1}` from their summation density: one loop deeper.
+        let settings = &self.core.settings;
+        2 + usize::from(settings.xsph.is_some())
+            + usize::from(settings.summation_density && settings.adaptive_smoothing.is_some())
     }
 
     fn drift(&mut self, particles: &Particles<D>, list: &NeighbourList, out: &mut [Vector<D>]) -> bool {
@@ -207,13 +219,32 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         true
     }
 
-    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, h_cap: &[Real]) {
         let input = Input::of(particles, half_dt);
-        let out = &mut self.core.kinematics[..];
-        pair::rates::<D, K, _, _, _>(&input, list, &Continuum, &self.rates, out, &Core::<D>::collect);
-        if !self.core.summed.is_empty() {
-            crate::summation::summation_density_of::<D, K>(&input, list, &mut self.core.summed);
+        let core = &mut self.core;
+        if !core.summed.is_empty() {
+            crate::summation::summation_density_of::<D, K>(&input, list, &mut core.summed);
         }
+        let mut midpoint = std::mem::take(&mut core.midpoint_h);
+        let input = match core.settings.adaptive_smoothing {
+            Some(eta) if !core.summed.is_empty() => {
+                // The summation density gives `h^{n+1}` now: the half step's pairs take
+                // `h^{n+1/2}`, as the force loops at the two ends of the step take `h^n` and
+                // `h^{n+1}`. (With `h^n` the compatible energy of the 2D Sedov blast drifted at
+                // first order in the step, +1.1% at Courant number 0.3.)
+                let (m, h, summed) = (&particles.mass, &particles.smoothing_length, &core.summed);
+                midpoint.clear();
+                midpoint.extend(h.iter().enumerate().map(|(i, &hi)| match summed.get(i) {
+                    Some(&rho) => 0.5 * (hi + super::adapted_smoothing_length::<D>(eta, m[i], rho, h_cap[i])),
+                    None => hi,
+                }));
+                Input { h: &midpoint, ..input }
+            }
+            _ => input,
+        };
+        let out = &mut core.kinematics[..];
+        pair::rates::<D, K, _, _, _>(&input, list, &Continuum, &self.rates, out, &Core::<D>::collect);
+        core.midpoint_h = midpoint;
     }
 
     fn kinematics(&self) -> &[Kinematics] {
@@ -232,8 +263,18 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         half_dt: Real,
         out: &mut [Vector<D>],
     ) {
-        let input = Input::of(particles, half_dt);
+        let mut predicted = std::mem::take(&mut self.core.predicted);
+        if self.core.settings.viscosity.monaghan().is_some() {
+            // `out` holds `a^n` until the loop overwrites it.
+            predicted.clear();
+            predicted.extend(particles.velocity.iter().enumerate().map(|(i, v)| match out.get(i) {
+                Some(a) => v + a * half_dt,
+                None => *v,
+            }));
+        }
+        let input = Input { predicted: &predicted, ..Input::of(particles, half_dt) };
         pair::forces::<D, K, _, _>(&input, list, &Continuum, &self.forces, out);
+        self.core.predicted = predicted;
     }
 
     fn start_step(&mut self, particles: &Particles<D>) -> Real {

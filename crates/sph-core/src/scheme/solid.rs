@@ -364,7 +364,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         true
     }
 
-    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, _h_cap: &[Real]) {
         let input = Input::of(particles, half_dt);
         let core = &mut self.core;
         let corrected = core.settings.gradient_correction;

@@ -346,7 +346,7 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
         true
     }
 
-    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, _h_cap: &[Real]) {
         // The current configuration's terms: the largest relative speed, viscous heating.
         let input = Input::of(particles, half_dt);
         let core = &mut self.core;

@@ -44,22 +44,28 @@ impl Monaghan {
 }
 
 impl Monaghan {
-    /// `Pi_ij` of a pair from the two particles' states (mean sound speed and density).
+    /// `Pi_ij` of a pair from the two particles' states (mean sound speed and density) and the
+    /// relative velocity `v_ij`.
     #[inline(always)]
-    fn pair_pi<const D: usize>(&self, own: &Own<D>, input: &Input<'_, D>, pair: &Pair<D>) -> Real {
+    fn pair_pi<const D: usize>(&self, own: &Own<D>, input: &Input<'_, D>, pair: &Pair<D>, v_ij: &Vector<D>) -> Real {
         let (ti, tj) = (own.thermo, input.thermo[pair.j]);
         let c = 0.5 * (ti.sound_speed + tj.sound_speed);
-        self.pi(pair.v_ij.dot(&pair.x_ij), pair.r2, pair.h_ij, c, 0.5 * (ti.density + tj.density))
+        self.pi(v_ij.dot(&pair.x_ij), pair.r2, pair.h_ij, c, 0.5 * (ti.density + tj.density))
     }
 }
 
 /// The viscous heating `1/2 sum_j m_j Pi_ij v_ij . gW` (at the half step) and the viscous force
-/// `-sum_j m_j Pi_ij gW`, over the pairs coupled as one continuum.
+/// `-sum_j m_j Pi_ij gW`, over the pairs coupled as one continuum. The force's `Pi_ij` is taken
+/// at the force's time, with the predicted velocities of [`Input::predicted`] where the scheme
+/// gives them: the kinetic energy a step loses is then the mean of the `Pi_ij` at its two ends,
+/// to second order the half step's `Pi_ij` that heats. With the half-step velocities in the
+/// force instead (one half step late), the 2D Sedov blast lost energy at first order in the
+/// step (docs/validation.md, "Sedov-Taylor").
 impl<const D: usize> PairTerm<D> for Monaghan {
     #[inline(always)]
     fn rates<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Rates<D>) {
         if pair.coupled {
-            let pi = self.pair_pi(own, input, pair);
+            let pi = self.pair_pi(own, input, pair, &pair.v_ij);
             sum.energy += 0.5 * input.m[pair.j] * pi * pair.v_ij.dot(&pair.g);
         }
     }
@@ -67,7 +73,9 @@ impl<const D: usize> PairTerm<D> for Monaghan {
     #[inline(always)]
     fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
         if pair.coupled {
-            *sum -= pair.g * (input.m[pair.j] * self.pair_pi(own, input, pair));
+            let p = input.predicted;
+            let v_ij = if p.is_empty() { pair.v_ij } else { p[own.i] - p[pair.j] };
+            *sum -= pair.g * (input.m[pair.j] * self.pair_pi(own, input, pair, &v_ij));
         }
     }
 }
