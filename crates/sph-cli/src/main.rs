@@ -502,6 +502,10 @@ fn report(
                 }
                 monitor.log.line(&line);
             }
+            if let Some(line) = summary.energy_warning() {
+                eprintln!("{line}");
+                monitor.log.line(&line);
+            }
             ExitCode::SUCCESS
         }
         Err(e @ (RunError::Case(_) | RunError::Directory(_))) => {

@@ -111,7 +111,16 @@ pub struct Summary {
     pub list_builds: u64,
     /// Re-sorts of the particles by cell during this invocation's steps.
     pub particle_sorts: u64,
+    /// Whether nothing outside the evolving particles does work (the boundary particles are at
+    /// rest), so that the total energy should be kept: then a drift beyond
+    /// [`ENERGY_DRIFT_WARNING`] is worth a warning.
+    pub closed: bool,
 }
+
+/// The energy drift above which the summary warns, in a run where nothing outside the particles
+/// does work: the energy-conserving numerics keep the measured blasts and tubes within 0.5%, and
+/// a drift of a few percent means the energy equation or the step is wrong for the scene.
+pub const ENERGY_DRIFT_WARNING: f64 = 0.02;
 
 impl Summary {
     /// Particle-steps per second of stepping (set-up and output not counted).
@@ -127,6 +136,21 @@ impl Summary {
     /// Relative total-energy change over the run.
     pub fn energy_drift(&self) -> f64 {
         (self.energy.1 - self.energy.0) / self.energy.0.abs().max(1e-300)
+    }
+
+    /// The warning for a run whose total energy drifted by more than [`ENERGY_DRIFT_WARNING`]
+    /// though nothing outside its particles did work; `None` otherwise.
+    pub fn energy_warning(&self) -> Option<String> {
+        let drift = self.energy_drift();
+        (self.closed && drift.abs() > ENERGY_DRIFT_WARNING).then(|| {
+            format!(
+                "warning: the total energy changed by {:+.1}% over the run, though nothing outside the \
+                 particles did work: the energy equation does not keep it here (simulation.energy = \
+                 \"compatible\" does, with the summation density in multi-D gas; docs/cases.md) or \
+                 the step is too long (lower simulation.courant)",
+                100.0 * drift
+            )
+        })
     }
 }
 
@@ -457,6 +481,7 @@ fn drive(
         restarts: output.restarts,
         list_builds: solver.list_builds() - first_builds,
         particle_sorts: solver.particle_sorts() - first_sorts,
+        closed: solver.closed(),
     })
 }
 

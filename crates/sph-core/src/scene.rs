@@ -95,6 +95,12 @@ pub trait Solver: Send {
     fn row_lengths(&self) -> Vec<u32>;
     /// The energy guard in force, if any.
     fn energy_guard(&self) -> Option<crate::settings::EnergyGuard>;
+    /// Whether nothing outside the evolving particles does work on them (every boundary
+    /// particle at rest; rigid walls are conservative), so that the total energy should be kept.
+    /// By default: where the energy guard is in force (a split run's).
+    fn closed(&self) -> bool {
+        self.energy_guard().is_some()
+    }
     /// The largest kernel support `K h` of the particles.
     fn largest_support(&self) -> Real;
     /// How many pair loops a step chains ([`crate::scheme::Scheme::chained_loops`]): a particle's
@@ -216,6 +222,10 @@ impl<const D: usize, K: Kernel, F: Discretisation> Solver for Simulation<D, K, F
     }
     fn energy_guard(&self) -> Option<crate::settings::EnergyGuard> {
         Simulation::energy_guard(self)
+    }
+    fn closed(&self) -> bool {
+        let p = self.particles();
+        p.velocity[p.active..].iter().all(|v| v.norm_squared() == 0.0)
     }
     fn largest_support(&self) -> Real {
         K::SUPPORT * self.particles().smoothing_length.iter().cloned().fold(0.0, Real::max)
@@ -541,6 +551,10 @@ pub fn settings(case: &Case) -> Settings {
             .rereference_strain
             .unwrap_or(crate::settings::DEFAULT_REREFERENCE_STRAIN),
         pairing_limit: (case.simulation.pairing_limit > 0.0).then_some(case.simulation.pairing_limit),
+        smoothing_length_growth: case
+            .simulation
+            .smoothing_length_growth
+            .unwrap_or(crate::settings::DEFAULT_SMOOTHING_LENGTH_GROWTH),
         viscosity_switch: (v.switch == ViscositySwitchName::MorrisMonaghan).then_some(MorrisMonaghan {
             alpha_min: v.alpha_min,
             alpha_max: v.alpha,

@@ -47,9 +47,13 @@ pub struct Settings {
     /// choice of the default is in docs/performance.md).
     pub skin_fraction: Real,
     /// `Some(eta)`: adapt each active particle's smoothing length to its density,
-    /// `h = eta (m / rho)^(1/D)`, capped at [`crate::simulation::MAX_SMOOTHING_GROWTH`] times its initial value;
-    /// `None`: keep the initial `h` (the paper's assumption).
+    /// `h = eta (m / rho)^(1/D)`, capped at [`Settings::smoothing_length_growth`] times its
+    /// initial value; `None`: keep the initial `h` (the paper's assumption).
     pub adaptive_smoothing: Option<Real>,
+    /// The cap on an adaptive `h` over its initial value (default
+    /// [`DEFAULT_SMOOTHING_LENGTH_GROWTH`]). Where the gas empties (a blast's centre),
+    /// a capped `h` reaches too few neighbours and the particles there pair.
+    pub smoothing_length_growth: Real,
     /// Monaghan's artificial stress against the tensile instability (solid scenes); `None`: off.
     pub artificial_stress: Option<ArtificialStress>,
     /// `Some(f)`: stop the run as unstable once the total energy has grown by more than `f`
@@ -80,6 +84,12 @@ pub struct Settings {
     /// depends on it: the sums are the same bit for bit in any storage order.
     pub reorder_threshold: Real,
 }
+
+/// The default cap on an adaptive smoothing length, relative to its initial value
+/// ([`Settings::smoothing_length_growth`]). Without a cap a particle that escapes into vacuum
+/// grows an unbounded `h`, and since the neighbour grid is sized by the largest `h`, every
+/// particle would then search the whole domain (an O(N^2) step).
+pub const DEFAULT_SMOOTHING_LENGTH_GROWTH: Real = 3.0;
 
 /// The default of [`Settings::reorder_threshold`] (its measurement is in docs/performance.md).
 pub const DEFAULT_REORDER_THRESHOLD: Real = 0.1;
@@ -117,6 +127,7 @@ impl Default for Settings {
             viscosity: Viscosity::VonNeumannRichtmyer(VonNeumannRichtmyer::default()),
             skin_fraction: 0.2,
             adaptive_smoothing: None,
+            smoothing_length_growth: DEFAULT_SMOOTHING_LENGTH_GROWTH,
             artificial_stress: None,
             energy_growth_limit: Some(DEFAULT_ENERGY_GROWTH_LIMIT),
             gradient_correction: false,

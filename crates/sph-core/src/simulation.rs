@@ -134,7 +134,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         // Boundary particles keep their h; their cap is that h.
         let active = particles.active;
         let h_cap = (particles.smoothing_length.iter().enumerate())
-            .map(|(i, &h)| if i < active { MAX_SMOOTHING_GROWTH * h } else { h })
+            .map(|(i, &h)| if i < active { settings.smoothing_length_growth * h } else { h })
             .collect();
         let deviatoric = deviatoric.filter(|s| s.len() == n).unwrap_or_else(|| vec![Tensor::zeros(); n]);
         let state =
@@ -770,10 +770,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 /// A stable step below this fraction of the first one stops the run as unstable.
 pub const DT_COLLAPSE: Real = 1e-6;
 
-/// The cap on an adaptive smoothing length, relative to its initial value. Without it a particle
-/// that escapes into vacuum grows an unbounded `h`, and since the neighbour grid is sized by the
-/// largest `h`, every particle would then search the whole domain (an O(N^2) step).
-pub const MAX_SMOOTHING_GROWTH: Real = 3.0;
 
 /// Builds the scheme of a scene: a solid's where the scene carries a solid state, a fluid's
 /// otherwise.

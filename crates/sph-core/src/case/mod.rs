@@ -152,6 +152,10 @@ pub struct SimulationSection {
     /// [`crate::settings::DEFAULT_REREFERENCE_STRAIN`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rereference_strain: Option<Real>,
+    /// The cap on an adaptive smoothing length over its initial value (default
+    /// [`crate::settings::DEFAULT_SMOOTHING_LENGTH_GROWTH`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothing_length_growth: Option<Real>,
     /// Stop the run (exit 3) once two particles are closer than this fraction of their local
     /// spacing (`0`, the default, turns it off; see `sph_core::pairing`).
     #[serde(default)]

@@ -110,6 +110,14 @@ impl Case {
     fn validate_options(&self) -> Result<(), CaseError> {
         let solid = self.materials.iter().any(|m| m.strength.is_some());
         self.validate_total_lagrangian(solid)?;
+        if let Some(growth) = self.simulation.smoothing_length_growth {
+            if !(growth >= 1.0 && growth.is_finite()) {
+                return Err(CaseError::at(
+                    "simulation.smoothing_length_growth",
+                    format!("must be a factor of at least 1 (the initial h), not {growth}"),
+                ));
+            }
+        }
         let pairing = self.simulation.pairing_limit;
         if !(0.0..1.0).contains(&pairing) {
             return Err(CaseError::at(
