@@ -237,7 +237,7 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
         let pieces = interleaved_pieces(
             &mut stepped,
             rounds,
-            &mut |s: &Sim| rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt()),
+            &mut |s: &Sim| rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt(), &[]),
             &mut |s: &Sim| {
                 let half_dt = 0.5 * s.last_dt();
                 forces_scheme.forces(s.particles(), s.neighbours().list(), half_dt, &mut acceleration)
@@ -268,7 +268,7 @@ fn breakdown_solid(c: &mut Criterion, name: &str, case: &Case, settle: u64, seco
     let mut scheme = sim.scheme().boxed_clone();
     let mut acceleration = vec![Vector::<2>::zeros(); active];
     group.bench_function("kinematics", |b| {
-        b.iter(|| scheme.rates(sim.particles(), sim.neighbours().list(), half_dt))
+        b.iter(|| scheme.rates(sim.particles(), sim.neighbours().list(), half_dt, &[]))
     });
     group.bench_function("forces", |b| {
         b.iter(|| scheme.forces(sim.particles(), sim.neighbours().list(), half_dt, &mut acceleration))
@@ -304,7 +304,7 @@ fn breakdown_gas<const D: usize>(
         let pieces = interleaved_pieces(
             &mut stepped,
             rounds,
-            &mut |s: &Sim<D>| rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt()),
+            &mut |s: &Sim<D>| rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt(), &[]),
             &mut |s: &Sim<D>| {
                 forces_scheme.forces(s.particles(), s.neighbours().list(), 0.0, &mut acceleration)
             },
@@ -334,7 +334,7 @@ fn breakdown_gas<const D: usize>(
     let mut scheme = sim.scheme().boxed_clone();
     let mut acceleration = vec![Vector::<D>::zeros(); active];
     group.bench_function("kinematics", |b| {
-        b.iter(|| scheme.rates(sim.particles(), sim.neighbours().list(), half_dt))
+        b.iter(|| scheme.rates(sim.particles(), sim.neighbours().list(), half_dt, &[]))
     });
     group.bench_function("forces", |b| {
         b.iter(|| scheme.forces(sim.particles(), sim.neighbours().list(), 0.0, &mut acceleration))

@@ -58,7 +58,7 @@ fn time<const D: usize>(sim: &mut Simulation<D, CubicSpline, Conventional>) -> (
     let mut acceleration = vec![sph_core::types::Vector::<D>::zeros(); sim.particles().active];
     let t = Instant::now();
     for _ in 0..3 {
-        scheme.rates(sim.particles(), sim.neighbours().list(), 0.5 * sim.last_dt());
+        scheme.rates(sim.particles(), sim.neighbours().list(), 0.5 * sim.last_dt(), &[]);
         scheme.forces(sim.particles(), sim.neighbours().list(), 0.0, &mut acceleration);
     }
     (step, t.elapsed().as_secs_f64() / 3.0)

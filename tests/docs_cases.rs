@@ -8,6 +8,7 @@ fn every_case_key_is_documented() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/sod.toml")).expect("case");
     let mut case = Case::from_toml_str(&text, &[]).expect("valid");
     case.simulation.max_steps = Some(10);
+    case.simulation.smoothing_length_growth = Some(3.0);
     case.output.directory = Some(RelativePath::new("out/x").expect("a relative path"));
     case.output.interval = Some(0.1);
     case.bodies[0].spacing = Some(0.01);

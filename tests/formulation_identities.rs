@@ -47,7 +47,7 @@ fn rates<F: Discretisation>(p: &Particles<2>) -> (Vec<Kinematics>, Vec<Vector<2>
     // The fluid scheme's own pair loops (the default settings add no pair term).
     let materials = vec![Eos::IdealGas(IdealGas { gamma: 1.4 })];
     let mut scheme = gas::build::<2, CubicSpline, F>(materials, &Settings::default(), p.active);
-    scheme.rates(p, search.list(), 0.0);
+    scheme.rates(p, search.list(), 0.0, &[]);
     let mut a = vec![Vector::<2>::zeros(); p.active];
     scheme.forces(p, search.list(), 0.0, &mut a);
     (scheme.kinematics().to_vec(), a)

@@ -26,7 +26,7 @@ pub fn gas<const D: usize, F: Discretisation>(
 ) -> (Vec<Kinematics>, Vec<Vector<D>>) {
     let materials = vec![Eos::IdealGas(IdealGas { gamma: 1.4 })];
     let mut scheme = gas::build::<D, CubicSpline, F>(materials, settings, p.active);
-    scheme.rates(p, list, 0.0);
+    scheme.rates(p, list, 0.0, &[]);
     let mut a = vec![Vector::<D>::zeros(); p.active];
     scheme.forces(p, list, 0.0, &mut a);
     (scheme.kinematics().to_vec(), a)
@@ -53,7 +53,7 @@ pub fn solid<const D: usize, F: Discretisation>(
         reference: p.position.clone(),
     };
     let mut scheme = solid::build::<D, CubicSpline, F>(setup, settings, n);
-    scheme.rates(p, list, 0.0);
+    scheme.rates(p, list, 0.0, &[]);
     let mut a = vec![Vector::<D>::zeros(); p.active];
     scheme.forces(p, list, 0.0, &mut a);
     (scheme.kinematics().to_vec(), a)

@@ -149,6 +149,7 @@ const BAD: [(&str, &str); 17] = [
     ("simulation.hourglass=0.5", "simulation.hourglass"),
     ("simulation.hourglass=-0.5", "simulation.hourglass"),
     ("simulation.hourglass_stiffness=1", "simulation.hourglass_stiffness"),
+    ("simulation.smoothing_length_growth=0.5", "simulation.smoothing_length_growth"),
 ];
 
 #[test]

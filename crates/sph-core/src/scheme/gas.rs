@@ -235,7 +235,10 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
                 let (m, h, summed) = (&particles.mass, &particles.smoothing_length, &core.summed);
                 midpoint.clear();
                 midpoint.extend(h.iter().enumerate().map(|(i, &hi)| match summed.get(i) {
-                    Some(&rho) => 0.5 * (hi + super::adapted_smoothing_length::<D>(eta, m[i], rho, h_cap[i])),
+                    Some(&rho) => {
+                        let cap = h_cap.get(i).copied().unwrap_or(Real::INFINITY);
+                        0.5 * (hi + super::adapted_smoothing_length::<D>(eta, m[i], rho, cap))
+                    }
                     None => hi,
                 }));
                 Input { h: &midpoint, ..input }

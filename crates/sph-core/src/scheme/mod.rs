@@ -79,7 +79,7 @@ pub trait Scheme<const D: usize>: Send + Sync {
     /// The first pair loop, at the half step `half_dt` before the current positions (and the
     /// heating loop where a term needs one). `h_cap` caps the smoothing lengths, for a scheme
     /// that knows `h^{n+1}` before this loop (a fluid with the summation density and adaptive
-    /// smoothing, whose loop then takes `h^{n+1/2}`).
+    /// smoothing, whose loop then takes `h^{n+1/2}`; empty: no cap).
     fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, h_cap: &[Real]);
 
     /// What the last [`Scheme::rates`] found for particle `i < evolving`.
