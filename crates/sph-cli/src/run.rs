@@ -517,8 +517,11 @@ fn restart_due(output: &OutputSection, t: f64, previous: f64, last: bool) -> boo
 fn pairing_warning(c: &ClosestPair, time: f64) -> String {
     format!(
         "warning: at t = {}, particles {} and {} are {:.2} of their local spacing apart (the lattice \
-         is pairing, the tensile instability, or particles passed through each other); history.csv's \
-         closest_pair follows it, and simulation.pairing_limit stops a run there",
+         is pairing, the tensile instability, or particles passed through each other: in a gas, \
+         Monaghan's pairwise viscosity, viscosity.model = \"monaghan\", or simulation.xsph = 0.5 \
+         keep particles from streaming through each other; in a solid in tension, \
+         [artificial_stress]); history.csv's closest_pair follows it, and \
+         simulation.pairing_limit stops a run there",
         format::number(time),
         c.i,
         c.j,

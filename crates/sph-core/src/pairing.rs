@@ -1,9 +1,17 @@
-//! The closest pair of particles, the symptom of the tensile instability: on a lattice under
-//! uniform strain the distance between neighbours stays near their local spacing
-//! `((m_i / rho_i + m_j / rho_j) / 2)^(1/D)`; pairing (particles clumping in tension) or
-//! particles passing through each other drives it towards 0. `history.csv` records it at every
-//! output time (`closest_pair`), the command line warns once when it falls below
+//! The closest pair of particles, the symptom of the tensile instability: on a lattice the
+//! distance between neighbours stays near their local spacing; pairing (particles clumping in
+//! tension) or particles passing through each other drives it towards 0. `history.csv` records
+//! it at every output time (`closest_pair`), the command line warns once when it falls below
 //! [`PAIRING_WARNING`], and `simulation.pairing_limit` makes the instability detector stop there.
+//!
+//! A pair's distance is measured against the smallest of its isotropic spacing
+//! `((m_i / rho_i + m_j / rho_j) / 2)^(1/D)` and each particle's distance to its second-nearest
+//! neighbour. A lattice compressed along one direction only (behind a plane shock: density 4
+//! gives neighbours a quarter spacing apart along the normal, half the isotropic spacing) keeps
+//! two neighbours at that distance, so it reads 1 and not 0.5; so does the last particle before a
+//! density jump that the summation density smooths (whose `m / rho` is not its spacing). A pair
+//! that has clumped, or two particles that pass through each other, are close against their
+//! other neighbours too, and read as before. The measure is never below the isotropic one.
 //!
 //! Pairs of two bodies that meet through contact are left out: their gap is the contact
 //! force's business, not the lattice's.
@@ -51,6 +59,25 @@ pub fn closest_pair_among<const D: usize>(
 ) -> Option<ClosestPair> {
     let (x, m, th, body) = (&particles.position, &particles.mass, &particles.thermo, &particles.body);
     let exponent = 1.0 / D as Real;
+    let coupled = |i: usize, k: usize| !contact.is_some_and(|c| c.separates(body[i], body[k]));
+    // Each row's distance to its second-nearest neighbour (infinite where it has fewer than two).
+    let mut second = vec![Real::INFINITY; list.rows()];
+    parallel::for_each_mut(&mut second, |i, d2| {
+        let (mut first, mut next) = (Real::INFINITY, Real::INFINITY);
+        for &j in list.of(i) {
+            let k = j as usize;
+            if coupled(i, k) {
+                let d = (x[i] - x[k]).norm();
+                if d < first {
+                    (first, next) = (d, first);
+                } else if d < next {
+                    next = d;
+                }
+            }
+        }
+        *d2 = next;
+    });
+    let second_of = |k: usize| second.get(k).copied().unwrap_or(Real::INFINITY);
     let mut rows = vec![(Real::INFINITY, 0u32); list.rows()];
     parallel::for_each_mut(&mut rows, |i, best| {
         if !rows_counted.is_empty() && !rows_counted[i] {
@@ -59,10 +86,11 @@ pub fn closest_pair_among<const D: usize>(
         let v_i = m[i] / th[i].density;
         for &j in list.of(i) {
             let k = j as usize;
-            if contact.is_some_and(|c| c.separates(body[i], body[k])) {
+            if !coupled(i, k) {
                 continue;
             }
-            let spacing = (0.5 * (v_i + m[k] / th[k].density)).abs().powf(exponent);
+            let isotropic = (0.5 * (v_i + m[k] / th[k].density)).abs().powf(exponent);
+            let spacing = isotropic.min(second[i]).min(second_of(k));
             let ratio = (x[i] - x[k]).norm() / spacing;
             if ratio < best.0 || (ratio == best.0 && j < best.1) {
                 *best = (ratio, j);
@@ -104,5 +132,28 @@ mod tests {
         let c = closest_pair(&p, search.list(), None).unwrap();
         assert_eq!((c.i, c.j), (5, 6));
         assert!((c.ratio - 0.25).abs() < 1e-12, "{}", c.ratio);
+    }
+
+    /// A lattice compressed to a quarter of its spacing along x only (a plane shock's density 4)
+    /// has not paired: it reads 1, where against the isotropic spacing it would read 0.5.
+    #[test]
+    fn a_lattice_compressed_along_one_direction_has_not_paired() {
+        let mut p = Particles::<2>::default();
+        for k in 0..100 {
+            let (a, b) = ((k % 10) as Real, (k / 10) as Real);
+            p.position.push(Vector::<2>::new(0.25 * a, b));
+            p.velocity.push(Vector::<2>::zeros());
+            p.acceleration.push(Vector::<2>::zeros());
+            p.mass.push(1.0);
+            p.smoothing_length.push(1.3);
+            p.thermo.push(Thermo { density: 4.0, ..Thermo::default() });
+            p.body.push(0);
+            p.material.push(0);
+        }
+        p.active = 100;
+        let mut search = NeighbourSearch::new(2.6, 0.0);
+        search.build(&p.position, 100);
+        let c = closest_pair(&p, search.list(), None).unwrap();
+        assert!((c.ratio - 1.0).abs() < 1e-12, "{}", c.ratio);
     }
 }
