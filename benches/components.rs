@@ -304,7 +304,9 @@ fn breakdown_gas<const D: usize>(
         let pieces = interleaved_pieces(
             &mut stepped,
             rounds,
-            &mut |s: &Sim<D>| rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt(), &[]),
+            &mut |s: &Sim<D>| {
+                rates_scheme.rates(s.particles(), s.neighbours().list(), 0.5 * s.last_dt(), &[])
+            },
             &mut |s: &Sim<D>| {
                 forces_scheme.forces(s.particles(), s.neighbours().list(), 0.0, &mut acceleration)
             },

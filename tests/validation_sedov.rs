@@ -44,7 +44,8 @@ fn blast(case: &str, overrides: &[&str]) -> Blast {
     let e1 = solver.diagnostics().total_energy();
     let closest_pair = solver.closest_pair().map_or(f64::INFINITY, |c| c.ratio);
     let state = solver.state();
-    let exact = Sedov::new(Geometry::of_dimension(dimension).expect("1 to 3"), gamma, 1.0, 1.0).expect("exact");
+    let exact =
+        Sedov::new(Geometry::of_dimension(dimension).expect("1 to 3"), gamma, 1.0, 1.0).expect("exact");
     let width = 0.5 * dx;
     let bins = (0.5 / width).ceil() as usize;
     let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
@@ -57,8 +58,10 @@ fn blast(case: &str, overrides: &[&str]) -> Blast {
             count[k] += 1;
         }
     }
-    let binned: Vec<f64> = sum.iter().zip(&count).map(|(s, &n)| if n > 0 { s / n as f64 } else { 0.0 }).collect();
-    let (k, peak) = binned.iter().enumerate().fold((0, 0.0), |best, (k, &b)| if b > best.1 { (k, b) } else { best });
+    let binned: Vec<f64> =
+        sum.iter().zip(&count).map(|(s, &n)| if n > 0 { s / n as f64 } else { 0.0 }).collect();
+    let (k, peak) =
+        binned.iter().enumerate().fold((0, 0.0), |best, (k, &b)| if b > best.1 { (k, b) } else { best });
     let radius = (k as f64 + 0.5) * width;
     Blast {
         radius_error: radius / exact.shock_radius(t) - 1.0,

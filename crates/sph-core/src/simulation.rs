@@ -770,7 +770,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 /// A stable step below this fraction of the first one stops the run as unstable.
 pub const DT_COLLAPSE: Real = 1e-6;
 
-
 /// Builds the scheme of a scene: a solid's where the scene carries a solid state, a fluid's
 /// otherwise.
 fn build_scheme<const D: usize, K: Kernel, F: Discretisation>(

@@ -149,16 +149,21 @@ impl<const D: usize> Core<D> {
                 EnergyForm::Symmetric => e0 + dt * k.pair_energy_rate,
                 // `de = dt s ((p^n + q) / rho_n^2 + (p^{n+1} + q) / rho^2) / 2`.
                 EnergyForm::Compatible => {
-                    let (w0, w1) = (0.5 * dt * k.pressure_work / (rho_old * rho_old), 0.5 * dt * k.pressure_work / (rho * rho));
+                    let (w0, w1) = (
+                        0.5 * dt * k.pressure_work / (rho_old * rho_old),
+                        0.5 * dt * k.pressure_work / (rho * rho),
+                    );
                     solve_energy(eos, rho, e0, |a, b| {
-                        (e0 + w0 * (th.pressure + q) + w1 * (a + q) + dt * k.pair_energy_rate) / (1.0 - w1 * b)
+                        (e0 + w0 * (th.pressure + q) + w1 * (a + q) + dt * k.pair_energy_rate)
+                            / (1.0 - w1 * b)
                     })
                 }
                 // `de = -(p_mid + q) div v dt / rho_mid`.
                 EnergyForm::Formulation => {
                     let kappa = 0.5 * dt * div_v / rho_mid;
                     solve_energy(eos, rho, e0, |a, b| {
-                        (e0 - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate) / (1.0 + kappa * b)
+                        (e0 - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate)
+                            / (1.0 + kappa * b)
                     })
                 }
             };

@@ -47,7 +47,13 @@ impl Monaghan {
     /// `Pi_ij` of a pair from the two particles' states (mean sound speed and density) and the
     /// relative velocity `v_ij`.
     #[inline(always)]
-    fn pair_pi<const D: usize>(&self, own: &Own<D>, input: &Input<'_, D>, pair: &Pair<D>, v_ij: &Vector<D>) -> Real {
+    fn pair_pi<const D: usize>(
+        &self,
+        own: &Own<D>,
+        input: &Input<'_, D>,
+        pair: &Pair<D>,
+        v_ij: &Vector<D>,
+    ) -> Real {
         let (ti, tj) = (own.thermo, input.thermo[pair.j]);
         let c = 0.5 * (ti.sound_speed + tj.sound_speed);
         self.pi(v_ij.dot(&pair.x_ij), pair.r2, pair.h_ij, c, 0.5 * (ti.density + tj.density))
