@@ -131,7 +131,7 @@ fn an_energy_blow_up_exits_3_naming_the_courant_number() {
 }
 
 /// Each malformed input: the override, and what the message must name.
-const BAD: [(&str, &str); 17] = [
+const BAD: [(&str, &str); 18] = [
     ("simulation.formulation=moving-frame", "moving-frame-form2"),
     ("simulation.kernel=gaussian", "wendland-c2"),
     ("simulation.courant=2.5", "simulation.courant"),
