@@ -120,6 +120,10 @@ pub struct Input<'a, const D: usize> {
     pub periodic: Option<Periodic<D>>,
     /// The symmetry planes, if any (the list's entries with mirrored axes are images).
     pub symmetry: Option<Mirrors<D>>,
+    /// The velocities at the force loop's time, `v^{n+1/2} + a^n dt/2` (the leapfrog's
+    /// prediction of `v^{n+1}`), which the artificial viscosity's force reads where the scheme
+    /// gives them (fluids; empty elsewhere: then [`Pair::v_ij`]).
+    pub predicted: &'a [Vector<D>],
 }
 
 impl<'a, const D: usize> Input<'a, D> {
@@ -140,6 +144,7 @@ impl<'a, const D: usize> Input<'a, D> {
             half_dt,
             periodic: particles.periodic,
             symmetry: particles.symmetry,
+            predicted: &[],
         }
     }
 }
@@ -158,6 +163,9 @@ pub struct Rates<const D: usize> {
     pub max_speed2: Real,
     /// Pairwise energy rates `de_i/dt`.
     pub energy: Real,
+    /// The compatible energy equation's work per unit pressure, `sum_j m_j a_ij v_ij . gW`
+    /// ([`crate::terms::CompatibleWork`]).
+    pub pressure_work: Real,
 }
 
 impl<const D: usize> Default for Rates<D> {
@@ -168,6 +176,7 @@ impl<const D: usize> Default for Rates<D> {
             correction: Matrix::<D>::zeros(),
             max_speed2: 0.0,
             energy: 0.0,
+            pressure_work: 0.0,
         }
     }
 }

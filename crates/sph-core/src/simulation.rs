@@ -142,7 +142,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         // Boundary particles keep their h; their cap is that h.
         let active = particles.active;
         let h_cap = (particles.smoothing_length.iter().enumerate())
-            .map(|(i, &h)| if i < active { MAX_SMOOTHING_GROWTH * h } else { h })
+            .map(|(i, &h)| if i < active { settings.smoothing_length_growth * h } else { h })
             .collect();
         let deviatoric = deviatoric.filter(|s| s.len() == n).unwrap_or_else(|| vec![Tensor::zeros(); n]);
         let state = solid.then(|| SolidState {
@@ -155,7 +155,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let scheme = build_scheme::<D, K, F>(&particles, models, state, reference, &settings);
         let mut sim = Self::around(particles, scheme, walls, settings, h_cap);
         // The rates first: they find the gradient correction the forces use.
-        sim.scheme.rates(&sim.particles, sim.search.list(), 0.0);
+        sim.scheme.rates(&sim.particles, sim.search.list(), 0.0, &sim.h_cap);
         sim.forces(0.0);
         sim.next_dt = sim.scheme.start_step(&sim.particles);
         sim.initial_dt = sim.next_dt;
@@ -539,7 +539,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         self.scheme.before_kick(&self.particles, kick);
         self.kick_and_drift(kick, dt);
         self.update_list();
-        self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt);
+        self.scheme.rates(&self.particles, self.search.list(), 0.5 * dt, &self.h_cap);
         self.next_dt = self.scheme.update(&mut self.particles, dt, &self.h_cap);
         if let Some(d) = &self.domain {
             let stable = self.scheme.stable_steps();
@@ -814,11 +814,6 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
 
 /// A stable step below this fraction of the first one stops the run as unstable.
 pub const DT_COLLAPSE: Real = 1e-6;
-
-/// The cap on an adaptive smoothing length, relative to its initial value. Without it a particle
-/// that escapes into vacuum grows an unbounded `h`, and since the neighbour grid is sized by the
-/// largest `h`, every particle would then search the whole domain (an O(N^2) step).
-pub const MAX_SMOOTHING_GROWTH: Real = 3.0;
 
 /// The material models of a scene, each list by material, and its contact pairs.
 struct Models {

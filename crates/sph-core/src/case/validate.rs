@@ -134,6 +134,14 @@ impl Case {
     fn validate_options(&self) -> Result<(), CaseError> {
         let solid = self.materials.iter().any(|m| m.strength.is_some());
         self.validate_total_lagrangian(solid)?;
+        if let Some(growth) = self.simulation.smoothing_length_growth {
+            if !(growth >= 1.0 && growth.is_finite()) {
+                return Err(CaseError::at(
+                    "simulation.smoothing_length_growth",
+                    format!("must be a factor of at least 1 (the initial h), not {growth}"),
+                ));
+            }
+        }
         let pairing = self.simulation.pairing_limit;
         if !(0.0..1.0).contains(&pairing) {
             return Err(CaseError::at(
@@ -210,6 +218,12 @@ impl Case {
             return Err(CaseError::at(
                 "simulation.energy",
                 "the symmetric energy equation is for fluids only: use \"formulation\"",
+            ));
+        }
+        if solid && self.simulation.energy == EnergyName::Compatible {
+            return Err(CaseError::at(
+                "simulation.energy",
+                "the compatible energy equation is for fluids only: use \"formulation\"",
             ));
         }
         if !solid && !self.contact.is_empty() {

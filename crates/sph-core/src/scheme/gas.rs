@@ -25,7 +25,7 @@ use crate::pair::{self, Continuum, Input, PairTerm, Rates};
 use crate::parallel;
 use crate::particles::{permute, Particles, Thermo};
 use crate::settings::{EnergyForm, Settings};
-use crate::terms::{Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
+use crate::terms::{CompatibleWork, Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
 use crate::types::{Real, Vector};
 
 /// The fluid scheme with the rates loop's terms `R` and the force loop's terms `A`.
@@ -49,6 +49,12 @@ struct Core<const D: usize> {
     /// The summation densities at the step's new positions (empty unless the case asks for
     /// them); written by the rates stage and read by the update of the same step.
     summed: Vec<Real>,
+    /// The predicted velocities `v^{n+1/2} + a^n dt/2` of every particle that the viscosity's
+    /// force reads (empty without a pairwise viscosity); written by the forces stage.
+    predicted: Vec<Vector<D>>,
+    /// `h^{n+1/2}` of every particle for the rates loop, where the summation density gives
+    /// `h^{n+1}` before it (empty otherwise); written by the rates stage.
+    midpoint_h: Vec<Real>,
 }
 
 /// Builds the fluid scheme of `settings` for `active` evolving particles. Each loop's term list
@@ -68,12 +74,15 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         kinematics: vec![Kinematics::default(); active],
         stable_dt: vec![Real::INFINITY; active],
         summed: if settings.summation_density { vec![0.0; active] } else { Vec::new() },
+        predicted: Vec::new(),
+        midpoint_h: Vec::new(),
     };
     let (monaghan, switched) = super::monaghan_terms(settings);
     let symmetric = (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy);
+    let compatible = (settings.energy == EnergyForm::Compatible).then(CompatibleWork::<F>::default);
     let (rates, forces) = ((Divergence::<F>::default(), MaxSpeed), PressureForce::<F>::default());
     let (rate_options, force_options) =
-        ((symmetric, monaghan, switched, settings.conductivity), (monaghan, switched));
+        ((symmetric, compatible, monaghan, switched, settings.conductivity), (monaghan, switched));
     let moving_frame = MovingFrame::<F>::default();
     if PairTerm::<D>::is_on(&rate_options) || PairTerm::<D>::is_on(&force_options) {
         let (rates, forces) = ((rates, rate_options), ((forces, force_options), moving_frame));
@@ -90,6 +99,7 @@ impl<const D: usize> Core<D> {
             density_rate: s.density_rate,
             max_relative_speed: s.max_speed2.sqrt(),
             pair_energy_rate: s.energy,
+            pressure_work: s.pressure_work,
             gradient_gain: 1.0,
         };
     }
@@ -107,7 +117,7 @@ impl<const D: usize> Core<D> {
         let adaptive = self.settings.adaptive_smoothing;
         let vnr = self.settings.viscosity.von_neumann_richtmyer();
         let viscosity = self.settings.viscosity;
-        let symmetric = self.settings.energy == EnergyForm::Symmetric;
+        let energy = self.settings.energy;
         let courant = self.settings.courant;
         let materials = &self.materials;
         let kin = &self.kinematics;
@@ -133,15 +143,29 @@ impl<const D: usize> Core<D> {
             let div_v =
                 if summed.is_empty() { -k.density_rate / rho_old } else { -(rho - rho_old) / (dt * rho_mid) };
             let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h));
-            let e = if symmetric {
+            let e0 = th.internal_energy;
+            let e = match energy {
                 // The symmetric pair sum already holds the (lagged) pressure work.
-                th.internal_energy + dt * k.pair_energy_rate
-            } else {
-                let kappa = 0.5 * dt * div_v / rho_mid;
-                solve_energy(eos, rho, th.internal_energy, |a, b| {
-                    (th.internal_energy - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate)
-                        / (1.0 + kappa * b)
-                })
+                EnergyForm::Symmetric => e0 + dt * k.pair_energy_rate,
+                // `de = dt s ((p^n + q) / rho_n^2 + (p^{n+1} + q) / rho^2) / 2`.
+                EnergyForm::Compatible => {
+                    let (w0, w1) = (
+                        0.5 * dt * k.pressure_work / (rho_old * rho_old),
+                        0.5 * dt * k.pressure_work / (rho * rho),
+                    );
+                    solve_energy(eos, rho, e0, |a, b| {
+                        (e0 + w0 * (th.pressure + q) + w1 * (a + q) + dt * k.pair_energy_rate)
+                            / (1.0 - w1 * b)
+                    })
+                }
+                // `de = -(p_mid + q) div v dt / rho_mid`.
+                EnergyForm::Formulation => {
+                    let kappa = 0.5 * dt * div_v / rho_mid;
+                    solve_energy(eos, rho, e0, |a, b| {
+                        (e0 - kappa * (th.pressure + a + 2.0 * q) + dt * k.pair_energy_rate)
+                            / (1.0 + kappa * b)
+                    })
+                }
             };
             let pressure = eos.pressure(rho, e);
             let c = eos.sound_speed(rho, e, pressure);
@@ -187,7 +211,11 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         // The rates (and the summation density, at the same depth) and the forces, and the drift
         // loop ahead of them where it runs. The pairwise energy terms (conductivity, symmetric
         // energy, Monaghan's heating) are in the rates loop and add no depth.
-        2 + usize::from(self.core.settings.xsph.is_some())
+        // With the summation density and adaptive smoothing, the rates loop reads the neighbours'
+        // `h^{n+1}` from their summation density: one loop deeper.
+        let settings = &self.core.settings;
+        2 + usize::from(settings.xsph.is_some())
+            + usize::from(settings.summation_density && settings.adaptive_smoothing.is_some())
     }
 
     fn drift(&mut self, particles: &Particles<D>, list: &NeighbourList, out: &mut [Vector<D>]) -> bool {
@@ -196,13 +224,35 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         true
     }
 
-    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, h_cap: &[Real]) {
         let input = Input::of(particles, half_dt);
-        let out = &mut self.core.kinematics[..];
-        pair::rates::<D, K, _, _, _>(&input, list, &Continuum, &self.rates, out, &Core::<D>::collect);
-        if !self.core.summed.is_empty() {
-            crate::summation::summation_density_of::<D, K>(&input, list, &mut self.core.summed);
+        let core = &mut self.core;
+        if !core.summed.is_empty() {
+            crate::summation::summation_density_of::<D, K>(&input, list, &mut core.summed);
         }
+        let mut midpoint = std::mem::take(&mut core.midpoint_h);
+        let input = match core.settings.adaptive_smoothing {
+            Some(eta) if !core.summed.is_empty() => {
+                // The summation density gives `h^{n+1}` now: the half step's pairs take
+                // `h^{n+1/2}`, as the force loops at the two ends of the step take `h^n` and
+                // `h^{n+1}`. (With `h^n` the compatible energy of the 2D Sedov blast drifted at
+                // first order in the step, +1.1% at Courant number 0.3.)
+                let (m, h, summed) = (&particles.mass, &particles.smoothing_length, &core.summed);
+                midpoint.clear();
+                midpoint.extend(h.iter().enumerate().map(|(i, &hi)| match summed.get(i) {
+                    Some(&rho) => {
+                        let cap = h_cap.get(i).copied().unwrap_or(Real::INFINITY);
+                        0.5 * (hi + super::adapted_smoothing_length::<D>(eta, m[i], rho, cap))
+                    }
+                    None => hi,
+                }));
+                Input { h: &midpoint, ..input }
+            }
+            _ => input,
+        };
+        let out = &mut core.kinematics[..];
+        pair::rates::<D, K, _, _, _>(&input, list, &Continuum, &self.rates, out, &Core::<D>::collect);
+        core.midpoint_h = midpoint;
     }
 
     fn kinematics(&self) -> &[Kinematics] {
@@ -221,8 +271,18 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         half_dt: Real,
         out: &mut [Vector<D>],
     ) {
-        let input = Input::of(particles, half_dt);
+        let mut predicted = std::mem::take(&mut self.core.predicted);
+        if self.core.settings.viscosity.monaghan().is_some() {
+            // `out` holds `a^n` until the loop overwrites it.
+            predicted.clear();
+            predicted.extend(particles.velocity.iter().enumerate().map(|(i, v)| match out.get(i) {
+                Some(a) => v + a * half_dt,
+                None => *v,
+            }));
+        }
+        let input = Input { predicted: &predicted, ..Input::of(particles, half_dt) };
         pair::forces::<D, K, _, _>(&input, list, &Continuum, &self.forces, out);
+        self.core.predicted = predicted;
     }
 
     fn start_step(&mut self, particles: &Particles<D>) -> Real {

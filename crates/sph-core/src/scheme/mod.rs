@@ -43,6 +43,9 @@ pub struct Kinematics {
     pub max_relative_speed: Real,
     /// The energy rate of the pair terms (the symmetric energy equation, viscous heating).
     pub pair_energy_rate: Real,
+    /// The compatible energy equation's work per unit pressure (`de_i/dt = P_i` times this; zero
+    /// unless the run integrates that equation).
+    pub pressure_work: Real,
     /// How much the gradient correction amplifies the kernel gradient (the spectral norm of
     /// `C_i`; 1 without it). The stable step shrinks by its square root.
     pub gradient_gain: Real,
@@ -74,8 +77,10 @@ pub trait Scheme<const D: usize>: Send + Sync {
     }
 
     /// The first pair loop, at the half step `half_dt` before the current positions (and the
-    /// heating loop where a term needs one).
-    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real);
+    /// heating loop where a term needs one). `h_cap` caps the smoothing lengths, for a scheme
+    /// that knows `h^{n+1}` before this loop (a fluid with the summation density and adaptive
+    /// smoothing, whose loop then takes `h^{n+1/2}`; empty: no cap).
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, h_cap: &[Real]);
 
     /// What the last [`Scheme::rates`] found for particle `i < evolving`.
     fn kinematics(&self) -> &[Kinematics];

@@ -238,6 +238,7 @@ impl<const D: usize> Core<D> {
             density_rate: -rho_i * l.trace(),
             max_relative_speed: s.max_speed2.sqrt(),
             pair_energy_rate: s.energy,
+            pressure_work: 0.0,
             gradient_gain: gain,
         };
     }
@@ -407,7 +408,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         true
     }
 
-    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real) {
+    fn rates(&mut self, particles: &Particles<D>, list: &NeighbourList, half_dt: Real, _h_cap: &[Real]) {
         let input = Input::of(particles, half_dt);
         let core = &mut self.core;
         let corrected = core.settings.gradient_correction;
