@@ -514,9 +514,11 @@ fn total_lagrangian_runs_every_solid_case() {
         "stability_plate",
         "stability_square",
         "taylor_bar",
+        "taylor_bar_jc",
     ];
     assert_eq!(solids, expected);
-    assert_eq!(with_artificial_stress, ["impact3d"]);
+    with_artificial_stress.sort();
+    assert_eq!(with_artificial_stress, ["impact3d", "spall_plate"]);
     // Symmetry planes have no total-Lagrangian images yet: refused with exit 2.
     assert_eq!(with_symmetry, ["taylor_bar_quarter"]);
 }
