@@ -86,3 +86,20 @@ pub struct Checkpoint<const D: usize> {
     /// file has none: the positions at the restart are then the reference).
     pub reference: Vec<Vector<D>>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The deviator that acts is `(1 - D) S` where the scene carries damage, `S` where not.
+    #[test]
+    fn damage_scales_the_acting_deviator() {
+        let s = Tensor::from_diagonal(&nalgebra::Vector3::new(2.0, -1.0, -1.0));
+        let mut state = SolidState { deviatoric: vec![s; 2], ..Default::default() };
+        state.internal = Internal::new(&[], 2, |_, _| 0.0);
+        assert_eq!(state.acting_deviatoric(1), s);
+        state.internal = Internal::new(&[Variable::Damage], 2, |i, _| [0.25, 1.0][i]);
+        assert_eq!(state.acting_deviatoric(0), s * 0.75);
+        assert_eq!(state.acting_deviatoric(1), Tensor::zeros());
+    }
+}

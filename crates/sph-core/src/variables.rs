@@ -135,11 +135,6 @@ impl Internal {
         }
     }
 
-    /// The values, particle-major (see [`Internal::width`]), for the models' update.
-    pub fn values_mut(&mut self) -> &mut [Real] {
-        &mut self.values
-    }
-
     /// The variables and the values, the latter to update.
     pub fn parts_mut(&mut self) -> (&[Variable], &mut [Real]) {
         (&self.variables, &mut self.values)
@@ -239,7 +234,7 @@ mod tests {
         let mut s = Internal::new(&[], 4, |_, _| 1.0);
         assert_eq!((s.width(), s.len()), (0, 4));
         s.permute(&[3, 2, 1, 0]);
-        assert!(s.values_mut().is_empty());
+        assert!(s.parts_mut().1.is_empty());
         let mut row = [];
         let mut local = Local::new(s.variables(), &mut row);
         local.set(Variable::Damage, 1.0);

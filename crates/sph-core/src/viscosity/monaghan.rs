@@ -81,10 +81,10 @@ impl<const D: usize> PairTerm<D> for Monaghan {
         if pair.coupled {
             let p = input.predicted;
             // A mirror image's predicted velocity is its particle's, reflected.
-            let v_ij = if p.is_empty() {
-                pair.v_ij
-            } else {
-                p[own.i] - crate::boundary::symmetry::reflect_vector(pair.mirror, p[pair.j])
+            let v_ij = match (p.is_empty(), pair.mirror) {
+                (true, _) => pair.v_ij,
+                (false, 0) => p[own.i] - p[pair.j],
+                (false, m) => p[own.i] - crate::boundary::symmetry::reflect_vector(m, p[pair.j]),
             };
             *sum -= pair.g * (input.m[pair.j] * self.pair_pi(own, input, pair, &v_ij));
         }
