@@ -127,6 +127,12 @@ pub struct Input<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> Input<'a, D> {
+    /// Whether the pairs may be images: periodic axes or symmetry planes.
+    #[inline]
+    pub fn has_images(&self) -> bool {
+        self.periodic.is_some() || self.symmetry.is_some()
+    }
+
     /// The particles' own fields, with no scheme arrays.
     pub fn of(particles: &'a Particles<D>, half_dt: Real) -> Self {
         Self {
@@ -342,9 +348,13 @@ impl Coupling for Continuum {
 
 /// Calls `f` with each pair of `i` in `row` that lies within the kernel's support. With
 /// `HALF_STEP` the pairs are placed at the half step, `x_ij - v_ij half_dt`; with `value` the
-/// kernel's value is evaluated too (only a list with a term that reads it asks for it).
+/// kernel's value is evaluated too (only a list with a term that reads it asks for it). With
+/// `IMAGES` the entries may be mirror images and `x_ij` is the nearest periodic image; without,
+/// the loop has no boundary work at all (each loop below is compiled both ways and picks one per
+/// call from [`Input::has_images`]: per entry, the decoding and the two boundary branches were
+/// 7% of a bilinear block's instructions, docs/performance.md).
 #[inline(always)]
-pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool>(
+pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
     input: &Input<'_, D>,
     coupling: &C,
     i: usize,
@@ -355,18 +365,26 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
     let (x, v, h) = (input.x, input.v, input.h);
     let (xi, vi, hi, body_i) = (x[i], v[i], h[i], input.body[i]);
     for &entry in row {
-        let (j, mirror) = ((entry & INDEX_MASK) as usize, entry >> MIRROR_SHIFT);
-        // A mirror image across symmetry planes: `j`'s position and velocity reflected.
-        let (xj, vj) = match (&input.symmetry, mirror) {
-            (Some(m), 1..) => (m.reflect_point(mirror, &xi, x[j]), symmetry::reflect_vector(mirror, v[j])),
-            _ => (x[j], v[j]),
+        let (j, mirror, vj, d) = if IMAGES {
+            let (j, mirror) = ((entry & INDEX_MASK) as usize, entry >> MIRROR_SHIFT);
+            // A mirror image across symmetry planes: `j`'s position and velocity reflected.
+            let (xj, vj) = match (&input.symmetry, mirror) {
+                (Some(m), 1..) => {
+                    (m.reflect_point(mirror, &xi, x[j]), symmetry::reflect_vector(mirror, v[j]))
+                }
+                _ => (x[j], v[j]),
+            };
+            // The nearest image across a periodic face.
+            let d = match &input.periodic {
+                None => xi - xj,
+                Some(box_) => box_.image(xi - xj),
+            };
+            (j, mirror, vj, d)
+        } else {
+            let j = entry as usize;
+            (j, 0, v[j], xi - x[j])
         };
         let v_ij = vi - vj;
-        // The nearest image across a periodic face (a branch fixed for the run elsewhere).
-        let d = match &input.periodic {
-            None => xi - xj,
-            Some(box_) => box_.image(xi - xj),
-        };
         let x_ij = if HALF_STEP { d - v_ij * input.half_dt } else { d };
         let h_ij = 0.5 * (hi + h[j]);
         let r2 = x_ij.norm_squared();
@@ -390,6 +408,18 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
     }
 }
 
+/// Calls `$run::<.., true>` where the scene has images (periodic axes or symmetry planes) and
+/// `$run::<.., false>` elsewhere: the one run-time choice of a loop's boundary work.
+macro_rules! with_images {
+    ($input:expr, $run:ident::<$($g:ty),+>($($arg:expr),*)) => {
+        if $input.has_images() {
+            $run::<D, $($g),+, true>($($arg),*)
+        } else {
+            $run::<D, $($g),+, false>($($arg),*)
+        }
+    };
+}
+
 /// The first pair loop: `finish(i, sums, out_i)` for each `i` of `out` once its pairs are summed.
 /// (`finish` is called once per particle, through a reference, so that the loop is compiled once
 /// per term list and not once per caller.)
@@ -401,11 +431,22 @@ pub fn rates<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, R: parallel
     out: R,
     finish: &(dyn Fn(usize, Rates<D>, R::Row) + Sync),
 ) {
+    with_images!(input, rates_in::<K, C, T, R>(input, list, coupling, terms, out, finish))
+}
+
+fn rates_in<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, R: parallel::Rows, const IMAGES: bool>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: R,
+    finish: &(dyn Fn(usize, Rates<D>, R::Row) + Sync),
+) {
     let value = terms.kernel_value();
     parallel::for_each_row(out, |i, row| {
         let own = Own::of(input, i);
         let mut sum = Rates::default();
-        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), value, |pair| {
+        for_each_pair::<D, K, C, true, IMAGES>(input, coupling, i, list.of(i), value, |pair| {
             terms.rates::<K>(input, &own, pair, &mut sum)
         });
         finish(i, sum, row);
@@ -420,11 +461,21 @@ pub fn heating<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
     terms: &T,
     out: &mut [Real],
 ) {
+    with_images!(input, heating_in::<K, C, T>(input, list, coupling, terms, out))
+}
+
+fn heating_in<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, const IMAGES: bool>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: &mut [Real],
+) {
     let value = terms.kernel_value();
     parallel::for_each_mut(out, |i, o| {
         let own = Own::of(input, i);
         let mut sum = 0.0;
-        for_each_pair::<D, K, C, true>(input, coupling, i, list.of(i), value, |pair| {
+        for_each_pair::<D, K, C, true, IMAGES>(input, coupling, i, list.of(i), value, |pair| {
             terms.heating::<K>(input, &own, pair, &mut sum)
         });
         *o = sum;
@@ -439,12 +490,22 @@ pub fn forces<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
     terms: &T,
     out: &mut [Vector<D>],
 ) {
+    with_images!(input, forces_in::<K, C, T>(input, list, coupling, terms, out))
+}
+
+fn forces_in<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, const IMAGES: bool>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: &mut [Vector<D>],
+) {
     let value = terms.kernel_value();
     parallel::for_each_mut(out, |i, o| {
         let stress = input.stress.get(i).copied().unwrap_or_else(Matrix::<D>::zeros);
         let own = Own { stress, ..Own::of(input, i) };
         let mut sum = Vector::<D>::zeros();
-        for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), value, |pair| {
+        for_each_pair::<D, K, C, false, IMAGES>(input, coupling, i, list.of(i), value, |pair| {
             terms.force::<K>(input, &own, pair, &mut sum)
         });
         *o = sum;
@@ -460,11 +521,21 @@ pub fn drift<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>>(
     terms: &T,
     out: &mut [Vector<D>],
 ) {
+    with_images!(input, drift_in::<K, C, T>(input, list, coupling, terms, out))
+}
+
+fn drift_in<const D: usize, K: Kernel, C: Coupling, T: PairTerm<D>, const IMAGES: bool>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    coupling: &C,
+    terms: &T,
+    out: &mut [Vector<D>],
+) {
     let value = terms.kernel_value();
     parallel::for_each_mut(out, |i, o| {
         let own = Own::of(input, i);
         let mut sum = Vector::<D>::zeros();
-        for_each_pair::<D, K, C, false>(input, coupling, i, list.of(i), value, |pair| {
+        for_each_pair::<D, K, C, false, IMAGES>(input, coupling, i, list.of(i), value, |pair| {
             terms.drift::<K>(input, &own, pair, &mut sum)
         });
         *o = sum;

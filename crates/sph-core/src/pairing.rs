@@ -83,6 +83,10 @@ pub fn closest_pair_among<const D: usize>(
         }
         *d2 = next;
     });
+    // The pairs are compared by `ratio^D` (the isotropic spacing's `D`-th power is a mean
+    // volume, so no pair needs a power function: it was a twentieth of a whole step's work per
+    // call), and the closest pair's ratio taken as the `D`-th root at the end.
+    let power = |d: Real| d.powi(D as i32);
     let second_of = |k: usize| second.get(k).copied().unwrap_or(Real::INFINITY);
     let mut rows = vec![(Real::INFINITY, 0u32); list.rows()];
     parallel::for_each_mut(&mut rows, |i, best| {
@@ -99,21 +103,21 @@ pub fn closest_pair_among<const D: usize>(
             if !coupled(i, k) {
                 continue;
             }
-            let isotropic = (0.5 * (v_i + m[k] / th[k].density)).abs().powf(exponent);
-            let spacing = isotropic.min(second[i]).min(second_of(k));
+            let volume = (0.5 * (v_i + m[k] / th[k].density)).abs();
             let d = match &particles.periodic {
-                None => x[i] - x[k],
-                Some(b) => b.image(x[i] - x[k]),
+                None => (x[i] - x[k]).norm(),
+                Some(b) => b.image(x[i] - x[k]).norm(),
             };
-            let ratio = d.norm() / spacing;
-            if ratio < best.0 || (ratio == best.0 && j < best.1) {
-                *best = (ratio, j);
+            let key = (power(d) / volume).max(power(d / second[i])).max(power(d / second_of(k)));
+            if key < best.0 || (key == best.0 && j < best.1) {
+                *best = (key, j);
             }
         }
     });
-    let (i, &(ratio, j)) =
+    let (i, &(key, j)) =
         rows.iter().enumerate().filter(|(_, r)| r.0.is_finite()).min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))?;
     let (i, j) = (i.min(j as usize), i.max(j as usize));
+    let ratio = if D == 1 { key } else { key.powf(exponent) };
     Some(ClosestPair { ratio, i, j })
 }
 

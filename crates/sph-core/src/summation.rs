@@ -73,9 +73,21 @@ pub fn summation_density_of<const D: usize, K: Kernel>(
     list: &NeighbourList,
     out: &mut [Real],
 ) {
+    if input.has_images() {
+        summation_over::<D, K, true>(input, list, out)
+    } else {
+        summation_over::<D, K, false>(input, list, out)
+    }
+}
+
+fn summation_over<const D: usize, K: Kernel, const IMAGES: bool>(
+    input: &Input<'_, D>,
+    list: &NeighbourList,
+    out: &mut [Real],
+) {
     parallel::for_each_mut(out, |i, rho| {
         let mut sum = input.m[i] * K::value::<D>(0.0, input.h[i]);
-        pair::for_each_pair::<D, K, Continuum, false>(input, &Continuum, i, list.of(i), true, |p| {
+        pair::for_each_pair::<D, K, Continuum, false, IMAGES>(input, &Continuum, i, list.of(i), true, |p| {
             sum += input.m[p.j] * p.w;
         });
         *rho = sum;
