@@ -131,7 +131,7 @@ fn an_energy_blow_up_exits_3_naming_the_courant_number() {
 }
 
 /// Each malformed input: the override, and what the message must name.
-const BAD: [(&str, &str); 18] = [
+const BAD: [(&str, &str); 20] = [
     ("simulation.formulation=moving-frame", "moving-frame-form2"),
     ("simulation.kernel=gaussian", "wendland-c2"),
     ("simulation.courant=2.5", "simulation.courant"),
@@ -150,6 +150,8 @@ const BAD: [(&str, &str); 18] = [
     ("simulation.hourglass=-0.5", "simulation.hourglass"),
     ("simulation.hourglass_stiffness=1", "simulation.hourglass_stiffness"),
     ("simulation.smoothing_length_growth=0.5", "simulation.smoothing_length_growth"),
+    ("bodies.0.radial_velocity={speed=-1.0,centre=[0.0,0.0]}", "bodies[0].radial_velocity.centre"),
+    ("bodies.0.radial_velocity={speed=nan,centre=[1.0]}", "bodies[0].radial_velocity.speed"),
 ];
 
 #[test]

@@ -352,7 +352,7 @@ impl Coupling for Continuum {
 /// `IMAGES` the entries may be mirror images and `x_ij` is the nearest periodic image; without,
 /// the loop has no boundary work at all (each loop below is compiled both ways and picks one per
 /// call from [`Input::has_images`]: per entry, the decoding and the two boundary branches were
-/// 7% of a bilinear block's instructions, docs/performance.md).
+/// 6% of a bilinear block's instructions, docs/performance.md).
 #[inline(always)]
 pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
     input: &Input<'_, D>,

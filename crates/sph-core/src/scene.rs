@@ -990,10 +990,12 @@ fn fill_from_table<const D: usize>(
 }
 
 /// A body's `angular_velocity` and `velocity_gradient` as one linear field about the centre of
-/// the box `lo..hi` around it: `v(x) = G (x - c)`, with the rotation's skew part in `G`.
+/// the box `lo..hi` around it, `v(x) = G (x - c)` with the rotation's skew part in `G`, plus its
+/// `radial_velocity`, `speed (x - p) / |x - p|` about its own point `p`.
 struct VelocityField<const D: usize> {
     gradient: crate::types::Matrix<D>,
     centre: Vector<D>,
+    radial: Option<(Real, Vector<D>)>,
 }
 
 impl<const D: usize> VelocityField<D> {
@@ -1011,11 +1013,17 @@ impl<const D: usize> VelocityField<D> {
             gradient[(1, 0)] += w;
         }
         let centre = Vector::<D>::from_fn(|a, _| 0.5 * (min[a] + max[a]));
-        Self { gradient, centre }
+        let radial =
+            body.radial_velocity.as_ref().map(|r| (r.speed, Vector::<D>::from_fn(|a, _| r.centre[a])));
+        Self { gradient, centre, radial }
     }
 
     fn at(&self, x: &Vector<D>) -> Vector<D> {
-        self.gradient * (x - self.centre)
+        let linear = self.gradient * (x - self.centre);
+        match self.radial {
+            Some((speed, p)) if x != &p => linear + (x - p).normalize() * speed,
+            _ => linear,
+        }
     }
 }
 

@@ -220,6 +220,7 @@ impl PyCase {
             boundary,
             angular_velocity: None,
             velocity_gradient: None,
+            radial_velocity: None,
             jitter: None,
             seed: None,
         };

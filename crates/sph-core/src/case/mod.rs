@@ -433,6 +433,17 @@ fn default_exponent() -> i32 {
     4
 }
 
+/// A body's `radial_velocity`: the speed along `x - centre` (away from the centre where
+/// positive).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RadialVelocity {
+    /// The speed, positive outwards.
+    pub speed: Real,
+    /// The centre, `dimension` components.
+    pub centre: Vec<Real>,
+}
+
 /// `[[bodies]]`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -469,6 +480,10 @@ pub struct BodySection {
     /// stretches along x at the rate `r`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_gradient: Option<Vec<Vec<Real>>>,
+    /// A radial velocity field about a point, added to `velocity`: `v += speed (x - c) / |x - c|`
+    /// (negative `speed`: inflow, as in Noh's implosion), zero at the point itself.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radial_velocity: Option<RadialVelocity>,
     /// Random displacement of each particle from its lattice site, along each axis uniform in
     /// `[-jitter dx, jitter dx]` (a fraction of the spacing), from the generator seeded by `seed`.
     #[serde(default, skip_serializing_if = "Option::is_none")]

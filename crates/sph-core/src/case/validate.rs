@@ -513,7 +513,8 @@ impl Case {
     }
 }
 
-/// The checks of a body's `angular_velocity`, `velocity_gradient`, `jitter` and `seed`.
+/// The checks of a body's `angular_velocity`, `velocity_gradient`, `radial_velocity`, `jitter`
+/// and `seed`.
 fn validate_velocity_field(k: usize, b: &BodySection, d: usize) -> Result<(), CaseError> {
     let key = |field: &str| format!("bodies[{k}].{field}");
     if let Some(w) = b.angular_velocity {
@@ -536,6 +537,17 @@ fn validate_velocity_field(k: usize, b: &BodySection, d: usize) -> Result<(), Ca
         }
         if g.iter().flatten().any(|v| !v.is_finite()) {
             return Err(CaseError::at(key("velocity_gradient"), "must hold numbers"));
+        }
+    }
+    if let Some(r) = &b.radial_velocity {
+        if !r.speed.is_finite() {
+            return Err(CaseError::at(key("radial_velocity.speed"), "must be a number"));
+        }
+        if r.centre.len() != d || r.centre.iter().any(|c| !c.is_finite()) {
+            return Err(CaseError::at(
+                key("radial_velocity.centre"),
+                format!("needs {d} numbers (the case is {d}-dimensional)"),
+            ));
         }
     }
     if let Some(j) = b.jitter {

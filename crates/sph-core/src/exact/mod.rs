@@ -1,4 +1,5 @@
 //! Exact solutions used to validate the solver.
 
+pub mod noh;
 pub mod riemann;
 pub mod sedov;

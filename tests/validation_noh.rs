@@ -1,0 +1,111 @@
+//! Noh's implosion in 2D with the recommended multi-D gas numerics, against the exact solution
+//! of `sph_core::exact::noh`: `cases/noh_2d.toml`, a quarter with two symmetry planes (100 x 100
+//! particles as shipped; 50 x 50 here, to keep CI short, and the shipped resolution in the
+//! ignored test). Measured at t = 0.6 from the density binned by radius (bins of half a
+//! spacing): the shock radius (where the binned density last exceeds the mean of the plateau's
+//! 16 and the 4 just ahead of the shock), the mean density of the plateau away from the centre
+//! (0.25 R to 0.75 R), the L1 error of the density ahead of the shock (1.5 R to 2.5 R, where the
+//! exact density is 1 + t / r), the wall heating (the density of the innermost bin against 16)
+//! and the total energy's change.
+
+use sph_core::case::Case;
+use sph_core::eos::{Eos, IdealGas};
+use sph_core::exact::noh::Noh;
+use sph_core::scene;
+
+/// What one implosion measured at its end time.
+#[derive(Debug)]
+#[allow(dead_code)] // printed
+struct Implosion {
+    /// The shock radius over the exact one, less 1.
+    radius_error: f64,
+    /// The mean plateau density over the exact one.
+    plateau: f64,
+    /// The innermost bin's density over the exact plateau (the wall heating's deficit).
+    centre: f64,
+    /// The mean relative error of the density ahead of the shock.
+    ahead_l1: f64,
+    /// The total energy's relative change.
+    energy_drift: f64,
+    /// The closest pair over the local spacing.
+    closest_pair: f64,
+}
+
+fn implosion(overrides: &[&str]) -> Implosion {
+    let text =
+        std::fs::read_to_string(format!("{}/cases/noh_2d.toml", env!("CARGO_MANIFEST_DIR"))).expect("case");
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let case = Case::from_toml_str(&text, &o).expect("valid");
+    let Eos::IdealGas(IdealGas { gamma }) = case.materials[0].eos else { panic!("an ideal gas") };
+    let dx = case.simulation.spacing;
+    let mut solver = scene::build(&case).expect("build");
+    let e0 = solver.diagnostics().total_energy();
+    let t = case.simulation.end_time;
+    solver.advance_to(t).expect("stable");
+    let e1 = solver.diagnostics().total_energy();
+    let closest_pair = solver.closest_pair().map_or(f64::INFINITY, |c| c.ratio);
+    let state = solver.state();
+    let exact = Noh { dimension: 2, gamma, density: 1.0, speed: 1.0 };
+    let shock = exact.shock_radius(t);
+    let width = 0.5 * dx;
+    let bins = (3.0 * shock / width).ceil() as usize;
+    let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
+    let (x, rho) = (state.position(), state.density());
+    for i in 0..state.active {
+        let r = x[2 * i].hypot(x[2 * i + 1]);
+        let k = (r / width) as usize;
+        if k < bins {
+            sum[k] += rho[i];
+            count[k] += 1;
+        }
+    }
+    let bin = |k: usize| (k as f64 + 0.5) * width;
+    let binned: Vec<(f64, f64)> =
+        (0..bins).filter(|&k| count[k] > 0).map(|k| (bin(k), sum[k] / count[k] as f64)).collect();
+    let plateau_exact = exact.plateau_density();
+    let threshold = 0.5 * (plateau_exact + exact.at(shock * (1.0 + 1e-9), t).density);
+    let radius = binned.iter().filter(|(_, d)| *d > threshold).map(|(r, _)| *r).fold(0.0, f64::max);
+    let mean = |lo: f64, hi: f64, f: &dyn Fn(f64, f64) -> f64| {
+        let v: Vec<f64> = binned.iter().filter(|(r, _)| *r > lo && *r < hi).map(|&(r, d)| f(r, d)).collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    Implosion {
+        radius_error: radius / shock - 1.0,
+        plateau: mean(0.25 * shock, 0.75 * shock, &|_, d| d) / plateau_exact,
+        centre: binned[0].1 / plateau_exact,
+        ahead_l1: mean(1.5 * shock, 2.5 * shock, &|r, d| (d / exact.at(r, t).density - 1.0).abs()),
+        energy_drift: (e1 - e0) / e0,
+        closest_pair,
+    }
+}
+
+/// 50 x 50 particles in the quarter (dx = 0.02, the shock 10 spacings out at t = 0.6).
+/// Bounds: the radius within 1.5 bins (7.5%: a bin is 5% of R here); the plateau at least the
+/// measured 0.905 of 16 less 2.5% and not above 16 by more than 2%; the density ahead of the
+/// shock within the measured 2.8% L1 plus a quarter; the energy within 0.5% (the Sedov blasts'
+/// bound, same numerics). Measured: radius +2.5%, plateau 0.905, centre 0.32 (wall heating),
+/// ahead 2.8%, energy +0.20%, closest pair 0.71.
+#[test]
+fn implosion_2d_at_50_squared() {
+    let n = implosion(&["simulation.spacing=0.02"]);
+    println!("2D Noh, 50 x 50: {n:?}");
+    assert!(n.radius_error.abs() < 0.075, "{n:?}");
+    assert!(n.plateau > 0.88 && n.plateau < 1.02, "{n:?}");
+    assert!(n.ahead_l1 < 0.035, "{n:?}");
+    assert!(n.energy_drift.abs() < 0.005, "{n:?}");
+}
+
+/// The shipped resolution, 100 x 100 (about 30 s). Measured: radius +3.75% (1.5 bins of 2.5%),
+/// plateau 0.946 (the deficit from 9.5% to 5.4%, first order), centre 0.32, ahead 1.4% (from
+/// 2.8%: first order), energy +0.18%, closest pair 0.35. Bounds: those measured with the same
+/// margins as above.
+#[test]
+#[ignore = "the shipped resolution, 100 x 100: about 30 s"]
+fn implosion_2d_at_100_squared() {
+    let n = implosion(&[]);
+    println!("2D Noh, 100 x 100: {n:?}");
+    assert!(n.radius_error.abs() < 0.05, "{n:?}");
+    assert!(n.plateau > 0.92 && n.plateau < 1.02, "{n:?}");
+    assert!(n.ahead_l1 < 0.018, "{n:?}");
+    assert!(n.energy_drift.abs() < 0.005, "{n:?}");
+}
