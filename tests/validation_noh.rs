@@ -1,12 +1,14 @@
-//! Noh's implosion in 2D with the recommended multi-D gas numerics, against the exact solution
-//! of `sph_core::exact::noh`: `cases/noh_2d.toml`, a quarter with two symmetry planes (100 x 100
-//! particles as shipped; 50 x 50 here, to keep CI short, and the shipped resolution in the
-//! ignored test). Measured at t = 0.6 from the density binned by radius (bins of half a
-//! spacing): the shock radius (where the binned density last exceeds the mean of the plateau's
-//! 16 and the 4 just ahead of the shock), the mean density of the plateau away from the centre
-//! (0.25 R to 0.75 R), the L1 error of the density ahead of the shock (1.5 R to 2.5 R, where the
-//! exact density is 1 + t / r), the wall heating (the density of the innermost bin against 16)
-//! and the total energy's change.
+//! Noh's implosion in 2D and 3D with the recommended multi-D gas numerics, against the exact
+//! solution of `sph_core::exact::noh`: `cases/noh_2d.toml`, a quarter with two symmetry planes
+//! (100 x 100 particles as shipped; 50 x 50 in CI), and `cases/noh_3d.toml`, an octant with
+//! three (25^3 as shipped, 16^3 in CI); the shipped resolutions are the ignored tests.
+//!
+//! Measured at t = 0.6 from the density binned by radius (bins of half a spacing): the shock
+//! radius (where the binned density last exceeds the mean of the plateau's density and the
+//! density just ahead of the shock), the mean density of the plateau away from the centre
+//! (0.25 R to 0.75 R, and its outer part, 0.5 R to 0.9 R), the L1 error of the density ahead of
+//! the shock (1.5 R to 2.5 R, where the exact density is (1 + t / r)^(d - 1)), the wall heating
+//! (the innermost bin's density against the plateau's) and the total energy's change.
 
 use sph_core::case::Case;
 use sph_core::eos::{Eos, IdealGas};
@@ -21,6 +23,8 @@ struct Implosion {
     radius_error: f64,
     /// The mean plateau density over the exact one.
     plateau: f64,
+    /// The mean density of the plateau's outer part (0.5 R to 0.9 R) over the exact one.
+    outer: f64,
     /// The innermost bin's density over the exact plateau (the wall heating's deficit).
     centre: f64,
     /// The mean relative error of the density ahead of the shock.
@@ -31,13 +35,12 @@ struct Implosion {
     closest_pair: f64,
 }
 
-fn implosion(overrides: &[&str]) -> Implosion {
-    let text =
-        std::fs::read_to_string(format!("{}/cases/noh_2d.toml", env!("CARGO_MANIFEST_DIR"))).expect("case");
+fn implosion(case: &str, overrides: &[&str]) -> Implosion {
+    let text = std::fs::read_to_string(format!("{}/{case}", env!("CARGO_MANIFEST_DIR"))).expect("case");
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let case = Case::from_toml_str(&text, &o).expect("valid");
     let Eos::IdealGas(IdealGas { gamma }) = case.materials[0].eos else { panic!("an ideal gas") };
-    let dx = case.simulation.spacing;
+    let (dimension, dx) = (case.simulation.dimension, case.simulation.spacing);
     let mut solver = scene::build(&case).expect("build");
     let e0 = solver.diagnostics().total_energy();
     let t = case.simulation.end_time;
@@ -45,14 +48,14 @@ fn implosion(overrides: &[&str]) -> Implosion {
     let e1 = solver.diagnostics().total_energy();
     let closest_pair = solver.closest_pair().map_or(f64::INFINITY, |c| c.ratio);
     let state = solver.state();
-    let exact = Noh { dimension: 2, gamma, density: 1.0, speed: 1.0 };
+    let exact = Noh { dimension, gamma, density: 1.0, speed: 1.0 };
     let shock = exact.shock_radius(t);
     let width = 0.5 * dx;
     let bins = (3.0 * shock / width).ceil() as usize;
     let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
     let (x, rho) = (state.position(), state.density());
     for i in 0..state.active {
-        let r = x[2 * i].hypot(x[2 * i + 1]);
+        let r = (0..dimension).map(|k| x[dimension * i + k].powi(2)).sum::<f64>().sqrt();
         let k = (r / width) as usize;
         if k < bins {
             sum[k] += rho[i];
@@ -62,6 +65,11 @@ fn implosion(overrides: &[&str]) -> Implosion {
     let bin = |k: usize| (k as f64 + 0.5) * width;
     let binned: Vec<(f64, f64)> =
         (0..bins).filter(|&k| count[k] > 0).map(|k| (bin(k), sum[k] / count[k] as f64)).collect();
+    if std::env::var_os("NOH_PROFILE").is_some() {
+        for (r, d) in &binned {
+            println!("{r:.4} {d:.4}");
+        }
+    }
     let plateau_exact = exact.plateau_density();
     let threshold = 0.5 * (plateau_exact + exact.at(shock * (1.0 + 1e-9), t).density);
     let radius = binned.iter().filter(|(_, d)| *d > threshold).map(|(r, _)| *r).fold(0.0, f64::max);
@@ -72,6 +80,7 @@ fn implosion(overrides: &[&str]) -> Implosion {
     Implosion {
         radius_error: radius / shock - 1.0,
         plateau: mean(0.25 * shock, 0.75 * shock, &|_, d| d) / plateau_exact,
+        outer: mean(0.5 * shock, 0.9 * shock, &|_, d| d) / plateau_exact,
         centre: binned[0].1 / plateau_exact,
         ahead_l1: mean(1.5 * shock, 2.5 * shock, &|r, d| (d / exact.at(r, t).density - 1.0).abs()),
         energy_drift: (e1 - e0) / e0,
@@ -87,7 +96,7 @@ fn implosion(overrides: &[&str]) -> Implosion {
 /// ahead 2.8%, energy +0.20%, closest pair 0.71.
 #[test]
 fn implosion_2d_at_50_squared() {
-    let n = implosion(&["simulation.spacing=0.02"]);
+    let n = implosion("cases/noh_2d.toml", &["simulation.spacing=0.02"]);
     println!("2D Noh, 50 x 50: {n:?}");
     assert!(n.radius_error.abs() < 0.075, "{n:?}");
     assert!(n.plateau > 0.88 && n.plateau < 1.02, "{n:?}");
@@ -102,10 +111,38 @@ fn implosion_2d_at_50_squared() {
 #[test]
 #[ignore = "the shipped resolution, 100 x 100: about 30 s"]
 fn implosion_2d_at_100_squared() {
-    let n = implosion(&[]);
+    let n = implosion("cases/noh_2d.toml", &[]);
     println!("2D Noh, 100 x 100: {n:?}");
     assert!(n.radius_error.abs() < 0.05, "{n:?}");
     assert!(n.plateau > 0.92 && n.plateau < 1.02, "{n:?}");
     assert!(n.ahead_l1 < 0.018, "{n:?}");
+    assert!(n.energy_drift.abs() < 0.005, "{n:?}");
+}
+
+/// `cases/noh_3d.toml` at 16^3 (dx = 0.0625: the shock only 3.2 spacings out at t = 0.6, too
+/// few for a plateau: the binned density peaks at 31 of 64 and never crosses the shock
+/// threshold of 40). What it checks at CI's size: the symmetry planes and the summation
+/// density carry the converging inflow (the density ahead of the shock, measured 4.6% L1:
+/// bound plus a quarter) and energy is kept (0.5%, measured +0.19%); the plateau bound is the
+/// measured 0.294 less 10%, a guard against regressions, not a target.
+#[test]
+fn implosion_3d_at_16_cubed() {
+    let n = implosion("cases/noh_3d.toml", &["simulation.spacing=0.0625"]);
+    println!("3D Noh, 16^3: {n:?}");
+    assert!(n.ahead_l1 < 0.058, "{n:?}");
+    assert!(n.energy_drift.abs() < 0.005, "{n:?}");
+    assert!(n.plateau > 0.265, "{n:?}");
+}
+
+/// The shipped resolution, 25^3 (the shock 5 spacings out). Measured: the plateau at 0.48 of 64
+/// (its outer part 0.56, the peak bin 43), the shock radius +15% (a plateau short of mass spreads
+/// outwards), ahead of the shock 2.5% L1, energy +0.13%: the 3D target (64^3) is not
+/// run here. Bounds: energy within 0.5%, ahead within the measured 2.5% plus a quarter.
+#[test]
+#[ignore = "the shipped resolution, 25^3: about 1.5 min"]
+fn implosion_3d_at_25_cubed() {
+    let n = implosion("cases/noh_3d.toml", &[]);
+    println!("3D Noh, 25^3: {n:?}");
+    assert!(n.ahead_l1 < 0.032, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
 }
