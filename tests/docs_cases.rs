@@ -33,6 +33,14 @@ fn every_case_key_is_documented() {
         reference_strain_rate: 1.0,
     }));
     failing.materials[0].pressure_cutoff = Some(-0.01);
+    let mut fracturing = failing.clone();
+    fracturing.materials[0].damage = Some(Damage::GradyKipp(sph_core::damage::GradyKipp {
+        weibull_k: 1e16,
+        weibull_m: 8.0,
+        crack_speed_fraction: 0.4,
+        flaws_per_particle: 10,
+        seed: 1,
+    }));
     let periodic = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/periodic_flow.toml"))
         .expect("case");
     let mut periodic = Case::from_toml_str(&periodic, &[]).expect("valid");
@@ -41,6 +49,7 @@ fn every_case_key_is_documented() {
     periodic.domain.symmetry.push(sph_core::case::SymmetryPlane { axis: sph_core::case::Axis::Z, at: 0.0 });
     let toml = case.to_toml()
         + &failing.to_toml()
+        + &fracturing.to_toml()
         + &Case::from_toml_str(&block, &[]).expect("valid").to_toml()
         + &Case::from_toml_str(&tillotson, &[]).expect("valid").to_toml()
         + &periodic.to_toml();

@@ -1,6 +1,7 @@
 //! Spall in a flyer-plate impact (cases/spall_plate.toml): 2 mm of aluminium onto 4 mm of
 //! aluminium at 400 m/s in 1D, the target's tension limited by a pressure cutoff of -1.2 GPa at
-//! which a particle fails.
+//! which a particle fails, or by Grady-Kipp tensile fracture (Weibull flaws, cracks growing at
+//! 0.4 c_l) in place of the cutoff.
 //!
 //! What theory says (acoustic waves, Antoun et al., *Spall Fracture*, Springer 2003, ch. 2):
 //! - the two release waves meet inside the target at one flyer thickness from its free surface:
@@ -15,7 +16,8 @@
 //! 3`) at 200 particles in the target, the same at 400 and 800: not asserted, see
 //! docs/validation.md.
 
-use sph_core::case::Case;
+use sph_core::case::{Case, Damage};
+use sph_core::damage::GradyKipp;
 use sph_core::scene;
 
 const RHO0: f64 = 2.703;
@@ -23,39 +25,64 @@ const C0: f64 = 0.524;
 const CUTOFF: f64 = -0.012;
 const YIELD: f64 = 0.0029;
 
-/// The free-surface velocity history and where the tension first reached the cutoff.
+/// The free-surface velocity history and where the target first failed.
 struct Spall {
     /// (time, free-surface velocity), every 0.01 us.
     history: Vec<(f64, f64)>,
-    /// Where (x) and when the first particle failed (its pressure reached the cutoff).
+    /// Where (x) and when the first particle was damaged (for the cutoff: failed).
     plane: Option<(f64, f64)>,
+    /// Where and when the first particle failed (damage 1).
+    failed: Option<(f64, f64)>,
     /// The target's initial free surface.
     free_surface: f64,
 }
 
-fn run(overrides: &[String]) -> Spall {
+/// The shipped case with `overrides`.
+fn case(overrides: &[String]) -> Case {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/spall_plate.toml"))
         .expect("cases/spall_plate.toml");
-    let case = Case::from_toml_str(&text, overrides).expect("valid");
-    let mut s = scene::build(&case).expect("builds");
+    Case::from_toml_str(&text, overrides).expect("valid")
+}
+
+/// Grady-Kipp fracture for the aluminium in place of the cutoff: m = 8 and k such that a
+/// particle (volume 0.002 cm^3 per cm^2) has its ten flaws active by a strain of about 0.028,
+/// where `(1 - D) E eps` has peaked at about 1.4 GPa (`E eps m / (m + 1)` at `eps = eps_10 (m +
+/// 1)^(-1/m)`): the stress the cutoff run's plane carried, cutoff and deviator.
+fn grady_kipp() -> GradyKipp {
+    GradyKipp {
+        weibull_k: 1.4e16,
+        weibull_m: 8.0,
+        crack_speed_fraction: 0.4,
+        flaws_per_particle: 10,
+        seed: 1,
+    }
+}
+
+fn run(case: &Case) -> Spall {
+    let mut s = scene::build(case).expect("builds");
     let st = s.state();
     let last = (0..st.active).max_by(|&a, &b| st.position()[a].total_cmp(&st.position()[b])).unwrap();
     let free_surface = st.position()[last];
-    let (mut history, mut plane) = (vec![], None);
+    let (mut history, mut plane, mut failed) = (vec![], None, None);
     let mut t = 0.0;
     while t < case.simulation.end_time - 1e-9 {
         t += 0.01;
         s.advance_to(t).expect("stable");
         let st = s.state();
         history.push((t, st.velocity()[last]));
+        let damage = st.damage().expect("a cutoff or a damage model carries damage");
         if plane.is_none() {
-            let damage = st.damage().expect("a cutoff carries damage");
             if let Some(i) = (0..st.active).find(|&i| damage[i] > 0.0) {
                 plane = Some((st.position()[i], t));
             }
         }
+        if failed.is_none() {
+            if let Some(i) = (0..st.active).find(|&i| damage[i] >= 1.0) {
+                failed = Some((st.position()[i], t));
+            }
+        }
     }
-    Spall { history, plane, free_surface }
+    Spall { history, plane, failed, free_surface }
 }
 
 impl Spall {
@@ -73,7 +100,7 @@ impl Spall {
 
 #[test]
 fn the_target_spalls_one_flyer_thickness_deep_and_the_pull_back_is_arrested() {
-    let spall = run(&[]);
+    let spall = run(&case(&[]));
     let (peak, trough) = spall.pull_back();
     let (x, when) = spall.plane.expect("the target reaches the cutoff");
     let depth = spall.free_surface - x;
@@ -95,10 +122,44 @@ fn the_target_spalls_one_flyer_thickness_deep_and_the_pull_back_is_arrested() {
     assert!((when - 1.0).abs() < 0.15, "the plane opened at {when} us");
     // An intact plate (the cutoff out of reach) rings down to near rest; the spalled one is
     // arrested at more than half the plateau.
-    let intact = run(&["materials.0.pressure_cutoff=-1.0".to_string()]);
+    let intact = run(&case(&["materials.0.pressure_cutoff=-1.0".to_string()]));
     let (_, intact_trough) = intact.pull_back();
     println!("with the cutoff out of reach: pull-back to {intact_trough:.5} cm/us");
     assert!(intact.plane.is_none());
     assert!(intact_trough < 0.1 * peak, "the intact plate's free surface stays at {intact_trough}");
+    assert!(trough > 0.5 * peak, "the spalled plate's free surface falls to {trough}");
+}
+
+/// Grady-Kipp fracture in place of the cutoff: the plane opens where the release waves meet and
+/// where the cutoff run's does, a little later (the flaws activate over a range of strain and the
+/// cracks take a few steps to grow), and the pull-back is arrested as the cutoff's is.
+#[test]
+fn grady_kipp_spalls_where_the_cutoff_does() {
+    let mut gk = case(&[]);
+    gk.materials[0].pressure_cutoff = None;
+    gk.materials[0].damage = Some(Damage::GradyKipp(grady_kipp()));
+    let fracture = run(&gk);
+    let cutoff = run(&case(&[]));
+    let (peak, trough) = fracture.pull_back();
+    let (x0, t0) = fracture.plane.expect("a flaw activates");
+    let (x, when) = fracture.failed.expect("the target fails");
+    let (xc, tc) = cutoff.failed.expect("the cutoff is reached");
+    let (depth, depth_cutoff) = (fracture.free_surface - x, cutoff.free_surface - xc);
+    let (_, trough_cutoff) = cutoff.pull_back();
+    println!(
+        "Grady-Kipp: first damage {:.4} cm deep at {t0:.2} us, first failure {depth:.4} cm deep at {when:.2} us; \
+         cutoff: {depth_cutoff:.4} cm at {tc:.2} us; free surface plateau {peak:.5}, pull-back to {trough:.5} \
+         (cutoff: {trough_cutoff:.5}) cm/us",
+        fracture.free_surface - x0
+    );
+    // One flyer thickness deep (the acoustic meeting of the releases), within the 5% of the
+    // cutoff's test, and within two particle spacings (0.004 cm) of the cutoff run's plane.
+    assert!((depth / 0.2 - 1.0).abs() < 0.05, "the plane is {depth} cm from the free surface, not 0.2");
+    assert!((depth - depth_cutoff).abs() <= 0.004 + 1e-9, "{depth} against the cutoff's {depth_cutoff}");
+    // At the acoustic time (1.0 us) within the cutoff test's 0.15 us, and no earlier than the
+    // cutoff run's plane (the damaged plane carries tension while its cracks grow).
+    assert!((when - 1.0).abs() < 0.15, "the plane failed at {when} us");
+    assert!(when >= tc - 0.01, "Grady-Kipp failed at {when} us, before the cutoff's {tc}");
+    // The pull-back arrested, as the cutoff's.
     assert!(trough > 0.5 * peak, "the spalled plate's free surface falls to {trough}");
 }

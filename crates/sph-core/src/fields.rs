@@ -409,6 +409,18 @@ registry! {
     Damage(damage), Scalar, Real, "", Declared, snapshot: true,
         read: |s| s.variable(Variable::Damage),
         restore: (|c, v| restore_variable(c, Variable::Damage, v));
+    /// The number of flaws a tensile-fracture model has activated.
+    ActiveFlaws(active_flaws), Scalar, Real, "", Declared, snapshot: true,
+        read: |s| s.variable(Variable::ActiveFlaws),
+        restore: (|c, v| restore_variable(c, Variable::ActiveFlaws, v));
+    /// The activation strain of a particle's next flaw (tensile fracture; restart only).
+    FlawStrain(flaw_strain), Scalar, Real, "", Declared, snapshot: false,
+        read: |s| s.variable(Variable::FlawStrain),
+        restore: (|c, v| restore_variable(c, Variable::FlawStrain, v));
+    /// A particle's Weibull count `k V` (tensile fracture; restart only).
+    WeibullCount(weibull_count), Scalar, Real, "", Declared, snapshot: false,
+        read: |s| s.variable(Variable::WeibullCount),
+        restore: (|c, v| restore_variable(c, Variable::WeibullCount, v));
     /// The 3 x 3 deviatoric stress `S` (plane and uniaxial strain included).
     DeviatoricStress(deviatoric), Tensor3, Real, "stress", Solid, snapshot: false,
         read: |s| s.solid.map(|solid| tensors3(&solid.deviatoric)),

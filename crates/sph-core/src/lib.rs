@@ -10,6 +10,7 @@ pub mod boundary;
 pub mod case;
 pub mod conductivity;
 pub mod contact;
+pub mod crack;
 pub mod damage;
 pub mod diagnostics;
 pub mod domain;

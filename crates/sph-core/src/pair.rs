@@ -329,6 +329,14 @@ pub trait Coupling: Sync {
     fn coupled(&self, i: usize, body_i: i32, body: &[i32], j: usize) -> bool;
 }
 
+/// A coupling by reference couples as the coupling does (a scheme lends its contact pairs).
+impl<C: Coupling + ?Sized> Coupling for &C {
+    #[inline(always)]
+    fn coupled(&self, i: usize, body_i: i32, body: &[i32], j: usize) -> bool {
+        (**self).coupled(i, body_i, body, j)
+    }
+}
+
 /// Every pair is coupled (fluid scenes).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Continuum;

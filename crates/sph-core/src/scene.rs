@@ -593,12 +593,18 @@ pub fn materials(case: &Case) -> Vec<Eos> {
     case.materials.iter().map(|m| m.eos).collect()
 }
 
-/// The body pairs in contact, at the smallest particle spacing of the bodies involved.
+/// The body pairs in contact, at the smallest particle spacing of the bodies involved. A scene
+/// whose materials fail (damage, a pressure cutoff) without a contact pair has the contact
+/// force at the smallest spacing of any body, for the pairs of failed particles across a crack
+/// ([`crate::crack`]).
 pub fn contact_pairs(case: &Case) -> ContactPairs {
     let index = |name: &str| case.bodies.iter().position(|b| b.name == name).unwrap_or(0);
     let pairs: Vec<(usize, usize)> =
         case.contact.iter().map(|c| (index(&c.bodies[0]), index(&c.bodies[1]))).collect();
     if pairs.is_empty() {
+        if failures(case).iter().any(Failure::is_on) {
+            return ContactPairs::new(case.bodies.len(), &[], smallest_spacing(case));
+        }
         return ContactPairs::none();
     }
     let distance = pairs
@@ -1026,7 +1032,7 @@ fn check_variables<const D: usize>(
     failure: &[Failure],
 ) -> Result<(), CaseError> {
     let Some(solid) = &checkpoint.solid else { return Ok(()) };
-    let needed = crate::simulation::initial_variables(&[], strength, failure);
+    let needed = crate::simulation::initial_variables(&[], &[], strength, failure);
     match needed.variables().iter().find(|v| solid.internal.slot(**v).is_none()) {
         Some(v) => Err(CaseError::at(
             "restart",

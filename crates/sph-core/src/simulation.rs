@@ -30,7 +30,7 @@
 use std::marker::PhantomData;
 
 use crate::contact::ContactPairs;
-use crate::damage::Failure;
+use crate::damage::{Failure, Origin};
 use crate::diagnostics::Diagnostics;
 use crate::domain::Domain;
 use crate::eos::{Eos, EquationOfState};
@@ -147,7 +147,7 @@ impl<const D: usize, K: Kernel, F: Discretisation> Simulation<D, K, F> {
         let deviatoric = deviatoric.filter(|s| s.len() == n).unwrap_or_else(|| vec![Tensor::zeros(); n]);
         let state = solid.then(|| SolidState {
             deviatoric,
-            internal: initial_variables(&particles.material, &strength, &failure),
+            internal: initial_variables(&particles.material, &volumes(&particles), &strength, &failure),
             reference_density: vec![],
         });
         let reference = if solid { particles.position.clone() } else { vec![] };
@@ -823,9 +823,14 @@ struct Models {
     contact: ContactPairs,
 }
 
-/// The variables the materials' models declare, for particles of materials `material`, each
-/// at its model's initial value.
-pub fn initial_variables(material: &[u16], strength: &[Strength], failure: &[Failure]) -> Internal {
+/// The variables the materials' models declare, for particles of materials `material` and
+/// volumes `volume` (at set-up; their ids are their indices), each at its model's initial value.
+pub fn initial_variables(
+    material: &[u16],
+    volume: &[Real],
+    strength: &[Strength],
+    failure: &[Failure],
+) -> Internal {
     let declared: Vec<Variable> = (strength.iter().flat_map(|s| s.variables()))
         .chain(failure.iter().flat_map(|f| f.variables()))
         .copied()
@@ -834,10 +839,17 @@ pub fn initial_variables(material: &[u16], strength: &[Strength], failure: &[Fai
         let m = material[i] as usize;
         if strength[m].variables().contains(&v) {
             strength[m].initial(v)
+        } else if failure[m].variables().contains(&v) {
+            failure[m].damage.initial(v, &Origin { id: i, volume: volume[i] })
         } else {
             0.0
         }
     })
+}
+
+/// Each particle's volume `m / rho`.
+fn volumes<const D: usize>(particles: &Particles<D>) -> Vec<Real> {
+    particles.mass.iter().zip(&particles.thermo).map(|(m, th)| m / th.density).collect()
 }
 
 /// Builds the scheme of a scene: a solid's where the scene carries a solid state, a fluid's

@@ -2,7 +2,7 @@
 //! plastic model, the temperature of a thermal one, the damage of a damage model. A scene
 //! carries exactly the variables its materials' models ask for ([`Internal`], one row per
 //! particle), so a gas or an elastic solid carries none of them and a Johnson-Cook solid with
-//! damage three; each is a row of the field table ([`crate::fields`]) and so reaches
+//! damage three (four more for tensile fracture's flaws); each is a row of the field table ([`crate::fields`]) and so reaches
 //! snapshots, restart folders, the MPI ranks' rows and Python without a list of its own.
 //!
 //! # Adding a variable
@@ -41,6 +41,13 @@ variables! {
     Temperature("temperature"),
     /// Damage, from 0 (intact) to 1 (failed: no tension, no shear).
     Damage("damage"),
+    /// The number of flaws a tensile-fracture model has activated (Grady-Kipp).
+    ActiveFlaws("active_flaws"),
+    /// The activation strain of the next flaw, the weakest not yet active (Grady-Kipp).
+    FlawStrain("flaw_strain"),
+    /// `k V`: the particle's Weibull count, so that `k V eps^m` flaws are expected to be active
+    /// at strain `eps` (Grady-Kipp).
+    WeibullCount("weibull_count"),
 }
 
 /// The variables a scene's particles carry and their values, one row per particle, the row
@@ -135,6 +142,12 @@ impl Internal {
         }
     }
 
+    /// The values, particle-major (particle `i`'s row at `i * width`).
+    #[inline]
+    pub fn values(&self) -> &[Real] {
+        &self.values
+    }
+
     /// The variables and the values, the latter to update.
     pub fn parts_mut(&mut self) -> (&[Variable], &mut [Real]) {
         (&self.variables, &mut self.values)
@@ -215,7 +228,7 @@ mod tests {
         assert_eq!(s.column(Variable::Damage), Some(vec![0.5, 1.5, 2.5]));
         assert_eq!(s.column(Variable::Temperature), None);
         s.set_column(Variable::Temperature, &[10.0, 11.0, 12.0]);
-        assert_eq!(s.variables(), Variable::ALL);
+        assert_eq!(s.variables(), &[Variable::PlasticStrain, Variable::Temperature, Variable::Damage]);
         assert_eq!(s.column(Variable::PlasticStrain), Some(vec![0.0, 1.0, 2.0]));
         assert_eq!(s.column(Variable::Temperature), Some(vec![10.0, 11.0, 12.0]));
         assert_eq!(s.get(2, Variable::Damage), Some(2.5));

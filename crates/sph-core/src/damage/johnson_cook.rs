@@ -15,7 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::DamageModel;
+use super::{DamageModel, Site};
 use crate::parameters::{positive, Check, ParameterError};
 use crate::strength::{von_mises, Flow, Point, Tensor};
 use crate::types::Real;
@@ -58,7 +58,7 @@ impl JohnsonCookDamage {
 }
 
 impl DamageModel for JohnsonCookDamage {
-    fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, dt: Real) {
+    fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, _site: &Site, dt: Real) {
         let d_eps = flow.plastic_increment;
         if d_eps <= 0.0 {
             return;
@@ -98,7 +98,8 @@ mod tests {
         let mut row = [d0];
         let mut point = Point { density: 7830.0, pressure, internal: Local::new(&variables, &mut row) };
         let flow = Flow { plastic_increment: d_eps, homologous_temperature: 0.0 };
-        model.update(s, &mut point, &flow, 1e-6);
+        let site = Site { smoothing_length: 1e-3, wave_speed: 5e3, shear_modulus: 8e10 };
+        model.update(s, &mut point, &flow, &site, 1e-6);
         row[0]
     }
 

@@ -11,8 +11,12 @@
 //!
 //! # Adding a damage model
 //! A file `damage/<name>.rs` with a `Copy` parameter type (serde, `deny_unknown_fields`),
-//! `impl DamageModel` (the variables it needs besides `damage`, if any, and its update) and
-//! `impl Check`, and one line in the list below.
+//! `impl DamageModel` (the variables it needs besides `damage`, if any, their initial values,
+//! and its update) and `impl Check`, and one line in the list below.
+//!
+//! Where failed particles meet, the material has cracked: the solid scheme's pair loops treat a
+//! pair of failed particles as two bodies in contact ([`crate::crack::Cracks`]), so the pair
+//! carries no tension and only the contact force keeps the two from passing through each other.
 
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +25,30 @@ use crate::strength::{Flow, Point, Tensor};
 use crate::types::Real;
 use crate::variables::Variable;
 
+/// What a damage model sees of a particle besides its stress and its variables, at the start of
+/// the step: its size (the smoothing length, the scale over which a crack grows) and its elastic
+/// moduli (the longitudinal wave speed `c_l` with the shear modulus `G` give the bulk modulus
+/// `rho c_l^2 - 4 G / 3` and Young's modulus).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Site {
+    /// The smoothing length `h`.
+    pub smoothing_length: Real,
+    /// The longitudinal (elastic) wave speed `c_l`.
+    pub wave_speed: Real,
+    /// The shear modulus `G`.
+    pub shear_modulus: Real,
+}
+
+/// What a model's initial values may depend on: the particle's id (its index when the scene was
+/// made, the same on any number of threads and ranks) and its volume `m / rho` then.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Origin {
+    /// The particle's id.
+    pub id: usize,
+    /// Its volume at set-up (per unit cross-section in 1D and 2D, in the case's units).
+    pub volume: Real,
+}
+
 /// A damage model: the variables it needs and the update of the particle's damage after the
 /// strength update of a step.
 pub trait DamageModel {
@@ -28,9 +56,13 @@ pub trait DamageModel {
     fn variables(&self) -> &'static [Variable] {
         &[Variable::Damage]
     }
+    /// The value a variable starts from at `origin` (zero by default).
+    fn initial(&self, _variable: Variable, _origin: &Origin) -> Real {
+        0.0
+    }
     /// Updates the particle's damage (and any variable of its own) in `point`, given the new
-    /// deviatoric stress `s` (undamaged) and the step's plastic `flow`.
-    fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, dt: Real);
+    /// deviatoric stress `s` (undamaged), the step's plastic `flow` and the particle's `site`.
+    fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, site: &Site, dt: Real);
 }
 
 /// Declares the damage models: each line a case's `type` name, a variant of [`Damage`] and
@@ -62,12 +94,20 @@ macro_rules! damage_models {
                 }
             }
 
+            /// The value the model's variable `v` starts from at `origin`.
+            pub fn initial(&self, v: Variable, origin: &Origin) -> Real {
+                match self {
+                    Damage::None => 0.0,
+                    $(Damage::$variant(m) => DamageModel::initial(m, v, origin),)+
+                }
+            }
+
             /// Updates the particle's damage in `point` (nothing without damage).
             #[inline]
-            pub fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, dt: Real) {
+            pub fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, site: &Site, dt: Real) {
                 match self {
                     Damage::None => {}
-                    $(Damage::$variant(m) => DamageModel::update(m, s, point, flow, dt),)+
+                    $(Damage::$variant(m) => DamageModel::update(m, s, point, flow, site, dt),)+
                 }
             }
         }
@@ -87,6 +127,9 @@ damage_models! {
     /// Johnson-Cook's failure strain, from the stress triaxiality, the plastic strain rate and
     /// the temperature; damage accumulates as `dD = d eps_p / eps_f`.
     "johnson-cook" => JohnsonCook(johnson_cook::JohnsonCookDamage),
+    /// Tensile fracture after Grady and Kipp and Benz and Asphaug: Weibull flaws activated by
+    /// the local tensile strain, cracks growing at a fraction of the wave speed.
+    "grady-kipp" => GradyKipp(grady_kipp::GradyKipp),
 }
 
 /// How a material fails: its damage model and its pressure cutoff.

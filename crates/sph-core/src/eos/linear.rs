@@ -39,3 +39,21 @@ impl Check for LinearPolynomial {
         positive("reference_density", self.reference_density)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// By hand, `K = 0.5`, `rho0 = 2`: compressed to 2.2, `p = 0.5 (1.1 - 1) = 0.05`; expanded to
+    /// 1.8, `p = 0.5 (0.9 - 1) = -0.05`; whatever the energy; `c = sqrt(0.5 / 2) = 0.5`.
+    #[test]
+    fn pressures_by_hand_in_compression_and_expansion() {
+        let m = LinearPolynomial { bulk_modulus: 0.5, reference_density: 2.0 };
+        assert!((m.pressure(2.2, 0.0) - 0.05).abs() < 1e-15);
+        assert!((m.pressure(1.8, 3.0) + 0.05).abs() < 1e-15);
+        assert_eq!(m.pressure(2.0, 7.0), 0.0);
+        assert_eq!(m.tangent(2.2, 1.0).1, 0.0);
+        assert_eq!(m.sound_speed(2.2, 0.0, 0.05), 0.5);
+        assert_eq!(LinearPolynomial { bulk_modulus: 0.0, ..m }.check().unwrap_err().key, "bulk_modulus");
+    }
+}

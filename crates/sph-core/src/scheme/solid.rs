@@ -20,13 +20,14 @@ use std::marker::PhantomData;
 
 use super::{stable_step, with_shear, Kinematics, Scheme};
 use crate::contact::{ContactForce, ContactPairs};
-use crate::damage::Failure;
+use crate::crack::Cracks;
+use crate::damage::{Failure, Site};
 use crate::eos::{solve_energy, Eos, EquationOfState};
 use crate::formulation::Discretisation;
 use crate::gradient_correction::{regular_inverse, spectral_norm, BonetLok};
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
-use crate::pair::{self, Input, PairTerm, Rates};
+use crate::pair::{self, Coupling, Input, PairTerm, Rates};
 use crate::parallel;
 use crate::particles::{permute, Particles, Thermo};
 use crate::reference;
@@ -54,13 +55,51 @@ pub struct SolidSetup<const D: usize> {
     pub reference: Vec<Vector<D>>,
 }
 
-/// The solid scheme with the rates loop's terms `R` and the force loop's terms `A`.
+/// The solid scheme with the rates loop's terms `R`, the force loop's terms `A` and the pairs'
+/// coupling `J`.
 #[derive(Clone)]
-pub struct Solid<const D: usize, K, F, R, A> {
+pub struct Solid<const D: usize, K, F, R, A, J> {
     core: Core<D>,
     rates: R,
     forces: A,
-    _scheme: PhantomData<(K, F)>,
+    _scheme: PhantomData<(K, F, J)>,
+}
+
+/// Which pairs a solid scheme's loops couple as one continuum, chosen with the term lists: the
+/// bare scheme's [`Bodies`], the scheme with options' [`Cracked`] (which a scene with damage or
+/// a pressure cutoff takes), so that a scene without options or failure asks nothing per pair.
+pub trait Joints<const D: usize>: Clone + Send + Sync + 'static {
+    /// The coupling the loops are given.
+    type Coupling<'a>: Coupling;
+    /// The coupling of the scheme's current state.
+    fn of(setup: &SolidSetup<D>) -> Self::Coupling<'_>;
+}
+
+/// The case's bodies in contact are apart, every other pair is coupled.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Bodies;
+
+impl<const D: usize> Joints<D> for Bodies {
+    type Coupling<'a> = &'a ContactPairs;
+    #[inline(always)]
+    fn of(setup: &SolidSetup<D>) -> &ContactPairs {
+        &setup.contact
+    }
+}
+
+/// As [`Bodies`], and a pair of failed particles is apart too ([`crate::crack`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Cracked;
+
+impl<const D: usize> Joints<D> for Cracked {
+    type Coupling<'a> = Cracks<'a>;
+    #[inline(always)]
+    fn of(setup: &SolidSetup<D>) -> Cracks<'_> {
+        let internal = &setup.state.internal;
+        let failing = setup.failure.iter().any(Failure::is_on);
+        let slot = internal.slot(Variable::Damage).filter(|_| failing);
+        Cracks::new(&setup.contact, internal.values(), internal.width(), slot)
+    }
 }
 
 /// What the solid scheme keeps whatever its terms: the stages that are not pair loops are
@@ -162,11 +201,13 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
     let rate_options = (bonet_lok, monaghan, switched);
     let force_options = (settings.artificial_stress, monaghan, switched, settings.hourglass);
     let moving_frame = MovingFrame::<F>::default();
-    if PairTerm::<D>::is_on(&rate_options) || PairTerm::<D>::is_on(&force_options) {
+    let failing = core.setup.failure.iter().any(Failure::is_on);
+    if PairTerm::<D>::is_on(&rate_options) || PairTerm::<D>::is_on(&force_options) || failing {
         let (rates, forces) = ((rates, rate_options), ((forces, force_options), moving_frame));
-        Box::new(Solid::<D, K, F, _, _> { core, rates, forces, _scheme: PhantomData })
+        Box::new(Solid::<D, K, F, _, _, Cracked> { core, rates, forces, _scheme: PhantomData })
     } else {
-        Box::new(Solid::<D, K, F, _, _> { core, rates, forces: (forces, moving_frame), _scheme: PhantomData })
+        let forces = (forces, moving_frame);
+        Box::new(Solid::<D, K, F, _, _, Bodies> { core, rates, forces, _scheme: PhantomData })
     }
 }
 
@@ -283,7 +324,12 @@ impl<const D: usize> Core<D> {
                 let mut point = Point { density: thermo[i].density, pressure: thermo[i].pressure, internal };
                 let flow;
                 (*s, flow) = strength[mat].update(&s_old, &mut point, &l, dt);
-                failure[mat].damage.update(s, &mut point, &flow, dt);
+                let site = Site {
+                    smoothing_length: h[i],
+                    wave_speed: thermo[i].sound_speed,
+                    shear_modulus: strength[mat].shear_modulus(),
+                };
+                failure[mat].damage.update(s, &mut point, &flow, &site, dt);
                 let d = (l + l.transpose()) * 0.5;
                 *w = match damage {
                     None => ((s_old + *s) * 0.5).component_mul(&d).sum(),
@@ -378,8 +424,8 @@ impl<const D: usize> Core<D> {
     }
 }
 
-impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>> Scheme<D>
-    for Solid<D, K, F, R, A>
+impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D>, J: Joints<D>> Scheme<D>
+    for Solid<D, K, F, R, A, J>
 {
     fn boxed_clone(&self) -> Box<dyn Scheme<D>> {
         Box::new(self.clone())
@@ -404,7 +450,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
 
     fn drift(&mut self, particles: &Particles<D>, list: &NeighbourList, out: &mut [Vector<D>]) -> bool {
         let Some(xsph) = &self.core.settings.xsph else { return false };
-        pair::drift::<D, K, _, _>(&Input::of(particles, 0.0), list, &self.core.setup.contact, xsph, out);
+        pair::drift::<D, K, _, _>(&Input::of(particles, 0.0), list, &J::of(&self.core.setup), xsph, out);
         true
     }
 
@@ -412,16 +458,16 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         let input = Input::of(particles, half_dt);
         let core = &mut self.core;
         let corrected = core.settings.gradient_correction;
-        let contact = &core.setup.contact;
+        let coupling = J::of(&core.setup);
         let scratch = &mut core.scratch;
         let rows = (&mut core.kinematics[..], &mut scratch.gradient[..], &mut scratch.correction[..]);
         let thermo = &particles.thermo;
         let collect = |i: usize, s: Rates<D>, row| Core::<D>::collect(thermo, corrected, i, &s, row);
-        pair::rates::<D, K, _, _, _>(&input, list, contact, &self.rates, rows, &collect);
+        pair::rates::<D, K, _, _, _>(&input, list, &coupling, &self.rates, rows, &collect);
         // The heating loop, for the one term that heats there (compiled once, not per list).
         if let Some(hourglass) = &core.settings.hourglass {
             let input = Input { gradient: &scratch.gradient, ..input };
-            pair::heating::<D, K, _, _>(&input, list, contact, hourglass, &mut scratch.heating);
+            pair::heating::<D, K, _, _>(&input, list, &coupling, hourglass, &mut scratch.heating);
         }
     }
 
@@ -449,7 +495,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
             artificial: &core.scratch.artificial,
             ..Input::of(particles, half_dt)
         };
-        pair::forces::<D, K, _, _>(&input, list, &core.setup.contact, &self.forces, out);
+        pair::forces::<D, K, _, _>(&input, list, &J::of(&core.setup), &self.forces, out);
         if core.settings.hourglass_stiffness.is_some() {
             core.hourglass_stiffness::<K>(particles, list);
             core.add_hourglass_stiffness(out);
