@@ -31,7 +31,7 @@ struct Spall {
     history: Vec<(f64, f64)>,
     /// Where (x) and when the first particle was damaged (for the cutoff: failed).
     plane: Option<(f64, f64)>,
-    /// Where and when the first particle failed (damage 1).
+    /// Where and when the first crack opened (two neighbouring particles failed).
     failed: Option<(f64, f64)>,
     /// The target's initial free surface.
     free_surface: f64,
@@ -77,8 +77,12 @@ fn run(case: &Case) -> Spall {
             }
         }
         if failed.is_none() {
-            if let Some(i) = (0..st.active).find(|&i| damage[i] >= 1.0) {
-                failed = Some((st.position()[i], t));
+            // The first crack: two particles next to each other along x both failed (their
+            // pair parts).
+            let mut order: Vec<usize> = (0..st.active).collect();
+            order.sort_by(|&a, &b| st.position()[a].total_cmp(&st.position()[b]));
+            if let Some(w) = order.windows(2).find(|w| damage[w[0]] >= 1.0 && damage[w[1]] >= 1.0) {
+                failed = Some((0.5 * (st.position()[w[0]] + st.position()[w[1]]), t));
             }
         }
     }

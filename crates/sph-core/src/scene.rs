@@ -593,17 +593,25 @@ pub fn materials(case: &Case) -> Vec<Eos> {
     case.materials.iter().map(|m| m.eos).collect()
 }
 
+/// The contact distance of a crack's pairs ([`crate::crack`]) as a fraction of the smallest
+/// spacing. Below the lattice spacing: a pair of failed particles decouples wherever it stands,
+/// and a stretched or clumped lattice holds such pairs closer than one spacing; a penalty from
+/// one spacing kicks them apart with energy they never stored (a stretched basalt rod gained
+/// 6.6 times its initial energy in 3 us, tests/validation_fragmentation.rs); from half a spacing
+/// no pair is kicked there and the energy is kept to 2%.
+pub const CRACK_CONTACT: Real = 0.5;
+
 /// The body pairs in contact, at the smallest particle spacing of the bodies involved. A scene
 /// whose materials fail (damage, a pressure cutoff) without a contact pair has the contact
-/// force at the smallest spacing of any body, for the pairs of failed particles across a crack
-/// ([`crate::crack`]).
+/// force at [`CRACK_CONTACT`] times the smallest spacing of any body, for the pairs of failed
+/// particles across a crack ([`crate::crack`]).
 pub fn contact_pairs(case: &Case) -> ContactPairs {
     let index = |name: &str| case.bodies.iter().position(|b| b.name == name).unwrap_or(0);
     let pairs: Vec<(usize, usize)> =
         case.contact.iter().map(|c| (index(&c.bodies[0]), index(&c.bodies[1]))).collect();
     if pairs.is_empty() {
         if failures(case).iter().any(Failure::is_on) {
-            return ContactPairs::new(case.bodies.len(), &[], smallest_spacing(case));
+            return ContactPairs::new(case.bodies.len(), &[], CRACK_CONTACT * smallest_spacing(case));
         }
         return ContactPairs::none();
     }

@@ -488,6 +488,13 @@ impl PySimulation {
         self.field(py, Field::Damage)
     }
 
+    /// The number of flaws each particle has activated, float64 array N (a copy), in scenes
+    /// with tensile fracture (Grady-Kipp); None otherwise.
+    #[getter]
+    fn active_flaws<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.field(py, Field::ActiveFlaws)
+    }
+
     /// Each particle's Monaghan alpha under the viscosity switch, float64 array N (a copy); None
     /// where the switch is off.
     #[getter]

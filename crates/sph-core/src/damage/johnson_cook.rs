@@ -127,6 +127,21 @@ mod tests {
         assert!((tension - 0.01 / m.failure_strain(3e8 / sigma_vm, 1e4, 0.0)).abs() < 1e-15);
     }
 
+    /// The triaxiality is a ratio of stresses, `-p / sigma_vm`: the same state in pascals and in
+    /// megabars (every stress times 1e-11) damages alike. (A peer's failure branch compares
+    /// `-p < T_crit / sigma_vm`, which mixes a stress with an inverse stress, so its branch
+    /// changes with the unit of stress.)
+    #[test]
+    fn the_triaxiality_is_a_ratio_of_stresses() {
+        let m = steel_4340();
+        let s = Tensor::from_diagonal(&nalgebra::Vector3::new(2e8, -1e8, -1e8));
+        for p in [-3e8, -1e8, 0.0, 2e8] {
+            let si = damage_after(&m, &s, p, 0.01, 0.0);
+            let mbar = damage_after(&m, &(s * 1e-11), p * 1e-11, 0.01, 0.0);
+            assert!((si - mbar).abs() < 1e-12 * si, "p {p}: {si} in Pa, {mbar} in Mbar");
+        }
+    }
+
     /// Damage is capped at 1, does not grow without plastic flow, and a failure strain that is
     /// not positive fails the particle at once.
     #[test]

@@ -229,6 +229,9 @@ class Simulation:
     def damage(self) -> _Floats | None:
         """Damage, 0 (intact) to 1 (failed), N, in scenes with a damage model; None otherwise."""
     @property
+    def active_flaws(self) -> _Floats | None:
+        """Flaws each particle has activated, N, in scenes with tensile fracture; None otherwise."""
+    @property
     def viscosity_alpha(self) -> _Floats | None:
         """Each particle's Monaghan alpha under the viscosity switch, N; None where it is off."""
     @property
