@@ -1,7 +1,8 @@
 //! Cracks: where two failed particles meet, the material has come apart. The solid scheme's
 //! pair loops treat such a pair as two bodies in contact ([`crate::contact`]): no continuity,
 //! velocity-gradient or stress coupling, so the pair carries no tension, and the contact force
-//! keeps the two from passing through each other where they are pushed together again.
+//! keeps the two from passing through each other where they are pushed together again (from
+//! half the smallest spacing, `scene::CRACK_CONTACT`, in a scene without contact pairs).
 //!
 //! A pair decouples when **both** of its particles have failed (damage 1), not either. A failed
 //! particle keeps its compressive pressure ([`crate::damage::Failure`]); decoupling every pair

@@ -289,7 +289,8 @@ mod tests {
     fn the_strain_of_a_damaged_particle() {
         let m = rock();
         let mut row = row_of(&m, 3, 1e-9);
-        pull(&m, &mut row, 1.001 * row[2] * young(), 1e-12);
+        let eps_1 = row[2];
+        pull(&m, &mut row, 1.001 * eps_1 * young(), 1e-12);
         assert_eq!(row[1], 1.0);
         let eps_2 = row[2];
         row[0] = 0.05;
