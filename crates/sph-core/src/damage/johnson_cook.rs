@@ -15,7 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::DamageModel;
+use super::{DamageModel, Site};
 use crate::parameters::{positive, Check, ParameterError};
 use crate::strength::{von_mises, Flow, Point, Tensor};
 use crate::types::Real;
@@ -58,7 +58,7 @@ impl JohnsonCookDamage {
 }
 
 impl DamageModel for JohnsonCookDamage {
-    fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, dt: Real) {
+    fn update(&self, s: &Tensor, point: &mut Point<'_>, flow: &Flow, _site: &Site, dt: Real) {
         let d_eps = flow.plastic_increment;
         if d_eps <= 0.0 {
             return;
@@ -98,7 +98,8 @@ mod tests {
         let mut row = [d0];
         let mut point = Point { density: 7830.0, pressure, internal: Local::new(&variables, &mut row) };
         let flow = Flow { plastic_increment: d_eps, homologous_temperature: 0.0 };
-        model.update(s, &mut point, &flow, 1e-6);
+        let site = Site { smoothing_length: 1e-3, wave_speed: 5e3, shear_modulus: 8e10 };
+        model.update(s, &mut point, &flow, &site, 1e-6);
         row[0]
     }
 
@@ -124,6 +125,21 @@ mod tests {
         assert!(tension > 2.0 * compression, "{tension} {compression}");
         let sigma_vm = von_mises(&s);
         assert!((tension - 0.01 / m.failure_strain(3e8 / sigma_vm, 1e4, 0.0)).abs() < 1e-15);
+    }
+
+    /// The triaxiality is a ratio of stresses, `-p / sigma_vm`: the same state in pascals and in
+    /// megabars (every stress times 1e-11) damages alike. (A peer's failure branch compares
+    /// `-p < T_crit / sigma_vm`, which mixes a stress with an inverse stress, so its branch
+    /// changes with the unit of stress.)
+    #[test]
+    fn the_triaxiality_is_a_ratio_of_stresses() {
+        let m = steel_4340();
+        let s = Tensor::from_diagonal(&nalgebra::Vector3::new(2e8, -1e8, -1e8));
+        for p in [-3e8, -1e8, 0.0, 2e8] {
+            let si = damage_after(&m, &s, p, 0.01, 0.0);
+            let mbar = damage_after(&m, &(s * 1e-11), p * 1e-11, 0.01, 0.0);
+            assert!((si - mbar).abs() < 1e-12 * si, "p {p}: {si} in Pa, {mbar} in Mbar");
+        }
     }
 
     /// Damage is capped at 1, does not grow without plastic flow, and a failure strain that is
