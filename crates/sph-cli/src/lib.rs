@@ -6,6 +6,7 @@
 pub mod distributed;
 pub mod format;
 pub mod log;
+pub mod memory;
 pub mod plot;
 #[cfg(feature = "mpi")]
 pub mod rank_scaling;

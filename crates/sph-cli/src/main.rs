@@ -13,9 +13,11 @@ use std::time::{Duration, Instant};
 use clap::{Args, CommandFactory, Parser, Subcommand};
 use sph_cli::format;
 use sph_cli::log::RunLog;
+use sph_cli::memory;
 use sph_cli::run::{self, Monitor, RunError, Summary};
-use sph_core::case::Case;
-use sph_core::scene::{self, Solver};
+use sph_core::case::{Case, CaseError};
+use sph_core::estimate::{self, BodyCount, Memory};
+use sph_core::scene::Solver;
 use sph_core::Diagnostics;
 use sph_io::snapshot::{read_snapshot, OwnedData};
 
@@ -80,7 +82,12 @@ enum Command {
         #[command(flatten)]
         common: Common,
     },
-    /// Validate a case and print what it resolves to; writes nothing.
+    /// Validate a case and print what it resolves to and will cost; writes nothing.
+    ///
+    /// Prints the resolved case, each body's particles and mass (counted from the shapes, none
+    /// built), the memory the run will take and the steps it will take. The set-up checks that
+    /// need the particles themselves (walls, periodic tiling, symmetry planes) are made when the
+    /// run starts.
     #[command(after_long_help = "Example:\n  sph check cases/sod.toml --set simulation.spacing=0.0025")]
     Check {
         /// The case file (TOML).
@@ -88,6 +95,8 @@ enum Command {
         /// Override a case value (as for `run`).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        #[command(flatten)]
+        memory: MemoryLimit,
     },
     /// Print a snapshot's header and fields.
     #[command(after_long_help = "Example:\n  sph info out/sod/snapshot_0002.h5")]
@@ -166,6 +175,16 @@ struct Thermo {
     seconds: f64,
 }
 
+/// The memory a run may take.
+#[derive(Args, Debug)]
+struct MemoryLimit {
+    /// The most memory the run may take, such as 4G or 500M (default: what the machine has
+    /// available); a case estimated to need more is refused with exit code 2 before anything
+    /// is allocated.
+    #[arg(long = "memory-limit", value_name = "SIZE", value_parser = memory::parse_size)]
+    bytes: Option<f64>,
+}
+
 #[derive(Args, Debug)]
 struct Common {
     /// Override a case value, e.g. `--set simulation.formulation=moving-frame-form2`
@@ -178,6 +197,8 @@ struct Common {
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
+    #[command(flatten)]
+    memory: MemoryLimit,
 }
 
 fn main() -> ExitCode {
@@ -202,7 +223,7 @@ fn main() -> ExitCode {
                 run_command(&case, output.as_deref(), force, &common, log, console)
             })
         }
-        Command::Check { case, set } => check_command(&case, &set),
+        Command::Check { case, set, memory } => check_command(&case, &set, memory.bytes),
         Command::Info { snapshot } => info_command(&snapshot),
         Command::Plot { dir, field } => plot_command(&dir, &field),
         Command::Restart { dir, thermo, common } => {
@@ -399,9 +420,28 @@ fn with_threads(common: &Common, mut log: RunLog, f: impl FnOnce(RunLog) -> Exit
 /// The 8 bytes every HDF5 file starts with.
 const HDF5_MAGIC: &[u8] = b"\x89HDF\r\n\x1a\n";
 
+/// A case read from its file: the case and its text (for the lines of later errors).
+struct Loaded {
+    case: Case,
+    text: String,
+}
+
+impl Loaded {
+    /// `e`, a check's error after the case was read, printed with its line in the file or its
+    /// `--set` argument; exit code 2.
+    fn fail(&self, path: &Path, set: &[String], e: CaseError) -> ExitCode {
+        let e = sph_core::case::locate(e, &self.text, set);
+        match e.set {
+            Some(_) => eprintln!("error: {e}"),
+            None => eprintln!("error: in {}: {e}", path.display()),
+        }
+        ExitCode::from(2)
+    }
+}
+
 /// The case in the TOML file `path`, with the `--set` overrides `set` and its bodies' files; an
 /// exit code 2 after printing why it cannot be read (an HDF5 file is pointed to `sph info`).
-fn load(path: &Path, set: &[String]) -> Result<Case, ExitCode> {
+fn load(path: &Path, set: &[String]) -> Result<Loaded, ExitCode> {
     let fail = |message: String| {
         eprintln!("error: {message}");
         ExitCode::from(2)
@@ -424,7 +464,9 @@ fn load(path: &Path, set: &[String]) -> Result<Case, ExitCode> {
         )));
     };
     let mut case = Case::from_toml_str(&text, set).map_err(|e| {
-        if text.parse::<toml::Table>().is_err() {
+        if e.set.is_some() {
+            fail(e.to_string())
+        } else if text.parse::<toml::Table>().is_err() {
             fail(format!(
                 "in {}: {e}\n(sph expects a case file in TOML, such as cases/sod.toml; its keys are in docs/cases.md)",
                 path.display()
@@ -438,8 +480,89 @@ fn load(path: &Path, set: &[String]) -> Result<Case, ExitCode> {
     case.name_after_file(path);
     // The bodies' files (meshes, particle lists) are relative to the case file.
     let base = path.parent().unwrap_or(Path::new("."));
-    sph_io::inputs::load(&mut case, base).map_err(|e| fail(format!("in {}: {e}", path.display())))?;
-    Ok(case)
+    let loaded = sph_io::inputs::load(&mut case, base);
+    let loaded_case = Loaded { case, text };
+    loaded.map_err(|e| loaded_case.fail(path, set, e))?;
+    Ok(loaded_case)
+}
+
+/// What a case will cost, from its shapes (no particle built), and the check that it fits in
+/// the memory this process may use (`limit`, from `--memory-limit`): an exit code 2 after
+/// printing the key to change where it does not.
+fn cost(path: &Path, set: &[String], loaded: &Loaded, limit: Option<f64>) -> Result<Cost, ExitCode> {
+    let case = &loaded.case;
+    let counts = estimate::particles(case).map_err(|e| loaded.fail(path, set, e))?;
+    let memory = estimate::memory(case, &counts);
+    let limit = memory::limit(limit);
+    if let Some(limit) = &limit {
+        if memory.total > limit.bytes {
+            return Err(loaded.fail(path, set, too_large(case, &counts, &memory, limit)));
+        }
+    }
+    Ok(Cost { counts, memory, limit })
+}
+
+/// A case's cost before it runs ([`cost`]).
+struct Cost {
+    counts: Vec<BodyCount>,
+    memory: Memory,
+    limit: Option<memory::Limit>,
+}
+
+impl Cost {
+    /// `about 265 MiB (135,828 particles at 1.95 KiB each) of the 22.8 GiB available`.
+    fn line(&self) -> String {
+        let m = &self.memory;
+        let of = match &self.limit {
+            Some(l) => format!(" of the {} this run may take ({})", format::bytes(l.bytes as u64), l.source),
+            None => String::new(),
+        };
+        format!(
+            "about {} ({} at about {} each, {} neighbours within the support){of}",
+            format::bytes(m.total as u64),
+            format::count(m.particles, "particle"),
+            format::bytes(m.per_particle as u64),
+            format::significant(m.neighbours, 3),
+        )
+    }
+}
+
+/// The error of a case too large for `limit`: the key to change (the spacing of its largest
+/// body: its own, or the case's), and the spacing that would fit.
+fn too_large(case: &Case, counts: &[BodyCount], memory: &Memory, limit: &memory::Limit) -> CaseError {
+    let d = case.simulation.dimension as f64;
+    let largest = (0..counts.len()).max_by_key(|&k| counts[k].particles).unwrap_or(0);
+    let body = case.bodies.get(largest);
+    let (key, spacing) = match body.and_then(|b| b.spacing) {
+        Some(dx) => (format!("bodies[{largest}].spacing"), dx),
+        None => ("simulation.spacing".to_string(), case.simulation.spacing),
+    };
+    let room = 0.9 * limit.bytes - estimate::BASELINE_BYTES;
+    let fit = if room > 0.0 {
+        let fits = spacing * ((memory.total - estimate::BASELINE_BYTES) / room).powf(1.0 / d);
+        format!(
+            ": make it coarser (memory goes as the spacing to the power -{d}; about {} would fit)",
+            format::significant(fits, 2)
+        )
+    } else {
+        format!(
+            ": the process itself takes about {} before any particle",
+            format::bytes(estimate::BASELINE_BYTES as u64)
+        )
+    };
+    let which = body.map_or(String::new(), |b| format!("; the largest body is `{}`", b.name));
+    CaseError::at(
+        key,
+        format!(
+            "the run would need about {} ({} at about {} each{which}), more than the {} it may take \
+             ({}){fit}; or give --memory-limit where the estimate is too cautious",
+            format::bytes(memory.total as u64),
+            format::count(memory.particles, "particle"),
+            format::bytes(memory.per_particle as u64),
+            format::bytes(limit.bytes as u64),
+            limit.source
+        ),
+    )
 }
 
 /// `sph run`: the console (`console(log)`) is made once the case has loaded, so that a bad case
@@ -452,16 +575,22 @@ fn run_command(
     log: RunLog,
     console: impl FnOnce(RunLog) -> Console,
 ) -> ExitCode {
-    let case = match load(path, &common.set) {
+    let loaded = match load(path, &common.set) {
         Ok(c) => c,
         Err(code) => return code,
     };
+    let cost = match cost(path, &common.set, &loaded, common.memory.bytes) {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
+    let case = loaded.case;
     let name = case.name().to_string();
     let dir = run::output_directory(&case, output);
     let mut monitor = console(log);
+    monitor.message(&format!("memory: {}", cost.line()));
     let result = run::run_spread(&case, &dir, force, &mut monitor, spread().as_ref());
     monitor.finish();
-    report(&name, &dir, result, &mut monitor, Some(path))
+    report(&name, &dir, result, &mut monitor, Some((path, cost.memory.total)))
 }
 
 /// `sph restart`: the console is made once the run's directory has been read (see run_command).
@@ -491,12 +620,12 @@ fn report(
     dir: &Path,
     result: Result<Summary, RunError>,
     monitor: &mut Console,
-    case: Option<&Path>,
+    case: Option<(&Path, f64)>,
 ) -> ExitCode {
-    let where_ = case.map(|p| format!("in {}: ", p.display())).unwrap_or_default();
+    let where_ = case.map(|(p, _)| format!("in {}: ", p.display())).unwrap_or_default();
     match result {
         Ok(summary) => {
-            for line in summary_lines(name, dir, &summary) {
+            for line in summary_lines(name, dir, &summary, case.map(|(_, bytes)| bytes)) {
                 if !monitor.quiet {
                     println!("{line}");
                 }
@@ -533,8 +662,9 @@ fn report(
     }
 }
 
-/// The end-of-run summary: one line, then the time by phase.
-fn summary_lines(name: &str, dir: &Path, s: &Summary) -> Vec<String> {
+/// The end-of-run summary: one line, then the time by phase, then the peak memory (against the
+/// estimate made before the run, `estimate` bytes, where there was one).
+fn summary_lines(name: &str, dir: &Path, s: &Summary, estimate: Option<f64>) -> Vec<String> {
     use format::{count, seconds, signed};
     let total = s.wall_seconds.max(1e-12);
     let share = |t: f64| format!("{:>3.0}%", 100.0 * t / total);
@@ -566,6 +696,12 @@ fn summary_lines(name: &str, dir: &Path, s: &Summary) -> Vec<String> {
             count(s.restarts, "restart folder"),
             format::integer(per.round() as u64)
         ),
+        format!(
+            "  memory    {:>10} at its peak (VmHWM){}",
+            memory::peak().map_or("?".to_string(), |b| format::bytes(b as u64)),
+            estimate
+                .map_or(String::new(), |e| format!(", estimated {} before the run", format::bytes(e as u64)))
+        ),
     ]
 }
 
@@ -577,48 +713,57 @@ fn how_often(what: &str, n: u64) -> String {
     }
 }
 
-fn check_command(path: &Path, set: &[String]) -> ExitCode {
-    let case = match load(path, set) {
+fn check_command(path: &Path, set: &[String], limit: Option<f64>) -> ExitCode {
+    let loaded = match load(path, set) {
         Ok(c) => c,
         Err(code) => return code,
     };
-    let solver = match scene::build(&case) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: in {}: {e}", path.display());
-            return ExitCode::from(2);
+    match cost(path, set, &loaded, limit) {
+        Ok(cost) => {
+            print!("{}", describe(&loaded.case, &cost));
+            ExitCode::SUCCESS
         }
-    };
-    print!("{}", describe(&case, &*solver));
-    ExitCode::SUCCESS
+        Err(code) => code,
+    }
 }
 
-/// What `sph check` prints: the resolved case, then particles and masses per body and the
-/// estimated step count.
-fn describe(case: &Case, solver: &dyn Solver) -> String {
+/// What `sph check` prints: the resolved case, then particles and masses per body (counted
+/// from the shapes), the memory and the estimated steps.
+fn describe(case: &Case, cost: &Cost) -> String {
     use format::number;
-    let s = solver.state();
     let mut out = format!("# resolved case\n{}\n# particles\n", case.to_toml());
-    for (k, body) in case.bodies.iter().enumerate() {
-        let members: Vec<usize> = (0..s.body().len()).filter(|&i| s.body()[i] == k as i32).collect();
-        let mass: f64 = members.iter().map(|&i| s.mass()[i]).sum();
+    let about = |c: &BodyCount| if c.exact { "" } else { "about " };
+    for (body, c) in case.bodies.iter().zip(&cost.counts) {
         let role = if body.boundary { "boundary" } else { "evolving" };
         out += &format!(
-            "{:>16}: {:>9} ({role}), mass {}\n",
+            "{:>16}: {}{:>9} ({role}), mass {}\n",
             body.name,
-            format::count(members.len() as u64, "particle"),
-            number(mass)
+            about(c),
+            format::count(c.particles, "particle"),
+            number(c.mass)
         );
     }
-    let total: f64 = s.mass().iter().sum();
-    let dt = solver.next_dt();
+    let exact = cost.counts.iter().all(|c| c.exact);
+    let total: f64 = cost.counts.iter().map(|c| c.mass).sum();
+    let steps = estimate::steps(case, &cost.counts);
+    let range = steps.range.as_ref().map_or(String::new(), |(lo, hi, body)| {
+        format!(
+            " ({} to {}: body `{body}` has a free surface, its gas expanding into vacuum)",
+            format::integer(*lo),
+            format::integer(*hi)
+        )
+    });
     out += &format!(
-        "{:>16}: {:>9}, mass {}\n# time step\nfirst stable step {}; about {} to end_time = {}\n",
+        "{:>16}: {}{:>9}, mass {}\n# memory\n{}\n# time step\nfirst stable step {}; {} behind {}: about {} to end_time = {}{range}\n",
         "total",
-        format::count(s.mass().len() as u64, "particle"),
+        if exact { "" } else { "about " },
+        format::count(cost.memory.particles, "particle"),
         number(total),
-        number(dt),
-        format::count((case.simulation.end_time / dt).ceil() as u64, "step"),
+        cost.line(),
+        number(steps.initial_dt),
+        number(steps.dt),
+        steps.limit,
+        format::count(steps.steps, "step"),
         number(case.simulation.end_time)
     );
     out

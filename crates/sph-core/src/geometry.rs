@@ -279,28 +279,106 @@ pub fn bounds(shape: &Shape, mesh: Option<&TriangleMesh>) -> Option<(Vec<Real>, 
 /// The lattice sites of a shape at spacing `dx` (see the module documentation); `mesh` is the
 /// surface of a [`Shape::Mesh`]. Empty for the shapes whose particles come as a list.
 pub fn sites<const D: usize>(shape: &Shape, dx: Real, mesh: Option<&TriangleMesh>) -> Vec<Vector<D>> {
+    let mut points = Vec::new();
+    visit_sites::<D>(shape, dx, mesh, &mut |x| points.push(x));
+    points
+}
+
+/// How many sites [`sites`] gives, counted without storing them (what `sph check` reports
+/// before anything is allocated); `None` where counting would test more than `limit` lattice
+/// cells (a mesh's cells count a hundred times, each inside test being that much dearer), so
+/// that the caller can fall back on [`measure`].
+pub fn count_sites<const D: usize>(
+    shape: &Shape,
+    dx: Real,
+    mesh: Option<&TriangleMesh>,
+    limit: Real,
+) -> Option<u64> {
+    let cells = lattice_cells(shape, dx, mesh, D)?;
+    let cost = if matches!(shape, Shape::Mesh { .. }) { 100.0 } else { 1.0 };
+    if let Shape::Box { min, max } = shape {
+        return Some((0..D).map(|a| ((max[a] - min[a]) / dx).round().max(0.0)).product::<Real>() as u64);
+    }
+    if cells * cost > limit {
+        return None;
+    }
+    let mut n = 0u64;
+    visit_sites::<D>(shape, dx, mesh, &mut |_| n += 1);
+    Some(n)
+}
+
+/// The number of lattice cells the site generator visits for `shape` at spacing `dx` in `d`
+/// dimensions (an upper bound on its sites); `None` for the shapes listed as particles.
+pub fn lattice_cells(shape: &Shape, dx: Real, mesh: Option<&TriangleMesh>, d: usize) -> Option<Real> {
     match shape {
-        Shape::Box { min, max } => box_sites(min, max, dx),
-        Shape::Cylinder { base, axis, radius, length } => cylinder_sites(base, axis, *radius, *length, dx),
+        Shape::Cylinder { radius, length, .. } => {
+            Some((length / dx).round().max(0.0) * (2.0 * (radius / dx).ceil()).powi(2))
+        }
+        Shape::Particles { .. } | Shape::Arrays {} => None,
+        _ => {
+            let (lo, hi) = bounds(shape, mesh)?;
+            Some((0..d).map(|a| ((hi[a] - lo[a]) / dx).round().max(0.0) + 2.0).product())
+        }
+    }
+}
+
+/// The length, area or volume of a shape in `d` dimensions (`None` for the listed shapes): the
+/// particle count of a shape too large to count is about this over `dx^d`.
+pub fn measure(shape: &Shape, mesh: Option<&TriangleMesh>, d: usize) -> Option<Real> {
+    use std::f64::consts::PI;
+    match shape {
+        Shape::Box { min, max } => Some((0..d).map(|a| max[a] - min[a]).product()),
+        Shape::Cylinder { radius, length, .. } => Some(PI * radius * radius * length),
+        Shape::Sphere { radius, .. } => Some(match d {
+            1 => 2.0 * radius,
+            2 => PI * radius * radius,
+            _ => 4.0 / 3.0 * PI * radius.powi(3),
+        }),
+        Shape::Polygon { vertices } => {
+            let twice: Real = (0..vertices.len())
+                .map(|i| {
+                    let (a, b) = (&vertices[i], &vertices[(i + 1) % vertices.len()]);
+                    a[0] * b[1] - b[0] * a[1]
+                })
+                .sum();
+            Some(0.5 * twice.abs())
+        }
+        Shape::Mesh { .. } => mesh.map(|m| m.signed_volume().abs()),
+        Shape::Particles { .. } | Shape::Arrays {} => None,
+    }
+}
+
+/// Calls `site` with every lattice site of `shape`, in the order [`sites`] lists them.
+fn visit_sites<const D: usize>(
+    shape: &Shape,
+    dx: Real,
+    mesh: Option<&TriangleMesh>,
+    site: &mut dyn FnMut(Vector<D>),
+) {
+    match shape {
+        Shape::Box { min, max } => box_sites(min, max, dx, site),
+        Shape::Cylinder { base, axis, radius, length } => {
+            cylinder_sites(base, axis, *radius, *length, dx, site)
+        }
         Shape::Sphere { centre, radius } => {
             let c = Vector::<D>::from_column_slice(centre);
-            centred_sites(shape, dx, None, |x| (x - c).norm_squared() <= radius * radius)
+            centred_sites(shape, dx, None, |x| (x - c).norm_squared() <= radius * radius, site)
         }
         Shape::Polygon { vertices } => {
             let polygon: Vec<parry2d_f64::math::Point<Real>> =
                 vertices.iter().map(|v| parry2d_f64::math::Point::new(v[0], v[1])).collect();
-            centred_sites(shape, dx, None, |x| {
+            let inside = |x: &Vector<D>| {
                 parry2d_f64::utils::point_in_poly2d(&parry2d_f64::math::Point::new(x[0], x[1]), &polygon)
-            })
+            };
+            centred_sites(shape, dx, None, inside, site)
         }
         Shape::Mesh { .. } => {
-            let Some(mesh) = mesh else { return Vec::new() };
+            let Some(mesh) = mesh else { return };
             let surface = parry_mesh(mesh);
-            centred_sites(shape, dx, Some(mesh), |x| {
-                surface.contains_local_point(&Point3::new(x[0], x[1], x[2]))
-            })
+            let inside = |x: &Vector<D>| surface.contains_local_point(&Point3::new(x[0], x[1], x[2]));
+            centred_sites(shape, dx, Some(mesh), inside, site)
         }
-        Shape::Particles { .. } | Shape::Arrays {} => Vec::new(),
+        Shape::Particles { .. } | Shape::Arrays {} => {}
     }
 }
 
@@ -318,24 +396,22 @@ fn parry_mesh(mesh: &TriangleMesh) -> TriMesh {
 }
 
 /// A box's lattice, from its lower corner.
-fn box_sites<const D: usize>(min: &[Real], max: &[Real], dx: Real) -> Vec<Vector<D>> {
+fn box_sites<const D: usize>(min: &[Real], max: &[Real], dx: Real, site: &mut dyn FnMut(Vector<D>)) {
     let mut counts = [0usize; D];
     for a in 0..D {
         counts[a] = ((max[a] - min[a]) / dx).round() as usize;
     }
     let total: usize = counts.iter().product();
-    (0..total)
-        .map(|index| {
-            let mut rest = index;
-            let mut x = Vector::<D>::zeros();
-            for a in 0..D {
-                let c = rest % counts[a];
-                rest /= counts[a];
-                x[a] = min[a] + (c as Real + 0.5) * dx;
-            }
-            x
-        })
-        .collect()
+    for index in 0..total {
+        let mut rest = index;
+        let mut x = Vector::<D>::zeros();
+        for a in 0..D {
+            let c = rest % counts[a];
+            rest /= counts[a];
+            x[a] = min[a] + (c as Real + 0.5) * dx;
+        }
+        site(x);
+    }
 }
 
 /// A cylinder's lattice, aligned with its axis.
@@ -345,7 +421,8 @@ fn cylinder_sites<const D: usize>(
     radius: Real,
     length: Real,
     dx: Real,
-) -> Vec<Vector<D>> {
+    site: &mut dyn FnMut(Vector<D>),
+) {
     let v = |a: &[Real]| nalgebra::Vector3::new(a[0], a[1], a[2]);
     let along = v(axis).normalize();
     // The coordinate axis least aligned with the cylinder's gives the first cross axis.
@@ -354,19 +431,17 @@ fn cylinder_sites<const D: usize>(
     let third = along.cross(&across);
     let layers = (length / dx).round() as usize;
     let half = (radius / dx).ceil() as i64;
-    let mut points = Vec::new();
     for layer in 0..layers {
         for i in -half..half {
             for j in -half..half {
                 let (a, b) = ((i as Real + 0.5) * dx, (j as Real + 0.5) * dx);
                 if a * a + b * b <= radius * radius {
                     let p = v(base) + along * ((layer as Real + 0.5) * dx) + across * a + third * b;
-                    points.push(Vector::<D>::from_fn(|r, _| p[r]));
+                    site(Vector::<D>::from_fn(|r, _| p[r]));
                 }
             }
         }
     }
-    points
 }
 
 /// The sites inside `shape` of the lattice centred on the middle of the box around it. Along
@@ -378,8 +453,9 @@ fn centred_sites<const D: usize>(
     dx: Real,
     mesh: Option<&TriangleMesh>,
     inside: impl Fn(&Vector<D>) -> bool,
-) -> Vec<Vector<D>> {
-    let Some((lo, hi)) = bounds(shape, mesh) else { return Vec::new() };
+    site: &mut dyn FnMut(Vector<D>),
+) {
+    let Some((lo, hi)) = bounds(shape, mesh) else { return };
     let mut counts = [0usize; D];
     let mut start = [0.0; D];
     for a in 0..D {
@@ -388,15 +464,15 @@ fn centred_sites<const D: usize>(
         start[a] = lo[a] + 0.5 * ((hi[a] - lo[a]) - n * dx);
     }
     let total: usize = counts.iter().product();
-    (0..total)
-        .map(|index| {
-            let mut rest = index;
-            Vector::<D>::from_fn(|a, _| {
-                let c = (rest % counts[a]) as i64 - 1;
-                rest /= counts[a];
-                start[a] + (c as Real + 0.5) * dx
-            })
-        })
-        .filter(|x| inside(x))
-        .collect()
+    for index in 0..total {
+        let mut rest = index;
+        let x = Vector::<D>::from_fn(|a, _| {
+            let c = (rest % counts[a]) as i64 - 1;
+            rest /= counts[a];
+            start[a] + (c as Real + 0.5) * dx
+        });
+        if inside(&x) {
+            site(x);
+        }
+    }
 }

@@ -15,6 +15,7 @@ pub mod diagnostics;
 pub mod domain;
 pub mod eos;
 pub mod error;
+pub mod estimate;
 pub mod exact;
 pub mod fields;
 pub mod formulation;

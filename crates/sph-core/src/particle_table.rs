@@ -158,6 +158,28 @@ impl ParticleTable {
                 return Err(format!("`{src}`: column `body` holds {} values, not {n}", b.len()));
             }
         }
+        if let Some((a, b)) = self.coincident() {
+            let at: Vec<String> = self.position[a * d..(a + 1) * d].iter().map(|x| x.to_string()).collect();
+            return Err(format!(
+                "`{src}`: rows {a} and {b} are at the same position ({}): two particles cannot \
+                 share a place (their kernel gradient is zero, and they would move as one); remove \
+                 or move one of them",
+                at.join(", ")
+            ));
+        }
         Ok(())
+    }
+
+    /// The first two rows (in row order) at the same position, if any: the rows sorted by
+    /// position, neighbours in that order compared.
+    fn coincident(&self) -> Option<(usize, usize)> {
+        let d = self.dimension.max(1);
+        let at = |i: usize| &self.position[i * d..(i + 1) * d];
+        let order = |i: &usize, j: &usize| {
+            at(*i).iter().zip(at(*j)).map(|(a, b)| a.total_cmp(b)).find(|o| o.is_ne()).unwrap_or(i.cmp(j))
+        };
+        let mut rows: Vec<usize> = (0..self.len()).collect();
+        rows.sort_unstable_by(order);
+        rows.windows(2).filter(|w| at(w[0]) == at(w[1])).map(|w| (w[0].min(w[1]), w[0].max(w[1]))).min()
     }
 }

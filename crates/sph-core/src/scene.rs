@@ -442,6 +442,7 @@ fn start<const D: usize, K: Kernel, F: Discretisation>(
         key: None,
         line: None,
         message: format!("the initial state is not physical: {e}"),
+        set: None,
     })?;
     Ok(Box::new(sim))
 }
@@ -888,9 +889,11 @@ fn fill_body<const D: usize>(
     let (lo, hi) = crate::geometry::bounds(&body.shape, mesh).expect("a lattice shape has bounds");
     let estimate: Real = lo.iter().zip(&hi).map(|(a, b)| (b - a) / dx + 1.0).product();
     if estimate > 2e8 {
+        // The key that sets this body's spacing: its own, or the case's.
+        let spacing = if body.spacing.is_some() { key("spacing") } else { "simulation.spacing".to_string() };
         return Err(CaseError::at(
-            key("spacing"),
-            format!("would make about {estimate:.1e} particles: use a coarser spacing"),
+            spacing,
+            format!("body `{}` would make about {estimate:.1e} particles: use a coarser spacing", body.name),
         ));
     }
     let lattice = crate::geometry::sites::<D>(&body.shape, dx, mesh);

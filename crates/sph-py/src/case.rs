@@ -36,7 +36,7 @@ impl PyCase {
     #[pyo3(signature = (path, overrides = Vec::new()), text_signature = "(path, overrides=())")]
     fn from_toml(py: Python<'_>, path: PathBuf, overrides: Vec<String>) -> PyResult<Self> {
         let text = std::fs::read_to_string(&path).map_err(|e| {
-            let error = CaseError { key: None, line: None, message: String::new() };
+            let error = CaseError { key: None, line: None, message: String::new(), set: None };
             case_error_with_message(py, &error, format!("cannot read the case {}: {e}", path.display()))
         })?;
         let mut case = detached(py, || Case::from_toml_str(&text, &overrides))?
@@ -68,7 +68,10 @@ impl PyCase {
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
         let table = to_toml(d.as_any(), "").map_err(|e| case_error(py, &e))?;
         let text = toml::to_string(&table).map_err(|e| {
-            case_error(py, &CaseError { key: None, line: None, message: format!("cannot form a case: {e}") })
+            case_error(
+                py,
+                &CaseError { key: None, line: None, message: format!("cannot form a case: {e}"), set: None },
+            )
         })?;
         // The lines of the generated text mean nothing to the caller: report the key alone.
         let mut case = detached(py, || Case::from_toml_str(&text, &[]))?

@@ -35,6 +35,7 @@ pub mod names;
 mod parse;
 mod validate;
 
+pub use parse::locate;
 use parse::{apply_override, deserialize_text, deserialize_value, toml_error};
 
 pub use domain::{Axis, DomainSection, PeriodicSection, SymmetryPlane};
@@ -539,40 +540,51 @@ impl RestartPolicy {
     }
 }
 
-/// A case that cannot be run, with the key to fix.
+/// A case that cannot be run, with the key to fix and where it is: a line of the case file or a
+/// `--set` argument.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{}{}{message}", key.as_ref().map(|k| format!("`{k}`: ")).unwrap_or_default(), line.map(|l| format!("(line {l}) ")).unwrap_or_default())]
+#[error(
+    "{}{}{}{message}",
+    set.as_ref().map(|s| format!("in the argument `--set {s}`: ")).unwrap_or_default(),
+    key.as_ref().map(|k| format!("`{k}`: ")).unwrap_or_default(),
+    line.map(|l| format!("(line {l}) ")).unwrap_or_default()
+)]
 pub struct CaseError {
     /// The dotted key at fault, where known.
     pub key: Option<String>,
-    /// The line in the case file, where TOML gives it.
+    /// The line in the case file of the key (or of its table), where the text has it.
     pub line: Option<usize>,
     /// What is wrong and what to change.
     pub message: String,
+    /// The `--set` argument (`key=value`) at fault, where the key came from one.
+    pub set: Option<String>,
 }
 
 impl CaseError {
     /// An error about `key`.
     pub fn at(key: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { key: Some(key.into()), line: None, message: message.into() }
+        Self { key: Some(key.into()), line: None, message: message.into(), set: None }
     }
 }
 
 impl Case {
     /// Parses a case from TOML text and applies `--set`-style overrides `key=value` (dotted keys,
     /// array elements by index, e.g. `bodies.0.density=2`), then validates it.
+    /// An error names its key and where it is: the line of the key (or of its table) in `text`,
+    /// or the override that set it.
     pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Self, CaseError> {
         let case: Case = deserialize_text(text)?;
+        let located = |e: CaseError| locate(e, text, overrides);
         let case = if overrides.is_empty() {
             case
         } else {
             let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(&e, text))?;
             for o in overrides {
-                apply_override(&mut table, o)?;
+                apply_override(&mut table, o).map_err(|e| CaseError { set: Some(o.clone()), ..e })?;
             }
-            deserialize_value(toml::Value::Table(table))?
+            deserialize_value(toml::Value::Table(table)).map_err(located)?
         };
-        case.validate()?;
+        case.validate().map_err(located)?;
         Ok(case)
     }
 
@@ -582,18 +594,20 @@ impl Case {
             key: None,
             line: None,
             message: e.to_string(),
+            set: None,
         })?
         else {
             unreachable!("a case serialises to a table")
         };
-        apply_override(&mut table, assignment)?;
-        let mut case = deserialize_value(toml::Value::Table(table))?;
+        let from_set = |e: CaseError| CaseError { set: Some(assignment.to_string()), line: None, ..e };
+        apply_override(&mut table, assignment).map_err(from_set)?;
+        let mut case = deserialize_value(toml::Value::Table(table)).map_err(from_set)?;
         // What the files held stays, for the bodies whose shape the assignment left alone.
         let same = |k: &usize| case.bodies.get(*k).map(|b| &b.shape) == self.bodies.get(*k).map(|b| &b.shape);
         case.inputs = self.inputs.clone();
         case.inputs.meshes.retain(|k, _| same(k));
         case.inputs.tables.retain(|k, _| same(k));
-        case.validate()?;
+        case.validate().map_err(|e| locate(e, "", &[assignment.to_string()]))?;
         *self = case;
         Ok(())
     }

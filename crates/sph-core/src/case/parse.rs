@@ -1,5 +1,7 @@
-//! Reading a case's text: the TOML parser's and serde's errors with the key and the line, and
-//! the `--set key=value` overrides (dotted keys, array elements by index).
+//! Reading a case's text: the TOML parser's and serde's errors with the key and the line, in
+//! plain words (a number, a whole number) and with the key meant where one was misspelt; the
+//! line of the key that a check after parsing names; and the `--set key=value` overrides
+//! (dotted keys, array elements by index), whose errors name the `--set` argument.
 
 use super::{Case, CaseError};
 
@@ -14,25 +16,236 @@ pub(super) fn deserialize_text(text: &str) -> Result<Case, CaseError> {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let line = inner.span().map(|s| line_of(text, s.start));
-        let message = parse_message(inner.message(), text, inner.span());
-        CaseError { key: (path != ".").then_some(path), line, message }
+        let message = plain(&path, &parse_message(inner.message(), text, inner.span()));
+        CaseError { key: (path != ".").then_some(path), line, message, set: None }
     })
 }
 
 pub(super) fn deserialize_value(value: toml::Value) -> Result<Case, CaseError> {
     serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
-        CaseError {
-            key: (path != ".").then_some(path),
-            line: None,
-            message: e.into_inner().message().to_string(),
-        }
+        let message = plain(&path, e.into_inner().message());
+        CaseError { key: (path != ".").then_some(path), line: None, message, set: None }
     })
 }
 
 pub(super) fn toml_error(e: &toml::de::Error, text: &str) -> CaseError {
     let line = e.span().map(|s| line_of(text, s.start));
-    CaseError { key: None, line, message: parse_message(e.message(), text, e.span()) }
+    CaseError { key: None, line, message: parse_message(e.message(), text, e.span()), set: None }
+}
+
+/// One step of a key's path: a table's key or an array's index.
+#[derive(Clone, Debug, PartialEq)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// The steps of a key as errors name it (`bodies[0].shape.max`) or as `--set` spells it
+/// (`bodies.0.shape.max`).
+fn steps(key: &str) -> Vec<Step> {
+    let mut out = Vec::new();
+    for part in key.split('.') {
+        let (name, mut rest) = part.split_once('[').map_or((part, ""), |(n, r)| (n, r));
+        if !name.is_empty() {
+            out.push(match name.parse::<usize>() {
+                Ok(i) => Step::Index(i),
+                Err(_) => Step::Key(name.to_string()),
+            });
+        }
+        while let Some((index, after)) = rest.split_once(']') {
+            if let Ok(i) = index.parse() {
+                out.push(Step::Index(i));
+            }
+            rest = after.strip_prefix('[').unwrap_or(after);
+        }
+    }
+    out
+}
+
+/// The 1-based line of `key` in the case's text, or of the deepest table above it that the text
+/// has (a key left at its default has no line, its table has one).
+fn line_of_key(text: &str, key: &str) -> Option<usize> {
+    use toml_edit::{Item, Value};
+    let doc = toml_edit::ImDocument::parse(text).ok()?;
+    let mut found: Option<std::ops::Range<usize>> = None;
+    let mut item: Option<&Item> = None;
+    for step in steps(key) {
+        let (next, span) = match (item, &step) {
+            (None, Step::Key(k)) => (doc.as_table().get(k), doc.as_table().key(k).and_then(|k| k.span())),
+            (None, Step::Index(_)) => break,
+            (Some(it), Step::Key(k)) => {
+                let span = match it {
+                    Item::Table(t) => t.key(k).and_then(|k| k.span()),
+                    Item::Value(Value::InlineTable(t)) => t.key(k).and_then(|k| k.span()),
+                    _ => None,
+                };
+                (it.get(k.as_str()), span)
+            }
+            (Some(it), Step::Index(i)) => (it.get(*i), None),
+        };
+        let Some(next) = next else { break };
+        found = span.or_else(|| next.span()).or(found);
+        item = Some(next);
+    }
+    found.map(|s| line_of(text, s.start))
+}
+
+/// `error` with where it comes from: the `--set` argument whose key it names (or a key inside
+/// it, or a table it sits in), else the line of its key in the case's `text`.
+pub fn locate(mut error: CaseError, text: &str, overrides: &[String]) -> CaseError {
+    if error.set.is_some() {
+        return error;
+    }
+    let Some(key) = error.key.clone() else { return error };
+    let named = steps(&key);
+    let related = |o: &&String| {
+        let set = steps(o.split_once('=').map_or(o.as_str(), |(k, _)| k.trim()));
+        let n = set.len().min(named.len());
+        n > 0 && set[..n] == named[..n]
+    };
+    if let Some(o) = overrides.iter().rev().find(related) {
+        error.set = Some(o.clone());
+        error.line = None;
+    } else if error.line.is_none() {
+        error.line = line_of_key(text, &key);
+    }
+    error
+}
+
+/// serde's message in plain words: types named as a person reads them, and for a misspelt key
+/// or value the one meant (within a few edits) instead of every possible one. `path` is the
+/// key at fault.
+fn plain(path: &str, message: &str) -> String {
+    if let Some(rest) = message.strip_prefix("unknown field ") {
+        return unknown("key", path, rest);
+    }
+    if let Some(rest) = message.strip_prefix("unknown variant ") {
+        return unknown("value", path, rest);
+    }
+    for prefix in ["invalid type: ", "invalid value: "] {
+        if let Some((found, expected)) =
+            message.strip_prefix(prefix).and_then(|r| r.rsplit_once(", expected "))
+        {
+            return format!("must be {}, not {}", type_words(expected), found_words(found));
+        }
+    }
+    if let Some(field) = message.strip_prefix("missing field ") {
+        return format!("missing field {field}: add the key (docs/cases.md has each)");
+    }
+    message.to_string()
+}
+
+/// `` `x`, expected one of `a`, `b` `` as the one meant, or the list where none is near.
+fn unknown(what: &str, path: &str, rest: &str) -> String {
+    let (given, choices) = rest.split_once(", expected ").unwrap_or((rest, ""));
+    let given = given.trim_matches('`');
+    let choices: Vec<&str> = choices
+        .trim_start_matches("one of ")
+        .split(", ")
+        .map(|c| c.trim_matches('`'))
+        .filter(|c| !c.is_empty())
+        .collect();
+    if let Some(near) = nearest(given, &choices) {
+        return format!("unknown {what} `{given}`: did you mean `{near}`?");
+    }
+    // A key of a section given at the top (`spacing` for `simulation.spacing`).
+    let top = !path.contains('.') && !path.contains('[');
+    if what == "key" && top {
+        for section in &choices {
+            let keys = section_keys(section);
+            let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
+            if let Some(near) = nearest(given, &keys) {
+                return format!("unknown key `{given}`: did you mean `{section}.{near}`?");
+            }
+        }
+    }
+    match choices.as_slice() {
+        [] => format!("unknown {what} `{given}`"),
+        [one] => format!("unknown {what} `{given}`: the only one here is `{one}`"),
+        _ => format!("unknown {what} `{given}`: one of `{}` (docs/cases.md has each)", choices.join("`, `")),
+    }
+}
+
+/// The choice nearest `given` in edits, if it is within a third of its length (at least one
+/// edit, and a case difference counts as none).
+fn nearest<'a>(given: &str, choices: &[&'a str]) -> Option<&'a str> {
+    let lower = given.to_lowercase();
+    choices
+        .iter()
+        .map(|c| (strsim::levenshtein(&lower, &c.to_lowercase()), *c))
+        .filter(|(d, c)| *d <= (c.chars().count().max(given.chars().count()) / 3).max(1))
+        .min()
+        .map(|(_, c)| c)
+}
+
+/// The keys of a top-level section of the case (`simulation`: `dimension`, `spacing`, ...), as
+/// serde's own error for a key it does not know lists them: the schema is the one source.
+fn section_keys(section: &str) -> Vec<String> {
+    let probe = "\u{1}";
+    let table = |inner: toml::Value| {
+        let mut t = toml::Table::new();
+        t.insert(section.to_string(), inner);
+        toml::Value::Table(t)
+    };
+    let mut entry = toml::Table::new();
+    entry.insert(probe.to_string(), toml::Value::Integer(0));
+    for value in [
+        table(toml::Value::Table(entry.clone())),
+        table(toml::Value::Array(vec![toml::Value::Table(entry.clone())])),
+    ] {
+        let Err(e) = serde_path_to_error::deserialize::<_, Case>(value) else { continue };
+        let message = e.into_inner().message().to_string();
+        if let Some(list) = message.strip_prefix(&format!("unknown field `{probe}`, expected ")) {
+            return list
+                .trim_start_matches("one of ")
+                .split(", ")
+                .map(|c| c.trim_matches('`').to_string())
+                .collect();
+        }
+    }
+    Vec::new()
+}
+
+/// serde's name of an expected type in plain words.
+fn type_words(expected: &str) -> String {
+    match expected {
+        "f64" | "f32" => "a number".into(),
+        "usize" | "u64" | "u32" | "u16" | "u8" => "a whole number, 0 or more".into(),
+        "i64" | "i32" | "i16" | "i8" => "a whole number".into(),
+        "a string" | "a borrowed string" | "string" => "text in quotes".into(),
+        "a sequence" | "a sequence of numbers" => "an array, such as [0.0, 1.0]".into(),
+        "a boolean" => "true or false".into(),
+        other if other.starts_with("struct ") || other == "a map" || other == "map" => {
+            "a table, such as { key = value }".into()
+        }
+        other if other.starts_with("an array of length ") => {
+            format!("an array of {} values", other.trim_start_matches("an array of length "))
+        }
+        other => other.into(),
+    }
+}
+
+/// serde's description of the value found, in plain words.
+fn found_words(found: &str) -> String {
+    let quoted = |s: &str| s.trim_matches('`').to_string();
+    if let Some(v) = found.strip_prefix("floating point ") {
+        return quoted(v);
+    }
+    if let Some(v) = found.strip_prefix("integer ") {
+        return quoted(v);
+    }
+    if let Some(v) = found.strip_prefix("boolean ") {
+        return quoted(v);
+    }
+    if let Some(v) = found.strip_prefix("string ") {
+        return format!("the text {v}");
+    }
+    match found {
+        "sequence" => "an array".into(),
+        "map" => "a table".into(),
+        other => other.into(),
+    }
 }
 
 /// The parser's message, or one made from the offending character where the parser gives none
@@ -58,7 +271,8 @@ pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Resul
         return Err(CaseError {
             key: None,
             line: None,
-            message: format!("`{assignment}` is not of the form key=value"),
+            message: "is not of the form key=value (such as simulation.spacing=0.005)".to_string(),
+            set: Some(assignment.to_string()),
         });
     };
     let key = key.trim();
