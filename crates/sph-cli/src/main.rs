@@ -28,6 +28,9 @@ Examples:
   sph cases/sod.toml --set simulation.spacing=0.0025 -o out/sod_400
                                               the same at 400 particles, elsewhere
   sph check cases/block.toml                  what a case resolves to, writing nothing
+  sph check cases/sphere_plate.toml --set simulation.spacing=0.01
+                                              its particles, memory and steps, building none
+  sph cases/sod.toml --memory-limit 500M      refuse the run if it would need more
   sph info out/sod/snapshot_0002.h5           a snapshot's header and fields
   sph restart out/sod                         continue an interrupted or shorter run
   sph plot out/sod                            PNG pictures of a run (history, profiles)

@@ -130,3 +130,19 @@ fn two_particles_at_one_place_in_a_particle_file_are_refused() {
         assert!(!out.exists());
     }
 }
+
+/// The set-up's guard against a lattice too large to list (about 2e8 sites) names the key that
+/// sets the body's spacing: `simulation.spacing` when the body has none of its own (it named
+/// `bodies[0].spacing`, a key not in the file).
+#[test]
+fn the_lattice_guard_names_the_spacing_key_in_the_file() {
+    let text = std::fs::read_to_string(repo().join("cases/sod.toml")).unwrap();
+    for (set, key) in
+        [("simulation.spacing=1e-9", "simulation.spacing"), ("bodies.0.spacing=1e-9", "bodies[0].spacing")]
+    {
+        let case = sph_core::case::Case::from_toml_str(&text, &[set.to_string()]).unwrap();
+        let e = sph_core::scene::build(&case).err().expect("too large a lattice");
+        assert_eq!(e.key.as_deref(), Some(key), "{set}: {e}");
+        assert!(e.message.contains("coarser spacing") && e.message.contains("body `left`"), "{e}");
+    }
+}

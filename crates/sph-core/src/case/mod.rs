@@ -556,8 +556,9 @@ pub struct CaseError {
     pub line: Option<usize>,
     /// What is wrong and what to change.
     pub message: String,
-    /// The `--set` argument (`key=value`) at fault, where the key came from one.
-    pub set: Option<String>,
+    /// The `--set` argument (`key=value`) at fault, where the key came from one (boxed: a
+    /// `CaseError` travels in many `Result`s, and stays small).
+    pub set: Option<Box<String>>,
 }
 
 impl CaseError {
@@ -580,7 +581,8 @@ impl Case {
         } else {
             let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(&e, text))?;
             for o in overrides {
-                apply_override(&mut table, o).map_err(|e| CaseError { set: Some(o.clone()), ..e })?;
+                apply_override(&mut table, o)
+                    .map_err(|e| CaseError { set: Some(Box::new(o.clone())), ..e })?;
             }
             deserialize_value(toml::Value::Table(table)).map_err(located)?
         };
@@ -599,7 +601,8 @@ impl Case {
         else {
             unreachable!("a case serialises to a table")
         };
-        let from_set = |e: CaseError| CaseError { set: Some(assignment.to_string()), line: None, ..e };
+        let from_set =
+            |e: CaseError| CaseError { set: Some(Box::new(assignment.to_string())), line: None, ..e };
         apply_override(&mut table, assignment).map_err(from_set)?;
         let mut case = deserialize_value(toml::Value::Table(table)).map_err(from_set)?;
         // What the files held stays, for the bodies whose shape the assignment left alone.

@@ -105,7 +105,7 @@ pub fn locate(mut error: CaseError, text: &str, overrides: &[String]) -> CaseErr
         n > 0 && set[..n] == named[..n]
     };
     if let Some(o) = overrides.iter().rev().find(related) {
-        error.set = Some(o.clone());
+        error.set = Some(Box::new(o.clone()));
         error.line = None;
     } else if error.line.is_none() {
         error.line = line_of_key(text, &key);
@@ -146,8 +146,12 @@ fn unknown(what: &str, path: &str, rest: &str) -> String {
         .map(|c| c.trim_matches('`'))
         .filter(|c| !c.is_empty())
         .collect();
-    if let Some(near) = nearest(given, &choices) {
-        return format!("unknown {what} `{given}`: did you mean `{near}`?");
+    let all = format!("`{}`", choices.join("`, `"));
+    let near = nearest(given, &choices);
+    if !near.is_empty() {
+        // A value's choices are few: they follow the one meant.
+        let list = if what == "value" { format!(" (one of {all})") } else { String::new() };
+        return format!("unknown {what} `{given}`: did you mean {}?{list}", either(&near));
     }
     // A key of a section given at the top (`spacing` for `simulation.spacing`).
     let top = !path.contains('.') && !path.contains('[');
@@ -155,28 +159,35 @@ fn unknown(what: &str, path: &str, rest: &str) -> String {
         for section in &choices {
             let keys = section_keys(section);
             let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
-            if let Some(near) = nearest(given, &keys) {
-                return format!("unknown key `{given}`: did you mean `{section}.{near}`?");
+            let near: Vec<String> = nearest(given, &keys).iter().map(|k| format!("{section}.{k}")).collect();
+            if !near.is_empty() {
+                return format!("unknown key `{given}`: did you mean {}?", either(&near));
             }
         }
     }
     match choices.as_slice() {
         [] => format!("unknown {what} `{given}`"),
         [one] => format!("unknown {what} `{given}`: the only one here is `{one}`"),
-        _ => format!("unknown {what} `{given}`: one of `{}` (docs/cases.md has each)", choices.join("`, `")),
+        _ => format!("unknown {what} `{given}`: one of {all} (docs/cases.md has each)"),
     }
 }
 
-/// The choice nearest `given` in edits, if it is within a third of its length (at least one
-/// edit, and a case difference counts as none).
-fn nearest<'a>(given: &str, choices: &[&'a str]) -> Option<&'a str> {
+/// The choices nearest `given` in edits (all of them where several are as near), if within a
+/// third of the longer length (at least one edit; a case difference counts as none).
+fn nearest(given: &str, choices: &[&str]) -> Vec<String> {
     let lower = given.to_lowercase();
-    choices
+    let near: Vec<(usize, &str)> = choices
         .iter()
         .map(|c| (strsim::levenshtein(&lower, &c.to_lowercase()), *c))
         .filter(|(d, c)| *d <= (c.chars().count().max(given.chars().count()) / 3).max(1))
-        .min()
-        .map(|(_, c)| c)
+        .collect();
+    let best = near.iter().map(|(d, _)| *d).min().unwrap_or(0);
+    near.iter().filter(|(d, _)| *d == best).map(|(_, c)| c.to_string()).collect()
+}
+
+/// `` `a` `` or `` `a` or `b` ``.
+fn either(names: &[String]) -> String {
+    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" or ")
 }
 
 /// The keys of a top-level section of the case (`simulation`: `dimension`, `spacing`, ...), as
@@ -272,7 +283,7 @@ pub(super) fn apply_override(table: &mut toml::Table, assignment: &str) -> Resul
             key: None,
             line: None,
             message: "is not of the form key=value (such as simulation.spacing=0.005)".to_string(),
-            set: Some(assignment.to_string()),
+            set: Some(Box::new(assignment.to_string())),
         });
     };
     let key = key.trim();
