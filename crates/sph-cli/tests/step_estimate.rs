@@ -4,11 +4,11 @@
 //! takes the step behind the strongest wave the initial states make (docs/performance.md, "What
 //! a case costs before it runs", has the shipped cases at full size).
 //!
-//! Each case runs CI-sized (the whole test in about 30 s on 2 cores): the large ones at a coarser
-//! spacing or to an earlier end time, the estimate being asked of the same settings. A coarser
-//! spacing scales the steps as the spacing, an earlier end time as the time (a blast's as its
-//! power 2 / (D + 2)): what the estimate models. The bound is the issue's: within 1.5 either
-//! way, a person can plan a run by it.
+//! Each case runs CI-sized (the whole test in under a minute on 2 cores): the large ones at a
+//! coarser spacing or to an earlier end time, the estimate being asked of the same settings. A
+//! coarser spacing scales the steps as the spacing, an earlier end time as the time (a blast's
+//! as its power 2 / (D + 2)): what the estimate models. The bound is the issue's: within 1.5
+//! either way, a person can plan a run by it.
 
 mod common;
 
