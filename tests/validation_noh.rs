@@ -8,7 +8,8 @@
 //! density just ahead of the shock), the mean density of the plateau away from the centre
 //! (0.25 R to 0.75 R, and its outer part, 0.5 R to 0.9 R), the L1 error of the density ahead of
 //! the shock (1.5 R to 2.5 R, where the exact density is (1 + t / r)^(d - 1)), the wall heating
-//! (the innermost bin's density against the plateau's) and the total energy's change.
+//! (the innermost bin's density against the plateau's) and the total energy's change, over the
+//! particles that started away from the free faces.
 
 use sph_core::case::Case;
 use sph_core::eos::{Eos, IdealGas};
@@ -42,6 +43,15 @@ fn implosion(case: &str, overrides: &[&str]) -> Implosion {
     let Eos::IdealGas(IdealGas { gamma }) = case.materials[0].eos else { panic!("an ideal gas") };
     let (dimension, dx) = (case.simulation.dimension, case.simulation.spacing);
     let mut solver = scene::build(&case).expect("build");
+    // The particles that started within three spacings of the free faces (x, y or z = 1) are
+    // left out of the bins: a free surface halves the summation density (they arrive at r = 0.4
+    // by t = 0.6, inside the window ahead of the shock).
+    let start = solver.state();
+    let interior: Vec<bool> = start
+        .position()
+        .chunks(dimension)
+        .map(|x| x.iter().all(|&c| c < 1.0 - 3.0 * dx))
+        .collect();
     let e0 = solver.diagnostics().total_energy();
     let t = case.simulation.end_time;
     solver.advance_to(t).expect("stable");
@@ -54,7 +64,7 @@ fn implosion(case: &str, overrides: &[&str]) -> Implosion {
     let bins = (3.0 * shock / width).ceil() as usize;
     let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
     let (x, rho) = (state.position(), state.density());
-    for i in 0..state.active {
+    for i in (0..state.active).filter(|&i| interior[i]) {
         let r = (0..dimension).map(|k| x[dimension * i + k].powi(2)).sum::<f64>().sqrt();
         let k = (r / width) as usize;
         if k < bins {
@@ -91,22 +101,23 @@ fn implosion(case: &str, overrides: &[&str]) -> Implosion {
 /// 50 x 50 particles in the quarter (dx = 0.02, the shock 10 spacings out at t = 0.6).
 /// Bounds: the radius within 1.5 bins (7.5%: a bin is 5% of R here); the plateau at least the
 /// measured 0.905 of 16 less 2.5% and not above 16 by more than 2%; the density ahead of the
-/// shock within the measured 2.8% L1 plus a quarter; the energy within 0.5% (the Sedov blasts'
+/// shock within the measured 0.35% L1 plus a quarter; the energy within 0.5% (the Sedov blasts'
 /// bound, same numerics). Measured: radius +2.5%, plateau 0.905, centre 0.32 (wall heating),
-/// ahead 2.8%, energy +0.20%, closest pair 0.71.
+/// ahead 0.35% (2.8% with the particles from the free faces binned too), energy +0.20%,
+/// closest pair 0.71.
 #[test]
 fn implosion_2d_at_50_squared() {
     let n = implosion("cases/noh_2d.toml", &["simulation.spacing=0.02"]);
     println!("2D Noh, 50 x 50: {n:?}");
     assert!(n.radius_error.abs() < 0.075, "{n:?}");
     assert!(n.plateau > 0.88 && n.plateau < 1.02, "{n:?}");
-    assert!(n.ahead_l1 < 0.035, "{n:?}");
+    assert!(n.ahead_l1 < 0.0044, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
 }
 
 /// The shipped resolution, 100 x 100 (about 30 s). Measured: radius +3.75% (1.5 bins of 2.5%),
-/// plateau 0.946 (the deficit from 9.5% to 5.4%, first order), centre 0.32, ahead 1.4% (from
-/// 2.8%: first order), energy +0.18%, closest pair 0.35. Bounds: those measured with the same
+/// plateau 0.946 (the deficit from 9.5% to 5.4%, first order), centre 0.32, ahead 0.24% (from
+/// 0.35%), energy +0.18%, closest pair 0.35. Bounds: those measured with the same
 /// margins as above.
 #[test]
 #[ignore = "the shipped resolution, 100 x 100: about 30 s"]
@@ -115,34 +126,34 @@ fn implosion_2d_at_100_squared() {
     println!("2D Noh, 100 x 100: {n:?}");
     assert!(n.radius_error.abs() < 0.05, "{n:?}");
     assert!(n.plateau > 0.92 && n.plateau < 1.02, "{n:?}");
-    assert!(n.ahead_l1 < 0.018, "{n:?}");
+    assert!(n.ahead_l1 < 0.003, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
 }
 
 /// `cases/noh_3d.toml` at 16^3 (dx = 0.0625: the shock only 3.2 spacings out at t = 0.6, too
 /// few for a plateau: the binned density peaks at 31 of 64 and never crosses the shock
 /// threshold of 40). What it checks at CI's size: the symmetry planes and the summation
-/// density carry the converging inflow (the density ahead of the shock, measured 4.6% L1:
+/// density carry the converging inflow (the density ahead of the shock, measured 3.7% L1:
 /// bound plus a quarter) and energy is kept (0.5%, measured +0.19%); the plateau bound is the
 /// measured 0.294 less 10%, a guard against regressions, not a target.
 #[test]
 fn implosion_3d_at_16_cubed() {
     let n = implosion("cases/noh_3d.toml", &["simulation.spacing=0.0625"]);
     println!("3D Noh, 16^3: {n:?}");
-    assert!(n.ahead_l1 < 0.058, "{n:?}");
+    assert!(n.ahead_l1 < 0.047, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
     assert!(n.plateau > 0.265, "{n:?}");
 }
 
 /// The shipped resolution, 25^3 (the shock 5 spacings out). Measured: the plateau at 0.48 of 64
 /// (its outer part 0.56, the peak bin 43), the shock radius +15% (a plateau short of mass spreads
-/// outwards), ahead of the shock 2.5% L1, energy +0.13%: the 3D target (64^3) is not
-/// run here. Bounds: energy within 0.5%, ahead within the measured 2.5% plus a quarter.
+/// outwards), ahead of the shock 1.2% L1, energy +0.13%: the 3D target (64^3) is not
+/// run here. Bounds: energy within 0.5%, ahead within the measured 1.2% plus a quarter.
 #[test]
 #[ignore = "the shipped resolution, 25^3: about 1.5 min"]
 fn implosion_3d_at_25_cubed() {
     let n = implosion("cases/noh_3d.toml", &[]);
     println!("3D Noh, 25^3: {n:?}");
-    assert!(n.ahead_l1 < 0.032, "{n:?}");
+    assert!(n.ahead_l1 < 0.015, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
 }

@@ -177,7 +177,7 @@ pub fn field_bytes(case: &Case) -> Real {
     let solid = strength.iter().any(|s| *s != Strength::None);
     let switch = case.viscosity.switch != crate::case::ViscositySwitchName::None;
     let total_lagrangian = case.simulation.formulation == FormulationName::TotalLagrangian;
-    let declared = crate::simulation::initial_variables(&[], &strength, &crate::scene::failures(case));
+    let declared = crate::simulation::initial_variables(&[], &[], &strength, &crate::scene::failures(case));
     let mut bytes = 8.0 * declared.variables().len() as Real;
     for field in Field::ALL {
         let spec = field.spec();
