@@ -47,11 +47,8 @@ fn implosion(case: &str, overrides: &[&str]) -> Implosion {
     // left out of the bins: a free surface halves the summation density (they arrive at r = 0.4
     // by t = 0.6, inside the window ahead of the shock).
     let start = solver.state();
-    let interior: Vec<bool> = start
-        .position()
-        .chunks(dimension)
-        .map(|x| x.iter().all(|&c| c < 1.0 - 3.0 * dx))
-        .collect();
+    let interior: Vec<bool> =
+        start.position().chunks(dimension).map(|x| x.iter().all(|&c| c < 1.0 - 3.0 * dx)).collect();
     let e0 = solver.diagnostics().total_energy();
     let t = case.simulation.end_time;
     solver.advance_to(t).expect("stable");

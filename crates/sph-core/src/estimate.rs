@@ -359,14 +359,35 @@ fn starts(case: &Case) -> Vec<Start> {
             let material = case.materials.iter().find(|m| m.name == body.material);
             let eos: Option<Eos> = material.map(|m| m.eos);
             let shear = material.and_then(|m| m.strength).map_or(0.0, |s| s.shear_modulus());
-            let rho = body.density;
-            let e = match (body.internal_energy, body.pressure, &eos) {
-                (Some(e), _, _) => e,
-                (None, Some(p), Some(eos)) => energy_for_pressure(eos, rho, p).unwrap_or(0.0).max(0.0),
-                _ => 0.0,
+            let state = |rho: Real, e: Option<Real>, p: Option<Real>| {
+                let e = match (e, p, &eos) {
+                    (Some(e), _, _) => e,
+                    (None, Some(p), Some(eos)) => energy_for_pressure(eos, rho, p).unwrap_or(0.0).max(0.0),
+                    _ => 0.0,
+                };
+                let p = eos.map_or(0.0, |eos| eos.pressure(rho, e));
+                let c =
+                    eos.map_or(0.0, |eos| crate::scheme::with_shear(eos.sound_speed(rho, e, p), shear, rho));
+                (rho, e, p, c)
             };
-            let p = eos.map_or(0.0, |eos| eos.pressure(rho, e));
-            let c = eos.map_or(0.0, |eos| crate::scheme::with_shear(eos.sound_speed(rho, e, p), shear, rho));
+            let given = state(body.density, body.internal_energy, body.pressure);
+            // A particle file's own densities, energies and pressures where it has them: the
+            // state of its fastest sound sets the step.
+            let (rho, e, p, c) = match case.inputs.tables.get(&k) {
+                Some(t) if t.density.is_some() || t.internal_energy.is_some() || t.pressure.is_some() => {
+                    let column = |c: &Option<Vec<Real>>, i: usize| c.as_ref().map(|c| c[i]);
+                    (0..t.len())
+                        .map(|i| {
+                            let rho = column(&t.density, i).unwrap_or(body.density);
+                            let e = column(&t.internal_energy, i).or(body.internal_energy);
+                            let p = if e.is_some() { None } else { column(&t.pressure, i).or(body.pressure) };
+                            state(rho, e, p)
+                        })
+                        .max_by(|a, b| a.3.total_cmp(&b.3))
+                        .unwrap_or(given)
+                }
+                _ => given,
+            };
             let dx = body.spacing.unwrap_or(case.simulation.spacing);
             let bounds = match case.inputs.tables.get(&k) {
                 Some(t) => {
@@ -513,6 +534,25 @@ pub fn steps(case: &Case, counts: &[BodyCount]) -> Steps {
                 consider(stable(case, &Flow { h: st.h, c: st.c, jump: approach }), &what, &mut dt);
             }
         }
+    }
+    // An ideal gas flowing into a point, an axis or a plane (a radial inflow, Noh's implosion):
+    // the shocked gas at rest, heated to e = v^2 / 2 and compressed to the plateau's density,
+    // with the inflow's speed as the jump across the shock.
+    for (k, st) in starts.iter().enumerate().filter(|(k, _)| evolving(*k)) {
+        let (Some(gamma), Some(inflow)) = (st.gamma, case.bodies[k].radial_velocity.as_ref()) else {
+            continue;
+        };
+        if inflow.speed >= 0.0 {
+            continue;
+        }
+        let v = -inflow.speed;
+        let noh = crate::exact::noh::Noh { dimension: d, gamma, density: st.rho, speed: v };
+        let rho = noh.plateau_density();
+        let e = st.e + 0.5 * v * v;
+        let flow =
+            Flow { h: adapted(case, st.h, st.rho, rho), c: (gamma * (gamma - 1.0) * e).sqrt(), jump: v };
+        let what = || format!("the implosion of body `{}` (Noh's shocked gas)", name(k));
+        consider(stable(case, &flow), &what, &mut dt);
     }
     let times = case.output_times();
     let landed = |dt: Real| -> Real {
