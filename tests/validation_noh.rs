@@ -16,20 +16,15 @@ use sph_core::eos::{Eos, IdealGas};
 use sph_core::exact::noh::Noh;
 use sph_core::scene;
 
+#[path = "common/implosion.rs"]
+mod implosion;
+
 /// What one implosion measured at its end time.
 #[derive(Debug)]
 #[allow(dead_code)] // printed
 struct Implosion {
-    /// The shock radius over the exact one, less 1.
-    radius_error: f64,
-    /// The mean plateau density over the exact one.
-    plateau: f64,
-    /// The mean density of the plateau's outer part (0.5 R to 0.9 R) over the exact one.
-    outer: f64,
-    /// The innermost bin's density over the exact plateau (the wall heating's deficit).
-    centre: f64,
-    /// The mean relative error of the density ahead of the shock.
-    ahead_l1: f64,
+    /// The binned density's shock radius, plateau, wall heating and inflow.
+    profile: implosion::Profile,
     /// The total energy's relative change.
     energy_drift: f64,
     /// The closest pair over the local spacing.
@@ -56,40 +51,12 @@ fn implosion(case: &str, overrides: &[&str]) -> Implosion {
     let closest_pair = solver.closest_pair().map_or(f64::INFINITY, |c| c.ratio);
     let state = solver.state();
     let exact = Noh { dimension, gamma, density: 1.0, speed: 1.0 };
-    let shock = exact.shock_radius(t);
-    let width = 0.5 * dx;
-    let bins = (3.0 * shock / width).ceil() as usize;
-    let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
     let (x, rho) = (state.position(), state.density());
-    for i in (0..state.active).filter(|&i| interior[i]) {
-        let r = (0..dimension).map(|k| x[dimension * i + k].powi(2)).sum::<f64>().sqrt();
-        let k = (r / width) as usize;
-        if k < bins {
-            sum[k] += rho[i];
-            count[k] += 1;
-        }
-    }
-    let bin = |k: usize| (k as f64 + 0.5) * width;
-    let binned: Vec<(f64, f64)> =
-        (0..bins).filter(|&k| count[k] > 0).map(|k| (bin(k), sum[k] / count[k] as f64)).collect();
-    if std::env::var_os("NOH_PROFILE").is_some() {
-        for (r, d) in &binned {
-            println!("{r:.4} {d:.4}");
-        }
-    }
-    let plateau_exact = exact.plateau_density();
-    let threshold = 0.5 * (plateau_exact + exact.at(shock * (1.0 + 1e-9), t).density);
-    let radius = binned.iter().filter(|(_, d)| *d > threshold).map(|(r, _)| *r).fold(0.0, f64::max);
-    let mean = |lo: f64, hi: f64, f: &dyn Fn(f64, f64) -> f64| {
-        let v: Vec<f64> = binned.iter().filter(|(r, _)| *r > lo && *r < hi).map(|&(r, d)| f(r, d)).collect();
-        v.iter().sum::<f64>() / v.len() as f64
-    };
+    let particles = (0..state.active)
+        .filter(|&i| interior[i])
+        .map(|i| ((0..dimension).map(|k| x[dimension * i + k].powi(2)).sum::<f64>().sqrt(), rho[i]));
     Implosion {
-        radius_error: radius / shock - 1.0,
-        plateau: mean(0.25 * shock, 0.75 * shock, &|_, d| d) / plateau_exact,
-        outer: mean(0.5 * shock, 0.9 * shock, &|_, d| d) / plateau_exact,
-        centre: binned[0].1 / plateau_exact,
-        ahead_l1: mean(1.5 * shock, 2.5 * shock, &|r, d| (d / exact.at(r, t).density - 1.0).abs()),
+        profile: implosion::measure(&exact, t, dx, particles),
         energy_drift: (e1 - e0) / e0,
         closest_pair,
     }
@@ -106,9 +73,9 @@ fn implosion(case: &str, overrides: &[&str]) -> Implosion {
 fn implosion_2d_at_50_squared() {
     let n = implosion("cases/noh_2d.toml", &["simulation.spacing=0.02"]);
     println!("2D Noh, 50 x 50: {n:?}");
-    assert!(n.radius_error.abs() < 0.075, "{n:?}");
-    assert!(n.plateau > 0.88 && n.plateau < 1.02, "{n:?}");
-    assert!(n.ahead_l1 < 0.0044, "{n:?}");
+    assert!(n.profile.radius_error.abs() < 0.075, "{n:?}");
+    assert!(n.profile.plateau > 0.88 && n.profile.plateau < 1.02, "{n:?}");
+    assert!(n.profile.ahead_l1 < 0.0044, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
 }
 
@@ -121,9 +88,9 @@ fn implosion_2d_at_50_squared() {
 fn implosion_2d_at_100_squared() {
     let n = implosion("cases/noh_2d.toml", &[]);
     println!("2D Noh, 100 x 100: {n:?}");
-    assert!(n.radius_error.abs() < 0.05, "{n:?}");
-    assert!(n.plateau > 0.92 && n.plateau < 1.02, "{n:?}");
-    assert!(n.ahead_l1 < 0.003, "{n:?}");
+    assert!(n.profile.radius_error.abs() < 0.05, "{n:?}");
+    assert!(n.profile.plateau > 0.92 && n.profile.plateau < 1.02, "{n:?}");
+    assert!(n.profile.ahead_l1 < 0.003, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
 }
 
@@ -137,9 +104,9 @@ fn implosion_2d_at_100_squared() {
 fn implosion_3d_at_16_cubed() {
     let n = implosion("cases/noh_3d.toml", &["simulation.spacing=0.0625"]);
     println!("3D Noh, 16^3: {n:?}");
-    assert!(n.ahead_l1 < 0.047, "{n:?}");
+    assert!(n.profile.ahead_l1 < 0.047, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
-    assert!(n.plateau > 0.265, "{n:?}");
+    assert!(n.profile.plateau > 0.265, "{n:?}");
 }
 
 /// The shipped resolution, 25^3 (the shock 5 spacings out). Measured: the plateau at 0.48 of 64
@@ -151,6 +118,6 @@ fn implosion_3d_at_16_cubed() {
 fn implosion_3d_at_25_cubed() {
     let n = implosion("cases/noh_3d.toml", &[]);
     println!("3D Noh, 25^3: {n:?}");
-    assert!(n.ahead_l1 < 0.015, "{n:?}");
+    assert!(n.profile.ahead_l1 < 0.015, "{n:?}");
     assert!(n.energy_drift.abs() < 0.005, "{n:?}");
 }

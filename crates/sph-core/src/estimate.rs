@@ -437,6 +437,41 @@ fn blast(case: &Case, starts: &[Start], counts: &[BodyCount]) -> Option<usize> {
     })
 }
 
+/// The steps of the waves a body drives into a wall or into itself, each with what sets it: a
+/// body moving into a wall (its approach speed as the jump), and an ideal gas flowing into a
+/// point, an axis or a plane (a radial inflow, Noh's implosion: the shocked gas at rest, heated
+/// to e = v^2 / 2 and compressed to the plateau's density, the inflow's speed as the jump).
+fn inflows(case: &Case, starts: &[Start], evolving: &dyn Fn(usize) -> bool) -> Vec<(Real, String)> {
+    let d = case.simulation.dimension;
+    let name = |k: usize| &case.bodies[k].name;
+    let mut found = Vec::new();
+    for (w, wall) in case.walls.iter().enumerate() {
+        let norm = wall.normal.iter().map(|n| n * n).sum::<Real>().sqrt();
+        for (k, st) in starts.iter().enumerate().filter(|(k, _)| evolving(*k)) {
+            let approach = -st.velocity.iter().zip(&wall.normal).map(|(v, n)| v * n).sum::<Real>() / norm;
+            if approach > 0.0 {
+                let dt = stable(case, &Flow { h: st.h, c: st.c, jump: approach });
+                found.push((dt, format!("the impact of body `{}` on walls[{w}]", name(k))));
+            }
+        }
+    }
+    for (k, st) in starts.iter().enumerate().filter(|(k, _)| evolving(*k)) {
+        let (Some(gamma), Some(inflow)) = (st.gamma, case.bodies[k].radial_velocity.as_ref()) else {
+            continue;
+        };
+        if inflow.speed >= 0.0 {
+            continue;
+        }
+        let v = -inflow.speed;
+        let noh = crate::exact::noh::Noh { dimension: d, gamma, density: st.rho, speed: v };
+        let e = st.e + 0.5 * v * v;
+        let h = adapted(case, st.h, st.rho, noh.plateau_density());
+        let dt = stable(case, &Flow { h, c: (gamma * (gamma - 1.0) * e).sqrt(), jump: v });
+        found.push((dt, format!("the implosion of body `{}` (Noh's shocked gas)", name(k))));
+    }
+    found
+}
+
 /// The estimated steps of `case` with the particles `counts` (from [`particles`]).
 pub fn steps(case: &Case, counts: &[BodyCount]) -> Steps {
     let s = &case.simulation;
@@ -524,35 +559,8 @@ pub fn steps(case: &Case, counts: &[BodyCount]) -> Steps {
             }
         }
     }
-    // A body moving into a wall.
-    for (w, wall) in case.walls.iter().enumerate() {
-        let norm = wall.normal.iter().map(|n| n * n).sum::<Real>().sqrt();
-        for (k, st) in starts.iter().enumerate().filter(|(k, _)| evolving(*k)) {
-            let approach = -st.velocity.iter().zip(&wall.normal).map(|(v, n)| v * n).sum::<Real>() / norm;
-            if approach > 0.0 {
-                let what = || format!("the impact of body `{}` on walls[{w}]", name(k));
-                consider(stable(case, &Flow { h: st.h, c: st.c, jump: approach }), &what, &mut dt);
-            }
-        }
-    }
-    // An ideal gas flowing into a point, an axis or a plane (a radial inflow, Noh's implosion):
-    // the shocked gas at rest, heated to e = v^2 / 2 and compressed to the plateau's density,
-    // with the inflow's speed as the jump across the shock.
-    for (k, st) in starts.iter().enumerate().filter(|(k, _)| evolving(*k)) {
-        let (Some(gamma), Some(inflow)) = (st.gamma, case.bodies[k].radial_velocity.as_ref()) else {
-            continue;
-        };
-        if inflow.speed >= 0.0 {
-            continue;
-        }
-        let v = -inflow.speed;
-        let noh = crate::exact::noh::Noh { dimension: d, gamma, density: st.rho, speed: v };
-        let rho = noh.plateau_density();
-        let e = st.e + 0.5 * v * v;
-        let flow =
-            Flow { h: adapted(case, st.h, st.rho, rho), c: (gamma * (gamma - 1.0) * e).sqrt(), jump: v };
-        let what = || format!("the implosion of body `{}` (Noh's shocked gas)", name(k));
-        consider(stable(case, &flow), &what, &mut dt);
+    for (dt_state, what) in inflows(case, &starts, &evolving) {
+        consider(dt_state, &|| what.clone(), &mut dt);
     }
     let times = case.output_times();
     let landed = |dt: Real| -> Real {

@@ -1,16 +1,24 @@
-//! PySPH 1.0b2's own 2D Sedov blast (`pysph.examples.gas_dynamics.sedov`: 10,816 particles on a
-//! lattice of spacing 0.01, gamma 5/3, unit energy spread over the 61 central particles, t = 0.1)
-//! against `sph` on the same particles, measured the same way against the similarity solution
-//! (`sph_core::exact::sedov`): the shock radius (the peak of the density binned by radius in bins
-//! of half a spacing), that peak, and the binned density's mean absolute error over the bins
-//! within 1.2 shock radii (where the exact density is known and the gas has moved).
+//! PySPH 1.0b2's own 2D gas examples against `sph` on the same set-ups, each code measured the
+//! same way against the exact solution:
 //!
-//! A study, not a CI test (it needs PySPH's run): `scripts/compare_pysph_sedov.py` runs PySPH,
-//! converts its initial and final particles to CSV and runs this with
-//! `PYSPH_SEDOV_DIR=out/pysph_sedov cargo test --release --test comparison_pysph_sedov --
-//! --ignored --nocapture`; docs/performance.md, "Multi-D gas against PySPH", has the numbers.
+//! - the Sedov blast (`pysph.examples.gas_dynamics.sedov`: 10,816 particles on a lattice of
+//!   spacing 0.01, gamma 5/3, unit energy spread over the 61 central particles, t = 0.1), `sph`
+//!   on PySPH's own particles, against `sph_core::exact::sedov`: the shock radius (the peak of the
+//!   density binned by radius in bins of half a spacing), that peak, and the binned density's
+//!   mean absolute error over the bins within 1.2 shock radii;
+//! - Noh's implosion (`pysph.examples.gas_dynamics.noh`: the square [-1, 1]^2 at 100 x 100
+//!   particles, gamma 5/3, unit inflow, t = 0.6), `sph` as `cases/noh_2d.toml` at the same
+//!   spacing (0.02: the quarter with two symmetry planes, 2,500 particles), against
+//!   `sph_core::exact::noh` as `tests/validation_noh.rs` measures it (over the particles that
+//!   started more than three spacings from the free faces).
+//!
+//! A study, not a CI test (it needs PySPH's runs): `scripts/compare_pysph.py` runs PySPH and
+//! writes its particles as CSV; then `PYSPH_DIR=out/pysph cargo test --release --test
+//! comparison_pysph -- --ignored --nocapture`. docs/performance.md, "Multi-D gas against
+//! PySPH", has the numbers.
 
 use sph_core::case::{Case, Shape};
+use sph_core::exact::noh::Noh;
 use sph_core::exact::sedov::{Geometry, Sedov};
 use sph_core::particle_table::ParticleTable;
 use sph_core::scene::{self, Initial};
@@ -19,7 +27,10 @@ const GAMMA: f64 = 5.0 / 3.0;
 const DX: f64 = 0.01;
 const END: f64 = 0.1;
 
-/// `(x, y, density, internal energy or 0)` rows of a CSV with a header naming them.
+#[path = "common/implosion.rs"]
+mod implosion;
+
+/// The named columns of a CSV with a header, row by row.
 fn read(path: &std::path::Path, columns: &[&str]) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
@@ -101,10 +112,18 @@ fn sph_on(ic: Option<&[Vec<f64>]>, overrides: &[&str]) -> (Measured, f64, f64, u
     (measure(&x, state.density()), seconds, e1 / e0 - 1.0, solver.steps())
 }
 
+/// `$PYSPH_DIR/problem`.
+fn folder(problem: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(
+        std::env::var("PYSPH_DIR").expect("PYSPH_DIR: scripts/compare_pysph.py's output"),
+    )
+    .join(problem)
+}
+
 #[test]
-#[ignore = "a study: needs PySPH's run (scripts/compare_pysph_sedov.py)"]
+#[ignore = "a study: needs PySPH's run (scripts/compare_pysph.py)"]
 fn sedov_2d_against_pysph_on_its_own_example() {
-    let dir = std::path::PathBuf::from(std::env::var("PYSPH_SEDOV_DIR").expect("PYSPH_SEDOV_DIR"));
+    let dir = folder("sedov");
     let ic = read(&dir.join("initial.csv"), &["x", "y", "density", "internal_energy", "mass"]);
     let last = read(&dir.join("pysph_final.csv"), &["x", "y", "density"]);
     let x: Vec<[f64; 2]> = last.iter().map(|r| [r[0], r[1]]).collect();
@@ -122,4 +141,36 @@ fn sedov_2d_against_pysph_on_its_own_example() {
         let (m, seconds, drift, steps) = sph_on(given, o);
         println!("{name}: {m:?}, energy {drift:+.2e}, {steps} steps, {seconds:.1} s");
     }
+}
+
+#[test]
+#[ignore = "a study: needs PySPH's run (scripts/compare_pysph.py)"]
+fn noh_2d_against_pysph_on_its_own_example() {
+    let (t, dx) = (0.6, 0.02);
+    let exact = Noh { dimension: 2, gamma: GAMMA, density: 1.0, speed: 1.0 };
+    let rows = read(&folder("noh").join("pysph_final.csv"), &["x0", "y0", "x", "y", "density"]);
+    let inside = |x: f64| x.abs() < 1.0 - 3.0 * dx;
+    let pysph = rows.iter().filter(|r| inside(r[0]) && inside(r[1])).map(|r| (r[2].hypot(r[3]), r[4]));
+    println!("PySPH 1.0b2 (its crksph scheme): {:?}", implosion::measure(&exact, t, dx, pysph));
+    let path = format!("{}/cases/noh_2d.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("cases/noh_2d.toml");
+    let case = Case::from_toml_str(&text, &[format!("simulation.spacing={dx}")]).expect("valid");
+    let clock = std::time::Instant::now();
+    let mut solver = scene::build(&case).expect("build");
+    let start = solver.state();
+    let interior: Vec<bool> =
+        start.position().chunks(2).map(|x| x[0] < 1.0 - 3.0 * dx && x[1] < 1.0 - 3.0 * dx).collect();
+    let e0 = solver.diagnostics().total_energy();
+    solver.advance_to(t).expect("stable");
+    let seconds = clock.elapsed().as_secs_f64();
+    let e1 = solver.diagnostics().total_energy();
+    let state = solver.state();
+    let (x, rho) = (state.position(), state.density());
+    let sph = (0..state.active).filter(|&i| interior[i]).map(|i| (x[2 * i].hypot(x[2 * i + 1]), rho[i]));
+    let m = implosion::measure(&exact, t, dx, sph);
+    println!(
+        "sph, cases/noh_2d.toml at dx = {dx}: {m:?}, energy {:+.2e}, {} steps, {seconds:.1} s",
+        e1 / e0 - 1.0,
+        solver.steps()
+    );
 }
