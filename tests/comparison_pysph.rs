@@ -109,6 +109,8 @@ fn sph_on(ic: Option<&[Vec<f64>]>, overrides: &[&str]) -> (Measured, f64, f64, u
     let e1 = solver.diagnostics().total_energy();
     let state = solver.state();
     let x: Vec<[f64; 2]> = state.position().chunks(2).map(|p| [p[0], p[1]]).collect();
+    let closest = solver.closest_pair().map_or(f64::INFINITY, |c| c.ratio);
+    println!("  (closest pair {closest:.2} of the local spacing)");
     (measure(&x, state.density()), seconds, e1 / e0 - 1.0, solver.steps())
 }
 
