@@ -313,7 +313,9 @@ fn a_bad_case_is_reported_once() {
     let o = mpirun(3, &args("cases/sod.toml", &out, &["simulation.courant=-1"]), None);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert_eq!(err.matches("simulation.courant").count(), 1, "once: {err}");
+    // The message names the key twice (the `--set` argument, then the key), and is printed once.
+    assert_eq!(err.matches("must be in (0, 2]").count(), 1, "once: {err}");
+    assert!(err.contains("`simulation.courant`"), "{err}");
     assert!(!out.exists(), "nothing written");
     // What the split cannot run yet is bad input too, refused before anything is written.
     let o =
