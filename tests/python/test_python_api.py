@@ -195,6 +195,50 @@ def test_exact_sod_takes_other_states_and_rejects_a_vacuum():
         sph.exact.sod(0.5, 0.1, gamma=1.0)
 
 
+def test_exact_sedov_has_the_published_constant_and_conserves_the_energy():
+    # Kamm and Timmes (2007): xi0 = 1.1538 for the cylindrical blast at gamma 5/3, so that
+    # R = 1.1538 (E t^2 / rho)^(1/4); the density just behind the shock is (g + 1) / (g - 1) = 4.
+    t = 0.1
+    w = sph.exact.sedov([0.0, 0.2], t)
+    radius = w["shock_radius"]
+    assert radius == pytest.approx(1.1538 * t**0.5, rel=2e-4)
+    behind = sph.exact.sedov(radius * (1 - 1e-9), t)
+    assert behind["density"] == pytest.approx(4.0, rel=1e-6)
+    assert sph.exact.sedov(1.5 * radius, t)["density"] == 1.0
+    # The kinetic and internal energy inside the shock add up to the blast's energy (a
+    # midpoint sum over rings 2 pi r dr).
+    r = (np.arange(20000) + 0.5) * radius / 20000
+    f = sph.exact.sedov(r, t)
+    energy = np.sum((0.5 * f["density"] * f["velocity"] ** 2 + f["pressure"] / (2.0 / 3.0)) * 2 * np.pi * r)
+    assert energy * radius / 20000 == pytest.approx(1.0, rel=2e-3)
+    with pytest.raises(sph.SphError, match="`t`"):
+        sph.exact.sedov(0.1, 0.0)
+    with pytest.raises(sph.SphError, match="dimension"):
+        sph.exact.sedov(0.1, 0.1, dimension=4)
+
+
+def test_exact_noh_has_the_plateau_and_the_inflow():
+    # 2D, gamma 5/3: the shock at (g - 1) t / 2 = t / 3, the gas behind it at rest at density
+    # ((g + 1) / (g - 1))^2 = 16 with e = 1/2; ahead of it rho = 1 + t / r flowing in at 1.
+    t = 0.6
+    w = sph.exact.noh(np.array([0.1, 0.4]), t)
+    assert w["shock_radius"] == pytest.approx(0.2)
+    assert w["density"][0] == pytest.approx(16.0) and w["velocity"][0] == 0.0
+    assert w["internal_energy"][0] == pytest.approx(0.5)
+    assert w["density"][1] == pytest.approx(1.0 + t / 0.4) and w["velocity"][1] == -1.0
+    assert sph.exact.noh(0.1, t, dimension=3)["density"] == pytest.approx(64.0)
+
+
+def test_exact_gresho_is_the_steady_vortex():
+    w = sph.exact.gresho(np.array([0.1, 0.2, 0.3, 0.5]))
+    assert list(w["velocity"]) == pytest.approx([0.5, 1.0, 0.5, 0.0])
+    # The radial balance dp/dr = rho v^2 / r, by central differences.
+    r, e = np.linspace(0.01, 0.45, 50), 1e-6
+    dpdr = (sph.exact.gresho(r + e)["pressure"] - sph.exact.gresho(r - e)["pressure"]) / (2 * e)
+    assert dpdr == pytest.approx(sph.exact.gresho(r)["velocity"] ** 2 / r, abs=1e-5)
+    assert sph.exact.gresho(0.0)["pressure"] == 5.0
+
+
 # --- state arrays ----------------------------------------------------------------------------
 
 
@@ -522,7 +566,8 @@ def test_set_errors_carry_the_cli_message(tmp_path):
         key, value = assignment.split("=")
         with pytest.raises(sph.CaseError) as error:
             case.set(key, value)
-        assert cli.stderr.strip() == f"error: in {SOD}: {error.value}"
+        # The CLI names the argument; Python names the key alone.
+        assert cli.stderr.strip() == f"error: in the argument `--set {assignment}`: {error.value}"
         assert case == sph.Case.from_toml(SOD)  # unchanged
     with pytest.raises(sph.CaseError) as error:
         sph.Case.from_toml(SOD).set("simulation.courant", 3)

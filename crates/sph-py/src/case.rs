@@ -110,7 +110,9 @@ impl PyCase {
         detached(py, || {
             case.set(&assignment).and_then(|()| sph_io::inputs::load(&mut case, Path::new(".")))
         })?
-        .map_err(|e| case_error(py, &e))?;
+        // Python has no `--set` argument to name: the error names the key, as `Case.set`'s
+        // caller wrote it.
+        .map_err(|e| case_error(py, &CaseError { set: None, ..e }))?;
         self.0 = case;
         Ok(())
     }

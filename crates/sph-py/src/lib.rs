@@ -115,5 +115,8 @@ fn _sph(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_snapshot, m)?)?;
     m.add_function(wrap_pyfunction!(exact::sod, m)?)?;
     m.add_function(wrap_pyfunction!(exact::star, m)?)?;
+    m.add_function(wrap_pyfunction!(exact::sedov, m)?)?;
+    m.add_function(wrap_pyfunction!(exact::noh, m)?)?;
+    m.add_function(wrap_pyfunction!(exact::gresho, m)?)?;
     Ok(())
 }

@@ -21,6 +21,9 @@ __all__ = [
     "read_snapshot",
     "sod",
     "star",
+    "sedov",
+    "noh",
+    "gresho",
 ]
 
 _Path = Union[str, PathLike[str]]
@@ -285,3 +288,45 @@ def star(
     gamma: float = 1.4,
 ) -> _Star:
     """The star region (``pressure``, ``velocity``, ``density_left``, ``density_right``)."""
+
+class _Radial(TypedDict):
+    density: float | _Floats
+    velocity: float | _Floats
+    pressure: float | _Floats
+    internal_energy: float | _Floats
+    shock_radius: float
+
+class _Vortex(TypedDict):
+    velocity: float | _Floats
+    pressure: float | _Floats
+
+def sedov(
+    r: float | npt.ArrayLike,
+    t: float,
+    gamma: float = 5.0 / 3.0,
+    dimension: int = 2,
+    energy: float = 1.0,
+    density: float = 1.0,
+) -> _Radial:
+    """The Sedov-Taylor blast at radii ``r`` and time ``t > 0`` (a line source in 2D).
+
+    A dict with ``density``, ``velocity`` (radial), ``pressure``, ``internal_energy`` of the shape
+    of ``r`` and the float ``shock_radius``.
+    """
+
+def noh(
+    r: float | npt.ArrayLike,
+    t: float,
+    gamma: float = 5.0 / 3.0,
+    dimension: int = 2,
+    density: float = 1.0,
+    speed: float = 1.0,
+) -> _Radial:
+    """Noh's implosion at radii ``r`` and time ``t > 0``: fields as ``sedov``'s (velocity < 0 inwards)."""
+
+def gresho(
+    r: float | npt.ArrayLike,
+    density: float = 1.0,
+    central_pressure: float = 5.0,
+) -> _Vortex:
+    """The Gresho-Chan vortex at radii ``r``: the azimuthal ``velocity`` and the ``pressure``."""
