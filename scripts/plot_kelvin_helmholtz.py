@@ -6,11 +6,13 @@ docs/validation.md at three resolutions, from out/kelvin_helmholtz.csv, which th
     python scripts/plot_kelvin_helmholtz.py
 
 McNally, Lyra and Passy's (2012) mode amplitude M(t) against time, on a log scale, with the sharp
-interface's incompressible growth exp(5.92 t) from M = 0.01 for scale. Needs numpy and matplotlib
+interface's incompressible growth exp(5.92 t) from M = 0.01 for scale, and PySPH's run of the same
+set-up where scripts/compare_pysph.py has written its amplitude. Needs numpy and matplotlib
 (requirements-test.txt).
 """
 
 import csv
+import os
 from collections import defaultdict
 
 import matplotlib
@@ -31,6 +33,10 @@ def main():
         style = "-" if conductivity == 0 else "--"
         label = f"{n} x {n}" + ("" if conductivity == 0 else f", conductivity {conductivity:g}")
         ax.semilogy(t, m, style, marker="o", ms=3, label=label)
+    pysph = "out/pysph/kelvin_helmholtz_instability/amplitude.csv"
+    if os.path.exists(pysph):
+        t, m = np.loadtxt(pysph, delimiter=",", skiprows=1).T
+        ax.semilogy(t, m, "k-", marker="s", ms=3, label="PySPH 1.0b2, mpm, 200 x 200")
     grid = np.linspace(0, 0.6, 50)
     ax.semilogy(grid, 0.01 * np.exp(5.92 * grid), "k:", lw=1, label="sharp interface, incompressible")
     ax.set_xlabel("time")
