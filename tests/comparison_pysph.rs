@@ -139,6 +139,20 @@ fn sedov_2d_against_pysph_on_its_own_example() {
             &["viscosity.switch=morris-monaghan"][..],
         ),
         ("sph, cases/sedov_2d.toml as shipped (its own particles)", None, &[][..]),
+        (
+            "sph, the smooth-flow kernel (Wendland C4 at 2.5 dx, alpha fixed), PySPH's particles",
+            Some(&ic[..]),
+            &["simulation.kernel=wendland-c4", "simulation.smoothing_length_factor=2.5"][..],
+        ),
+        (
+            "sph, the smooth-flow numerics (Wendland C4 at 2.5 dx, the switch), PySPH's particles",
+            Some(&ic[..]),
+            &[
+                "simulation.kernel=wendland-c4",
+                "simulation.smoothing_length_factor=2.5",
+                "viscosity.switch=morris-monaghan",
+            ][..],
+        ),
     ] {
         let (m, seconds, drift, steps) = sph_on(given, o);
         println!("{name}: {m:?}, energy {drift:+.2e}, {steps} steps, {seconds:.1} s");
