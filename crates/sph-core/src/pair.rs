@@ -172,6 +172,9 @@ pub struct Rates<const D: usize> {
     /// The compatible energy equation's work per unit pressure, `sum_j m_j a_ij v_ij . gW`
     /// ([`crate::terms::CompatibleWork`]).
     pub pressure_work: Real,
+    /// An axisymmetric gas's hoop work per unit `P_i / rho_i`
+    /// ([`crate::terms::axisymmetric::RingDivergence`]).
+    pub hoop_work: Real,
 }
 
 impl<const D: usize> Default for Rates<D> {
@@ -183,6 +186,7 @@ impl<const D: usize> Default for Rates<D> {
             max_speed2: 0.0,
             energy: 0.0,
             pressure_work: 0.0,
+            hoop_work: 0.0,
         }
     }
 }

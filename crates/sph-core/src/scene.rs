@@ -569,6 +569,7 @@ pub fn settings(case: &Case) -> Settings {
             .simulation
             .smoothing_length_growth
             .unwrap_or(crate::settings::DEFAULT_SMOOTHING_LENGTH_GROWTH),
+        axisymmetric: case.domain.axisymmetric,
         viscosity_switch: (v.switch == ViscositySwitchName::MorrisMonaghan).then_some(MorrisMonaghan {
             alpha_min: v.alpha_min,
             alpha_max: v.alpha,
@@ -766,6 +767,10 @@ fn symmetry<const D: usize>(
         }
         side[a] = Some(at);
     }
+    // The axis of an axisymmetric run: the mirror x = 0 (the case refuses other planes along x).
+    if case.domain.axisymmetric {
+        lower[0] = Some(0.0);
+    }
     Ok(crate::boundary::Mirrors::new(lower, upper))
 }
 
@@ -918,6 +923,21 @@ fn fill_body<const D: usize>(
         ));
     }
     let mass = rho * dx.powi(D as i32);
+    if case.domain.axisymmetric {
+        if let Some(x) = lattice.iter().find(|x| x[0] <= 0.0) {
+            return Err(CaseError::at(
+                key("shape"),
+                format!(
+                    "has a particle at r = x = {:e} in an axisymmetric case: the bodies are the (r, z) \
+                     section at r > 0, the axis x = 0 being a mirror (shift the body, or make it \
+                     start at x = 0 so that its first particles sit at x = dx / 2)",
+                    x[0]
+                ),
+            ));
+        }
+    }
+    // An axisymmetric particle is a ring: `2 pi r` times its section's mass.
+    let ring = |x: &Vector<D>| if case.domain.axisymmetric { std::f64::consts::TAU * x[0] } else { 1.0 };
     let field = VelocityField::<D>::of(body, &lo, &hi);
     let mut jitter =
         body.jitter.filter(|&j| j > 0.0).map(|j| (j * dx, SplitMix64::new(body.seed.unwrap_or(0), k)));
@@ -928,6 +948,7 @@ fn fill_body<const D: usize>(
                 x[a] += *amplitude * (2.0 * rng.uniform() - 1.0);
             }
         }
+        let mass = if case.domain.axisymmetric { ring(&x) * mass } else { mass };
         particles.push(x, velocity + field.at(&x), mass, rho, e, h, k as i32, material as u16);
     }
     Ok(lattice.len())

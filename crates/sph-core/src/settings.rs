@@ -83,6 +83,9 @@ pub struct Settings {
     /// of them are out of order ([`crate::particle_order`]); 1 or more: never. Only the run time
     /// depends on it: the sums are the same bit for bit in any storage order.
     pub reorder_threshold: Real,
+    /// An axisymmetric (RZ) run: 2D, x the radius `r >= 0` and y the axis, each particle a
+    /// ring of mass `2 pi r rho A` ([`crate::terms::axisymmetric`]); the axis is a mirror.
+    pub axisymmetric: bool,
 }
 
 /// The default cap on an adaptive smoothing length, relative to its initial value
@@ -139,6 +142,7 @@ impl Default for Settings {
             rereference_strain: DEFAULT_REREFERENCE_STRAIN,
             pairing_limit: None,
             reorder_threshold: DEFAULT_REORDER_THRESHOLD,
+            axisymmetric: false,
         }
     }
 }

@@ -24,12 +24,16 @@ pub struct DomainSection {
     /// `symmetry = [{ axis, at }, ...]`: planes of mirror symmetry, normal to an axis.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub symmetry: Vec<SymmetryPlane>,
+    /// `axisymmetric = true`: the 2D bodies are the (r, z) section of bodies of revolution about
+    /// the y axis (x is the radius, every particle at x > 0 a ring), solved with the hoop terms.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub axisymmetric: bool,
 }
 
 impl DomainSection {
     /// Whether the space is open along every axis with no plane (nothing to write).
     pub fn is_open(&self) -> bool {
-        self.periodic.is_open() && self.symmetry.is_empty()
+        self.periodic.is_open() && self.symmetry.is_empty() && !self.axisymmetric
     }
 }
 
@@ -161,6 +165,9 @@ impl Case {
                 ));
             }
         }
+        if self.domain.axisymmetric {
+            self.validate_axisymmetric()?;
+        }
         if !self.domain.periodic.is_open() && self.simulation.formulation == FormulationName::TotalLagrangian
         {
             return Err(CaseError::at(
@@ -169,6 +176,76 @@ impl Case {
                  which has no periodic images yet: use \"conventional\" or a moving-frame form, or \
                  remove [domain.periodic]",
             ));
+        }
+        Ok(())
+    }
+
+    /// The checks of `[domain] axisymmetric`: a 2D case (x the radius, y the axis), no other
+    /// boundary along x (the axis is the mirror at x = 0), and only what the RZ equations are
+    /// written for (the conventional formulation; the compatible or the formulation's energy
+    /// equation; the continuity density; von Neumann-Richtmyer's or Monaghan's viscosity).
+    /// Where the bodies are (r > 0) is checked when the particles are made.
+    fn validate_axisymmetric(&self) -> Result<(), CaseError> {
+        use super::{
+            DensityName, EnergyName, GradientCorrectionName, InitialDensityName, ViscositySwitchName,
+        };
+        let key = "domain.axisymmetric";
+        let s = &self.simulation;
+        let refuse =
+            |k: &str, why: &str| Err(CaseError::at(k, format!("{why} with [domain] axisymmetric = true")));
+        if s.dimension != 2 {
+            return Err(CaseError::at(
+                key,
+                format!(
+                    "an axisymmetric run is 2D (x the radius, y the axis), not {}D: set simulation.dimension = 2",
+                    s.dimension
+                ),
+            ));
+        }
+        if self.domain.periodic.x.is_some() || self.domain.symmetry.iter().any(|p| p.axis == Axis::X) {
+            return Err(CaseError::at(
+                key,
+                "x is the radius and x = 0 the axis, already a mirror: remove the periodic x faces and \
+                 the symmetry planes normal to x (a plane normal to y is a plane z = const)",
+            ));
+        }
+        if s.formulation != FormulationName::Conventional {
+            return refuse(
+                "simulation.formulation",
+                "the RZ equations are written for the conventional formulation only: use \"conventional\"",
+            );
+        }
+        if s.energy == EnergyName::Symmetric {
+            return refuse(
+                "simulation.energy",
+                "the symmetric energy equation has no RZ form: use \"compatible\" or \"formulation\"",
+            );
+        }
+        if s.density == DensityName::Summation || s.initial_density == InitialDensityName::Summation {
+            return refuse(
+                "simulation.density",
+                "the summation density has no RZ form yet: use \"continuity\" and the given initial density",
+            );
+        }
+        let options = [
+            ("simulation.gradient_correction", s.gradient_correction != GradientCorrectionName::None),
+            ("simulation.hourglass", s.hourglass > 0.0),
+            ("simulation.hourglass_stiffness", s.hourglass_stiffness > 0.0),
+            ("simulation.conductivity", s.conductivity > 0.0),
+            ("simulation.xsph", s.xsph > 0.0),
+            ("viscosity.switch", self.viscosity.switch != ViscositySwitchName::None),
+            ("artificial_stress", self.artificial_stress.is_some()),
+            ("contact", !self.contact.is_empty()),
+            ("interfaces", !self.interfaces.is_empty()),
+        ];
+        if let Some((k, _)) = options.iter().find(|(_, on)| *on) {
+            return refuse(k, "this option has no RZ form yet: remove it");
+        }
+        if let Some(k) = self.bodies.iter().position(|b| b.shape.is_list()) {
+            return refuse(
+                &format!("bodies[{k}].shape"),
+                "a particle list's masses are not rings: use a lattice shape",
+            );
         }
         Ok(())
     }

@@ -18,6 +18,7 @@ use std::marker::PhantomData;
 
 use super::{stable_step, Kinematics, Scheme, SolidState};
 use crate::eos::{solve_energy, Eos, EquationOfState};
+use crate::formulation::Conventional;
 use crate::formulation::Discretisation;
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
@@ -25,6 +26,7 @@ use crate::pair::{self, Continuum, Input, PairTerm, Rates};
 use crate::parallel;
 use crate::particles::{permute, Particles, Thermo};
 use crate::settings::{EnergyForm, Settings};
+use crate::terms::axisymmetric::{self, RingDivergence, RingPressureForce};
 use crate::terms::{CompatibleWork, Divergence, MaxSpeed, MovingFrame, PressureForce, SymmetricEnergy};
 use crate::types::{Real, Vector};
 
@@ -55,6 +57,9 @@ struct Core<const D: usize> {
     /// `h^{n+1/2}` of every particle for the rates loop, where the summation density gives
     /// `h^{n+1}` before it (empty otherwise); written by the rates stage.
     midpoint_h: Vec<Real>,
+    /// The ring state ([`crate::terms::axisymmetric::ring_view`]) the pair loops of an
+    /// axisymmetric run read (empty otherwise); written before each loop.
+    ring: Vec<Thermo>,
 }
 
 /// Builds the fluid scheme of `settings` for `active` evolving particles. Each loop's term list
@@ -76,7 +81,15 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         summed: if settings.summation_density { vec![0.0; active] } else { Vec::new() },
         predicted: Vec::new(),
         midpoint_h: Vec::new(),
+        ring: Vec::new(),
     };
+    if settings.axisymmetric {
+        // The RZ equations (conventional formulation only; the case refuses the rest), with
+        // Monaghan's viscosity as a planar term of the ring density.
+        let (monaghan, _) = super::monaghan_terms(settings);
+        let (rates, forces) = ((RingDivergence, MaxSpeed, monaghan), (RingPressureForce, monaghan));
+        return Box::new(Gas::<D, K, Conventional, _, _> { core, rates, forces, _scheme: PhantomData });
+    }
     let (monaghan, switched) = super::monaghan_terms(settings);
     let symmetric = (settings.energy == EnergyForm::Symmetric).then_some(SymmetricEnergy);
     let compatible = (settings.energy == EnergyForm::Compatible).then(CompatibleWork::<F>::default);
@@ -100,6 +113,7 @@ impl<const D: usize> Core<D> {
             max_relative_speed: s.max_speed2.sqrt(),
             pair_energy_rate: s.energy,
             pressure_work: s.pressure_work,
+            hoop_work: s.hoop_work,
             gradient_gain: 1.0,
         };
     }
@@ -124,6 +138,9 @@ impl<const D: usize> Core<D> {
         let summed = &self.summed;
         let p = particles;
         let (mass, material) = (&p.mass, &p.material);
+        // An axisymmetric particle's smoothing length follows its section's area `m / eta`.
+        let axisymmetric = self.settings.axisymmetric;
+        let rings: &[Vector<D>] = if axisymmetric { &p.position } else { &[] };
         let rows = (&mut p.thermo[..active], &mut self.stable_dt[..], &mut p.smoothing_length[..active]);
         parallel::for_each_row(rows, |i, (th, stable, h)| {
             let eos = &materials[material[i] as usize];
@@ -131,7 +148,8 @@ impl<const D: usize> Core<D> {
             let rho_old = th.density;
             let rho = if summed.is_empty() { rho_old + dt * k.density_rate } else { summed[i] };
             if let Some(eta) = adaptive {
-                *h = super::adapted_smoothing_length::<D>(eta, mass[i], rho, h_cap[i]);
+                let rho_h = if rings.is_empty() { rho } else { std::f64::consts::TAU * rings[i][0] * rho };
+                *h = super::adapted_smoothing_length::<D>(eta, mass[i], rho_h, h_cap[i]);
             }
             let h = *h;
             let rho_mid = 0.5 * (rho_old + rho);
@@ -149,10 +167,15 @@ impl<const D: usize> Core<D> {
                 EnergyForm::Symmetric => e0 + dt * k.pair_energy_rate,
                 // `de = dt s ((p^n + q) / rho_n^2 + (p^{n+1} + q) / rho^2) / 2`.
                 EnergyForm::Compatible => {
-                    let (w0, w1) = (
+                    let (mut w0, mut w1) = (
                         0.5 * dt * k.pressure_work / (rho_old * rho_old),
                         0.5 * dt * k.pressure_work / (rho * rho),
                     );
+                    if axisymmetric {
+                        // The hoop force's work, `P / rho` time-centred as the force weighs it.
+                        w0 += 0.5 * dt * k.hoop_work / rho_old;
+                        w1 += 0.5 * dt * k.hoop_work / rho;
+                    }
                     solve_energy(eos, rho, e0, |a, b| {
                         (e0 + w0 * (th.pressure + q) + w1 * (a + q) + dt * k.pair_energy_rate)
                             / (1.0 - w1 * b)
@@ -250,8 +273,34 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
             }
             _ => input,
         };
+        let mut ring = std::mem::take(&mut core.ring);
+        let input = if core.settings.axisymmetric {
+            // The ring densities at the half step, `rho^n` advanced by the last step's rates.
+            let kin = &core.kinematics;
+            let predicted = |i: usize| kin.get(i).map_or(0.0, |k| half_dt * k.density_rate);
+            let (x, v) = (&particles.position, &particles.velocity);
+            axisymmetric::ring_view(x, v, &particles.thermo, half_dt, predicted, &mut ring);
+            Input { thermo: &ring, ..input }
+        } else {
+            input
+        };
         let out = &mut core.kinematics[..];
         pair::rates::<D, K, _, _, _>(&input, list, &Continuum, &self.rates, out, &Core::<D>::collect);
+        if core.settings.axisymmetric {
+            // The continuity rate at the half step's density, as the pair sums weigh the
+            // neighbours.
+            let (x, v, ring) = (&particles.position, &particles.velocity, &ring);
+            parallel::for_each_mut(&mut core.kinematics[..], |i, k| {
+                let r = axisymmetric::radius(&x[i], &v[i], half_dt);
+                (k.density_rate, k.pressure_work, k.hoop_work) = axisymmetric::finish_gas_rates(
+                    ring[i].density / (std::f64::consts::TAU * r),
+                    r,
+                    v[i][0],
+                    (k.density_rate, k.pressure_work, k.hoop_work),
+                );
+            });
+        }
+        core.ring = ring;
         core.midpoint_h = midpoint;
     }
 
@@ -281,7 +330,16 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
             }));
         }
         let input = Input { predicted: &predicted, ..Input::of(particles, half_dt) };
+        let mut ring = std::mem::take(&mut self.core.ring);
+        let input = if self.core.settings.axisymmetric {
+            let (x, v) = (&particles.position, &particles.velocity);
+            axisymmetric::ring_view(x, v, &particles.thermo, 0.0, |_| 0.0, &mut ring);
+            Input { thermo: &ring, ..input }
+        } else {
+            input
+        };
         pair::forces::<D, K, _, _>(&input, list, &Continuum, &self.forces, out);
+        self.core.ring = ring;
         self.core.predicted = predicted;
     }
 

@@ -46,6 +46,9 @@ pub struct Kinematics {
     /// The compatible energy equation's work per unit pressure (`de_i/dt = P_i` times this; zero
     /// unless the run integrates that equation).
     pub pressure_work: Real,
+    /// An axisymmetric gas's hoop work per unit pressure over density (`de_i/dt = (P_i /
+    /// rho_i)` times this, beside the pressure work; zero elsewhere).
+    pub hoop_work: Real,
     /// How much the gradient correction amplifies the kernel gradient (the spectral norm of
     /// `C_i`; 1 without it). The stable step shrinks by its square root.
     pub gradient_gain: Real,

@@ -280,6 +280,7 @@ impl<const D: usize> Core<D> {
             max_relative_speed: s.max_speed2.sqrt(),
             pair_energy_rate: s.energy,
             pressure_work: 0.0,
+            hoop_work: 0.0,
             gradient_gain: gain,
         };
     }

@@ -356,6 +356,7 @@ impl<const D: usize, K: Kernel, R: PairTerm<D>, A: PairTerm<D>> Scheme<D> for To
                 max_relative_speed: s.max_speed2.sqrt(),
                 pair_energy_rate: s.energy,
                 pressure_work: 0.0,
+                hoop_work: 0.0,
                 gradient_gain: 1.0,
             };
         };

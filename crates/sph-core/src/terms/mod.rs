@@ -17,12 +17,15 @@
 //! | [`crate::artificial_stress::ArtificialStress`] | force | Monaghan's artificial stress | [`crate::artificial_stress`] |
 //! | [`crate::hourglass::Hourglass`] | heating, force | the hourglass viscosity and its heat | [`crate::hourglass`] |
 //! | [`crate::conductivity::Conductivity`] | rates | artificial conductivity (Price 2008) | [`crate::conductivity`] |
+//! | [`axisymmetric::RingDivergence`], [`axisymmetric::RingPressureForce`] | rates, force | a gas's RZ continuity, compatible work and pressure force | [`axisymmetric`] |
+//! | [`axisymmetric::RingGradient`], [`axisymmetric::RingStressForce`] | rates, force | a solid's RZ velocity gradient and stress force | [`axisymmetric`] |
 //! | [`Xsph`] | drift | the XSPH velocity correction (Monaghan 1989) | [`xsph`] |
 //!
 //! Adding a term: a type implementing [`crate::pair::PairTerm`] for the loops it takes part in,
 //! in a file of its own; one line in the scheme builder that appends it to the list when the case
 //! asks for it ([`crate::scheme`]); its case key. See ARCHITECTURE.md.
 
+pub mod axisymmetric;
 pub mod compatible_energy;
 pub mod continuity;
 pub mod max_speed;
