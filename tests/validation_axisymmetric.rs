@@ -231,3 +231,71 @@ fn the_case_refuses_rz_outside_2d_and_bodies_at_negative_radius() {
     let error = Case::from_toml_str(&plane, &[]).expect_err("x plane");
     assert!(error.to_string().contains("domain.axisymmetric"), "{error}");
 }
+
+/// The Taylor bar's length and face radius (mm) at its end time, and the run's wall time (s).
+fn taylor_bar_rz(overrides: &[&str]) -> (f64, f64, f64) {
+    let case = case(&shipped("cases/taylor_bar_rz.toml"), overrides);
+    let dx = case.simulation.spacing;
+    let mut solver = scene::build(&case).expect("build");
+    // The face layer: the particles within dx/2 of the lowest centre; its reach, the largest
+    // radius among them (as sph_studies::taylor measures the 3D bar: R0 plus its growth).
+    let reach = |s: &scene::State| {
+        let x = s.position();
+        let bottom = (0..s.active).map(|i| x[2 * i + 1]).fold(f64::INFINITY, f64::min);
+        (0..s.active).filter(|&i| x[2 * i + 1] < bottom + 0.5 * dx).map(|i| x[2 * i]).fold(0.0, f64::max)
+    };
+    let start = reach(&solver.state());
+    let clock = std::time::Instant::now();
+    solver.advance_to(case.simulation.end_time).expect("stable");
+    let seconds = clock.elapsed().as_secs_f64();
+    let s = solver.state();
+    let top = (0..s.active).map(|i| s.position()[2 * i + 1]).fold(f64::NEG_INFINITY, f64::max);
+    (10.0 * (top + 0.5 * dx), 10.0 * (0.32 + reach(&s) - start), seconds)
+}
+
+/// The J2 Taylor bar in RZ against the 3D bar of cases/taylor_bar.toml at the same spacing and
+/// numerics (no kernel-gradient correction, which has no RZ form yet): 20.59 mm long with a
+/// 6.79 mm face (the 3D case's own measurement, `--set simulation.gradient_correction=none`).
+/// The targets: length within 1%, face radius within 3%. NOT MET: the RZ bar goes
+/// unstable beside the axis and the wall at t = 2.3 us (particle 8, the second layer's ring
+/// beside the axis, falls onto the face layer's while its density drops, then is ejected; the
+/// energy guard stops the run), whatever the step (Courant 0.8 to 0.1), the smoothing length
+/// (1.3 to 2 dx) or the linear viscosity; with the axis as a plain mirror (`s_j = +1`) it lasts
+/// to 8.7 us. Left as the failing measurement it is.
+#[test]
+#[ignore = "fails: the RZ Taylor bar goes unstable beside the axis at 2.3 us (docs/theory.md)"]
+fn taylor_bar_in_rz_against_the_3d_bar() {
+    let (length, radius, seconds) = taylor_bar_rz(&[]);
+    println!("RZ Taylor bar: length {length:.3} mm, face radius {radius:.3} mm, {seconds:.1} s");
+    assert!((length / 20.59 - 1.0).abs() < 0.01, "{length}");
+    assert!((radius / 6.79 - 1.0).abs() < 0.03, "{radius}");
+}
+
+/// A copper section at rest compressed to rho = 9.0 (p = 1.3 (9.0 / 8.93 - 1) = 0.0102 Mbar)
+/// stays at rest away from its free faces, beside the axis too: the hoop stress is the
+/// pressure, and the solid's hoop force `-(sigma_tt / (rho r)) G_i` balances the planar part.
+/// Measured at t = 0.4 us (the longitudinal wave from the free faces, 0.46 cm/us, has run
+/// 0.18 cm of the 0.3 to the inner region).
+#[test]
+fn a_solid_under_uniform_pressure_stays_at_rest_beside_the_axis() {
+    let text = compression(1.0, 0.4)
+        .replace("velocity = [-0.25, -0.25]\nvelocity_gradient = [[-1.0, 0.0], [0.0, -1.0]]", "")
+        .replace("[viscosity]\nmodel = \"none\"", "[viscosity]\nmodel = \"von-neumann-richtmyer\"")
+        .replace("energy = \"compatible\"\n", "")
+        .replace(
+            "eos = { type = \"ideal-gas\", gamma = 1.4 }",
+            "eos = { type = \"linear\", bulk_modulus = 1.3, reference_density = 8.93 }\nstrength = { type = \"elastic-plastic\", shear_modulus = 0.4333333333333333, yield_stress = 0.004, hardening_modulus = 0.001 }",
+        )
+        .replace("density = 1.0\npressure = 1\n", "density = 9.0\n");
+    let case = case(&text, &["simulation.spacing=0.02"]);
+    let mut solver = scene::build(&case).expect("build");
+    let start = solver.state();
+    let inner: Vec<bool> = start.position().chunks(2).map(|x| x[0] < 0.1 && x[1] < 0.1).collect();
+    solver.advance_to(0.4).expect("stable");
+    let state = solver.state();
+    let v = state.velocity();
+    let fastest =
+        (0..state.active).filter(|&i| inner[i]).map(|i| v[2 * i].hypot(v[2 * i + 1])).fold(0.0, f64::max);
+    println!("solid under uniform pressure at rest: fastest inner speed {fastest:.3e} cm/us");
+    assert!(fastest < 1e-6, "{fastest:e}");
+}

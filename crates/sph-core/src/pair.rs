@@ -124,6 +124,9 @@ pub struct Input<'a, const D: usize> {
     /// prediction of `v^{n+1}`), which the artificial viscosity's force reads where the scheme
     /// gives them (fluids; empty elsewhere: then [`Pair::v_ij`]).
     pub predicted: &'a [Vector<D>],
+    /// An axisymmetric solid's `sigma_tt / (2 pi r rho)` per particle, which its hoop force
+    /// reads ([`crate::terms::axisymmetric::RingStressForce`]; empty elsewhere).
+    pub hoop: &'a [Real],
 }
 
 impl<'a, const D: usize> Input<'a, D> {
@@ -151,6 +154,7 @@ impl<'a, const D: usize> Input<'a, D> {
             periodic: particles.periodic,
             symmetry: particles.symmetry,
             predicted: &[],
+            hoop: &[],
         }
     }
 }

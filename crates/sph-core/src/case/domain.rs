@@ -241,6 +241,13 @@ impl Case {
         if let Some((k, _)) = options.iter().find(|(_, on)| *on) {
             return refuse(k, "this option has no RZ form yet: remove it");
         }
+        let solid = self.materials.iter().any(|m| m.strength.is_some());
+        if solid && self.viscosity.model == super::ViscosityModel::Monaghan {
+            return refuse(
+                "viscosity.model",
+                "a solid's Monaghan viscosity has no RZ form yet: use \"von-neumann-richtmyer\"",
+            );
+        }
         if let Some(k) = self.bodies.iter().position(|b| b.shape.is_list()) {
             return refuse(
                 &format!("bodies[{k}].shape"),

@@ -194,7 +194,8 @@ impl<const D: usize> Core<D> {
             let c = eos.sound_speed(rho, e, pressure);
             *th = Thermo { density: rho, internal_energy: e, pressure, sound_speed: c, viscous_pressure: q };
             let speed = k.max_relative_speed + signal_factor * c;
-            *stable = stable_step(courant, h, c, speed, div_v, &viscosity);
+            let length = if rings.is_empty() { h } else { super::ring_step_length(h, rings[i][0]) };
+            *stable = stable_step(courant, length, c, speed, div_v, &viscosity);
         });
         self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
     }
@@ -202,11 +203,14 @@ impl<const D: usize> Core<D> {
     fn start_step(&mut self, particles: &Particles<D>, signal_factor: Real) -> Real {
         let (courant, viscosity) = (self.settings.courant, self.settings.viscosity);
         let (kin, p) = (&self.kinematics, particles);
+        let axisymmetric = self.settings.axisymmetric;
         parallel::for_each_mut(&mut self.stable_dt, |i, stable| {
             let th = &p.thermo[i];
             let div_v = -kin[i].density_rate / th.density;
             let speed = kin[i].max_relative_speed + signal_factor * th.sound_speed;
-            *stable = stable_step(courant, p.smoothing_length[i], th.sound_speed, speed, div_v, &viscosity);
+            let h = p.smoothing_length[i];
+            let length = if axisymmetric { super::ring_step_length(h, p.position[i][0]) } else { h };
+            *stable = stable_step(courant, length, th.sound_speed, speed, div_v, &viscosity);
         });
         self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
     }

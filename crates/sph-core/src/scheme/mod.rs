@@ -206,6 +206,16 @@ pub(crate) fn adapt_smoothing_lengths<const D: usize>(
     });
 }
 
+/// The length of an axisymmetric particle's stable step, `min(h, 2 r)`: a ring at radius `r`
+/// has a hoop mode of frequency `c / r` (the hoop stress of its radial displacement, `(K + 4G/3)
+/// u_r / r`), which the leapfrog keeps stable where `dt c / r < 2`; beside the axis (`r = dx /
+/// 2`) that is shorter than the kernel's `C h / c` once `h > dx / C` (the Taylor bar's `h = 2 dx`
+/// at Courant number 0.8 blew up at its 17th step without it).
+#[inline]
+pub fn ring_step_length(h: Real, r: Real) -> Real {
+    h.min(2.0 * r)
+}
+
 /// The stable step of one particle, `C h / (signal speed)`: with von Neumann-Richtmyer's
 /// viscosity `Q + sqrt(Q^2 + c^2) + max_j |v_ij|` (`Q` its signal speed); with Monaghan's
 /// `c + max_j |v_ij| + 1.2 (alpha c + beta max_j |v_ij|)` (its own step limit, Monaghan 1992);

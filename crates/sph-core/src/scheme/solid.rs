@@ -23,6 +23,7 @@ use crate::contact::{ContactForce, ContactPairs};
 use crate::crack::Cracks;
 use crate::damage::{Failure, Site};
 use crate::eos::{solve_energy, Eos, EquationOfState};
+use crate::formulation::Conventional;
 use crate::formulation::Discretisation;
 use crate::gradient_correction::{regular_inverse, spectral_norm, BonetLok};
 use crate::kernel::Kernel;
@@ -34,6 +35,7 @@ use crate::reference;
 use crate::settings::Settings;
 use crate::state::SolidState;
 use crate::strength::{Point, Strength, Tensor};
+use crate::terms::axisymmetric::{self, RingGradient, RingStressForce};
 use crate::terms::{MaxSpeed, MovingFrame, StressForce, VelocityGradient};
 use crate::types::{Matrix, Real, Vector};
 use crate::variables::{Local, Variable};
@@ -136,6 +138,12 @@ pub(super) struct Scratch<const D: usize> {
     /// Its work over the last kick, `-a_hg . (v^{n-1/2} + v^{n+1/2}) / 2 dt`, per unit mass: the
     /// internal energy it adds in this step.
     pub(super) kick_heating: Vec<Real>,
+    /// An axisymmetric run's hoop strain rate `v_r / r` at the half step (written by the rates
+    /// stage, read by the update of the same step; empty elsewhere).
+    pub(super) hoop_rate: Vec<Real>,
+    /// An axisymmetric run's `sigma_tt / (2 pi r rho)`, which the hoop force reads (written by
+    /// the forces stage; empty elsewhere).
+    pub(super) hoop: Vec<Real>,
 }
 
 impl<const D: usize> Core<D> {
@@ -172,6 +180,8 @@ impl<const D: usize> Scratch<D> {
             deformation: vec![Matrix::<D>::identity(); n],
             hourglass_acceleration: vec![Vector::<D>::zeros(); n],
             kick_heating: vec![0.0; n],
+            hoop_rate: Vec::new(),
+            hoop: Vec::new(),
         }
     }
 }
@@ -195,6 +205,18 @@ pub fn build<const D: usize, K: Kernel, F: Discretisation>(
         stable_dt: vec![Real::INFINITY; n],
     };
     let contact = ContactForce { distance: core.setup.contact.distance };
+    if settings.axisymmetric {
+        // The RZ equations (conventional formulation only; the case refuses the options).
+        let mut core = core;
+        (core.scratch.hoop_rate, core.scratch.hoop) = (vec![0.0; n], vec![0.0; n]);
+        let (rates, forces) = ((MaxSpeed, RingGradient, monaghan), (contact, RingStressForce, monaghan));
+        return Box::new(Solid::<D, K, Conventional, _, _, Cracked> {
+            core,
+            rates,
+            forces,
+            _scheme: PhantomData,
+        });
+    }
     let bonet_lok = settings.gradient_correction.then(BonetLok::<F>::default);
     let (rates, forces) =
         ((MaxSpeed, VelocityGradient::<F>::default()), (contact, StressForce::<F>::default()));
@@ -302,8 +324,17 @@ impl<const D: usize> Core<D> {
         let kin = &self.kinematics;
         let scratch = &mut self.scratch;
         let (gradient, heating, kick_heating) = (&scratch.gradient, &scratch.heating, &scratch.kick_heating);
+        // An axisymmetric run's hoop strain rate, the 3 x 3 tensors' third axis (empty: none).
+        let hoop_rate = &scratch.hoop_rate;
+        // Its energy strain rate, dual to the RZ momentum equation: the (r, z) block in
+        // `correction`, the hoop part `G v_r / r` (`Kinematics::hoop_work` holds `G`).
+        let energy_rate = |i: usize| {
+            let mut e = crate::strength::embed(&scratch.correction[i]);
+            e[(2, 2)] = kin[i].hoop_work * hoop_rate[i];
+            e
+        };
         let p = particles;
-        let (h, material) = (&p.smoothing_length, &p.material);
+        let (h, material, x) = (&p.smoothing_length, &p.material, &p.position);
         let failure = &self.setup.failure;
         let SolidState { deviatoric, internal, .. } = &mut self.setup.state;
         let (damage, width) = (internal.slot(Variable::Damage), internal.width());
@@ -318,7 +349,10 @@ impl<const D: usize> Core<D> {
             &mut values[..evolving * width],
             width,
             |i, s, w, row| {
-                let l = crate::strength::embed(&gradient[i]);
+                let mut l = crate::strength::embed(&gradient[i]);
+                if let Some(&rate) = hoop_rate.get(i) {
+                    l[(2, 2)] = rate;
+                }
                 let (s_old, mat) = (*s, material[i] as usize);
                 let damage_old = damage.map_or(0.0, |k| row[k]);
                 let internal = Local::new(variables, row);
@@ -331,7 +365,12 @@ impl<const D: usize> Core<D> {
                     shear_modulus: strength[mat].shear_modulus(),
                 };
                 failure[mat].damage.update(s, &mut point, &flow, &site, dt);
-                let d = (l + l.transpose()) * 0.5;
+                let d = if hoop_rate.is_empty() {
+                    (l + l.transpose()) * 0.5
+                } else {
+                    let e = energy_rate(i);
+                    (e + e.transpose()) * 0.5
+                };
                 *w = match damage {
                     None => ((s_old + *s) * 0.5).component_mul(&d).sum(),
                     Some(k) => {
@@ -355,9 +394,10 @@ impl<const D: usize> Core<D> {
                 let rho_old = th.density;
                 let rho = rho_old + dt * k.density_rate;
                 let rho_mid = 0.5 * (rho_old + rho);
-                let div_v = gradient[i].trace();
+                let div_v = gradient[i].trace() + hoop_rate.get(i).copied().unwrap_or(0.0);
                 let q = vnr.map_or(0.0, |m| m.pressure(rho_mid, th.sound_speed, div_v, h[i]));
-                let kappa = 0.5 * dt * div_v / rho_mid;
+                let div_e = if hoop_rate.is_empty() { div_v } else { energy_rate(i).trace() };
+                let kappa = 0.5 * dt * div_e / rho_mid;
                 let update = |a: Real, b: Real| {
                     (th.internal_energy - kappa * (th.pressure + a + 2.0 * q)
                         + dt * (work[i] / rho_mid + k.pair_energy_rate + heating[i])
@@ -384,7 +424,8 @@ impl<const D: usize> Core<D> {
                     viscous_pressure: q,
                 };
                 let speed = k.max_relative_speed + signal_factor * c;
-                *stable = stable_step(courant, h[i], c, speed, div_v, &viscosity)
+                let length = if hoop_rate.is_empty() { h[i] } else { super::ring_step_length(h[i], x[i][0]) };
+                *stable = stable_step(courant, length, c, speed, div_v, &viscosity)
                     / (k.gradient_gain.max(1.0).sqrt() * stiffness);
             },
         );
@@ -402,6 +443,19 @@ impl<const D: usize> Core<D> {
             });
         }
         let (c, corrected) = (&scratch.correction, self.settings.gradient_correction);
+        if self.settings.axisymmetric {
+            // `sigma / (2 pi r rho^2)` and the hoop force's `sigma_tt / (2 pi r rho)`.
+            let x = &particles.position;
+            parallel::for_each_mut2(&mut scratch.pair_stress, &mut scratch.hoop, |i, t, hoop| {
+                let s = state.acting_deviatoric(i);
+                let p = th[i].total_pressure();
+                let ring = std::f64::consts::TAU * x[i][0] * th[i].density;
+                *t = (Matrix::<D>::from_fn(|r, k| s[(r, k)]) - Matrix::<D>::identity() * p)
+                    / (ring * th[i].density);
+                *hoop = (s[(2, 2)] - p) / ring;
+            });
+            return;
+        }
         parallel::for_each_mut(&mut scratch.pair_stress, |i, t| {
             let s = state.acting_deviatoric(i);
             let sigma =
@@ -413,12 +467,15 @@ impl<const D: usize> Core<D> {
     pub(super) fn start_step(&mut self, particles: &Particles<D>, signal_factor: Real) -> Real {
         let (courant, viscosity) = (self.settings.courant, self.settings.viscosity);
         let stiffness = self.stiffness_factor();
+        let axisymmetric = self.settings.axisymmetric;
         let (kin, p) = (&self.kinematics, particles);
         parallel::for_each_mut(&mut self.stable_dt, |i, stable| {
             let th = &p.thermo[i];
             let div_v = -kin[i].density_rate / th.density;
             let speed = kin[i].max_relative_speed + signal_factor * th.sound_speed;
-            *stable = stable_step(courant, p.smoothing_length[i], th.sound_speed, speed, div_v, &viscosity)
+            let h = p.smoothing_length[i];
+            let length = if axisymmetric { super::ring_step_length(h, p.position[i][0]) } else { h };
+            *stable = stable_step(courant, length, th.sound_speed, speed, div_v, &viscosity)
                 / (kin[i].gradient_gain.max(1.0).sqrt() * stiffness);
         });
         self.stable_dt.iter().cloned().fold(Real::INFINITY, Real::min)
@@ -463,8 +520,30 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         let scratch = &mut core.scratch;
         let rows = (&mut core.kinematics[..], &mut scratch.gradient[..], &mut scratch.correction[..]);
         let thermo = &particles.thermo;
-        let collect = |i: usize, s: Rates<D>, row| Core::<D>::collect(thermo, corrected, i, &s, row);
-        pair::rates::<D, K, _, _, _>(&input, list, &coupling, &self.rates, rows, &collect);
+        if core.settings.axisymmetric {
+            // The energy strain rate of the RZ momentum equation into `correction`, its hoop
+            // factor into the kinematics (`sph_core::terms::axisymmetric::RingGradient`).
+            let (x, v) = (&particles.position, &particles.velocity);
+            let collect =
+                |i: usize, s: Rates<D>, (o, l, c): (&mut Kinematics, &mut Matrix<D>, &mut Matrix<D>)| {
+                    Core::<D>::collect(thermo, false, i, &s, (&mut *o, &mut *l, &mut *c));
+                    let ring = std::f64::consts::TAU * axisymmetric::radius(&x[i], &v[i], half_dt);
+                    *c = s.correction / (ring * thermo[i].density);
+                    o.hoop_work = s.hoop_work / std::f64::consts::TAU;
+                };
+            pair::rates::<D, K, _, _, _>(&input, list, &coupling, &self.rates, rows, &collect);
+        } else {
+            let collect = |i: usize, s: Rates<D>, row| Core::<D>::collect(thermo, corrected, i, &s, row);
+            pair::rates::<D, K, _, _, _>(&input, list, &coupling, &self.rates, rows, &collect);
+        }
+        if core.settings.axisymmetric {
+            // The hoop strain rate `v_r / r` at the half step, and its part of the continuity rate.
+            let (x, v) = (&particles.position, &particles.velocity);
+            parallel::for_each_mut2(&mut scratch.hoop_rate, &mut core.kinematics, |i, rate, k| {
+                *rate = v[i][0] / axisymmetric::radius(&x[i], &v[i], half_dt);
+                k.density_rate -= thermo[i].density * *rate;
+            });
+        }
         // The heating loop, for the one term that heats there (compiled once, not per list).
         if let Some(hourglass) = &core.settings.hourglass {
             let input = Input { gradient: &scratch.gradient, ..input };
@@ -494,6 +573,7 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
             stress: &core.scratch.pair_stress,
             gradient: &core.scratch.gradient,
             artificial: &core.scratch.artificial,
+            hoop: &core.scratch.hoop,
             ..Input::of(particles, half_dt)
         };
         pair::forces::<D, K, _, _>(&input, list, &J::of(&core.setup), &self.forces, out);

@@ -56,7 +56,7 @@ use std::f64::consts::TAU;
 use crate::kernel::Kernel;
 use crate::pair::{Input, Own, Pair, PairTerm, Rates};
 use crate::particles::Thermo;
-use crate::types::{Matrix, Real, Vector};
+use crate::types::{Real, Vector};
 
 /// `s_j`: -1 for the image of `j` across the axis (mirrored along x), +1 otherwise.
 #[inline(always)]
@@ -122,28 +122,38 @@ impl<const D: usize> PairTerm<D> for RingPressureForce {
     }
 }
 
-/// A solid's velocity gradient in the (r, z) block, `-sum_j A_j v_ij (x) gW` (summed into
-/// `gradient`), and the compatible energy's `-sum_j s_j m_j v_ij (x) gW` (into `correction`,
-/// which the axisymmetric solid does not otherwise use), over the pairs coupled as one
-/// continuum.
+/// A solid's velocity gradient in the (r, z) block, `-sum_j A_j v_ij (x) gW`, summed as
+/// `rho_i` times it (the scheme divides by `rho_i`), over the pairs coupled as one continuum;
+/// `A_j = m_j / (2 pi r_j rho_j)` from the particles' own state (the solid's loops read the
+/// densities, not the ring view). And the sums of the energy equation dual to
+/// [`RingStressForce`]: `-sum_j s_j m_j v_ij (x) gW` (in `correction`, which the axisymmetric
+/// solid does not otherwise use) and `sum_j s_j (m_j / rho_j) gW_r` (in `hoop_work`): the
+/// scheme's energy strain rate is `-(1 / (2 pi r_i rho_i)) sum_j s_j m_j v_ij (x) gW` in the
+/// (r, z) block and `G_i v_r,i / r_i` along the hoop, `G_i` the hoop force's.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RingGradient;
 
 impl<const D: usize> PairTerm<D> for RingGradient {
     #[inline(always)]
-    fn rates<K: Kernel>(&self, input: &Input<'_, D>, _own: &Own<D>, pair: &Pair<D>, sum: &mut Rates<D>) {
+    fn rates<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Rates<D>) {
         if pair.coupled {
-            let m = input.m[pair.j];
+            let j = pair.j;
+            let r_j = radius(&input.x[j], &input.v[j], input.half_dt);
+            let w = own.thermo.density * input.m[j] / (TAU * r_j * input.thermo[j].density);
             let outer = pair.v_ij * pair.g.transpose();
-            sum.gradient -= outer * (m / input.thermo[pair.j].density);
-            sum.correction -= outer * (axis_sign(pair) * m);
+            sum.gradient -= outer * w;
+            let (s, m) = (axis_sign(pair), input.m[j]);
+            sum.correction -= outer * (s * m);
+            sum.hoop_work += s * m / input.thermo[j].density * pair.g[0];
         }
     }
 }
 
-/// The planar part of a solid's momentum equation, `sum_j m_j (s_j T_i / eta_i^2 + T_j /
-/// eta_j^2) . gW` with `T = 2 pi r sigma` ([`Input::stress`] holds `T / eta^2`, and the
-/// image's is mirrored), over the pairs coupled as one continuum.
+/// A solid's momentum equation, `sum_j m_j (s_j T_i / eta_i^2 + T_j / eta_j^2) . gW`
+/// (`T = 2 pi r sigma`; [`Input::stress`] holds `T / eta^2 = sigma / (2 pi r rho^2)`, the image's
+/// mirrored) with the hoop force `-(sigma_tt,i / (rho_i r_i)) G_i e_r`, `G_i = sum_j A_j s_j r_j
+/// gW_r` ([`Input::hoop`] holds `sigma_tt / (2 pi r rho)`), over the pairs coupled as one
+/// continuum.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RingStressForce;
 
@@ -151,8 +161,10 @@ impl<const D: usize> PairTerm<D> for RingStressForce {
     #[inline(always)]
     fn force<K: Kernel>(&self, input: &Input<'_, D>, own: &Own<D>, pair: &Pair<D>, sum: &mut Vector<D>) {
         if pair.coupled {
-            let t = own.stress * axis_sign(pair) + pair.mirrored(input.stress[pair.j]);
-            *sum += t * pair.g * input.m[pair.j];
+            let (s, m) = (axis_sign(pair), input.m[pair.j]);
+            let t = own.stress * s + pair.mirrored(input.stress[pair.j]);
+            *sum += t * pair.g * m;
+            sum[0] -= input.hoop[own.i] * s * m / input.thermo[pair.j].density * pair.g[0];
         }
     }
 }
@@ -200,20 +212,6 @@ pub fn finish_gas_rates(
     (rho * divergence - rho * v_r / r, work / (TAU * r), hoop / (TAU * r))
 }
 
-/// A solid's 3 x 3 velocity gradient from the (r, z) block `l` and the hoop strain rate
-/// `v_r / r` (the third axis is the hoop direction).
-#[inline]
-pub fn with_hoop<const D: usize>(l: &Matrix<D>, v_r: Real, r: Real) -> [[Real; 3]; 3] {
-    let mut t = [[0.0; 3]; 3];
-    for (a, row) in t.iter_mut().enumerate().take(D.min(2)) {
-        for (b, c) in row.iter_mut().enumerate().take(D.min(2)) {
-            *c = l[(a, b)];
-        }
-    }
-    t[2][2] = v_r / r;
-    t
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -223,8 +221,5 @@ mod tests {
         // `v_r = alpha r`: div v = 2 alpha + dv_z/dz; a zero planar sum leaves -rho v_r / r.
         let (rate, work, hoop) = finish_gas_rates(2.0, 0.5, 0.25, (0.0, 0.0, 0.0));
         assert_eq!((rate, work, hoop), (-1.0, 0.0, 0.0));
-        let l = Matrix::<2>::new(1.0, 2.0, 3.0, 4.0);
-        let t = with_hoop(&l, 0.5, 0.25);
-        assert_eq!(t, [[1.0, 2.0, 0.0], [3.0, 4.0, 0.0], [0.0, 0.0, 2.0]]);
     }
 }
