@@ -54,7 +54,7 @@ fn implosion(overrides: &[&str]) -> Implosion {
 /// 50 x 50 rings (dx = 0.02, the shock 10 spacings out at t = 0.6; the 3D octant at this
 /// spacing would be 125,000 particles, and cases/noh_3d.toml at 16^3 has no plateau at all).
 /// Measured: radius +2.5%, plateau 0.959 of 64 (outer part 1.004), centre 0.23 (wall heating),
-/// ahead of the shock 0.91% L1, energy -0.064%. Bounds: the radius within 1.5 bins (7.5%), the
+/// ahead of the shock 0.91% L1, energy -0.044%. Bounds: the radius within 1.5 bins (7.5%), the
 /// plateau the measured less 3% and not above 64 by more than 10%, ahead the measured plus a
 /// quarter, the energy within 0.5% (the Noh and Sedov tests' bound).
 #[test]
@@ -69,7 +69,7 @@ fn spherical_noh_in_rz_at_50_squared() {
 
 /// The shipped resolution, 100 x 100 (about 20 s). Measured: radius +3.75% (1.5 bins of 2.5%),
 /// plateau 1.10 of 64 (10% above it: the continuity density overshoots behind the converging
-/// shock, where at 50 x 50 it fell short), centre 0.26, ahead 0.73%, energy -0.048%. Bounds:
+/// shock, where at 50 x 50 it fell short), centre 0.25, ahead 0.73%, energy -0.028%. Bounds:
 /// radius 2 bins, the plateau within 15% of 64 (a guard, not a target), ahead the measured plus a
 /// quarter, energy 0.5%.
 #[test]
@@ -185,9 +185,9 @@ fn a_uniform_pressure_exerts_no_force_beside_the_axis() {
 
 /// A hot gas (p = 1, rho = 1) compressed at `v = -x` to t = 0.2: its kinetic energy goes into
 /// internal energy and the free faces expand; the total energy is kept to the order of the
-/// time integration. Measured: -8.9e-5 at Courant number 0.3 (-5.6e-5 at 0.15, -4.5e-5 at
-/// 0.075, -4.2e-5 at 0.0375: second order in the step down to -4e-5, the pairs with images
-/// across the axis, which keep energy only to the scheme's order); bound 2e-4.
+/// time integration. Measured: -6.7e-5 at Courant number 0.3 (-4.7e-5 at 0.15, -4.2e-5 at
+/// 0.075: second order in the step down to -4e-5, the pairs with images across the axis,
+/// which keep energy only to the scheme's order); bound 2e-4.
 #[test]
 fn a_hot_compression_keeps_the_total_energy() {
     let extra = std::env::var("RZ_SET").unwrap_or_default();
@@ -274,8 +274,10 @@ fn taylor_bar_in_rz_against_the_3d_bar() {
 /// A copper section at rest compressed to rho = 9.0 (p = 1.3 (9.0 / 8.93 - 1) = 0.0102 Mbar)
 /// stays at rest away from its free faces, beside the axis too: the hoop stress is the
 /// pressure, and the solid's hoop force `-(sigma_tt / (rho r)) G_i` balances the planar part.
-/// Measured at t = 0.4 us (the longitudinal wave from the free faces, 0.46 cm/us, has run
-/// 0.18 cm of the 0.3 to the inner region).
+/// Measured at t = 0.4 us over r, z < 0.1 cm (the longitudinal wave from the free faces, 0.46
+/// cm/us, has run 0.18 cm of the 0.4 to there): 3.9e-8 cm/us, against the 2.5e-3 cm/us of the
+/// release wave's particle velocity `p / (rho c)` that an unbalanced hoop force would show
+/// as; bound 1e-6.
 #[test]
 fn a_solid_under_uniform_pressure_stays_at_rest_beside_the_axis() {
     let text = compression(1.0, 0.4)
