@@ -62,7 +62,7 @@ fn sweep(args: &ScalingArgs) -> Result<String, String> {
                     size.particles,
                     ranks,
                     threads,
-                    crate::distributed::WARMUP_STEPS + args.steps,
+                    sph_core::distributed::WARMUP_STEPS + args.steps,
                 )?;
                 if !args.quiet {
                     eprintln!(

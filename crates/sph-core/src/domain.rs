@@ -1,6 +1,7 @@
 //! A run split over several processes (MPI ranks), without any transport: what one process's
 //! simulation needs of the others, the space-filling-curve partition and the row format the
-//! processes exchange. The transport (rsmpi) lives in `sph-cli`'s `mpi` feature.
+//! processes exchange. The split run itself is [`crate::distributed`], over a transport: MPI's in
+//! `sph-cli`'s `mpi` feature, or threads of one process.
 //!
 //! Each process steps a simulation of the particles it owns plus copies of the others'
 //! particles near them (its ghosts), refreshed from their owners before every step. The halo is

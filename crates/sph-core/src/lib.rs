@@ -13,6 +13,7 @@ pub mod contact;
 pub mod crack;
 pub mod damage;
 pub mod diagnostics;
+pub mod distributed;
 pub mod domain;
 pub mod eos;
 pub mod error;
