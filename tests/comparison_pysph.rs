@@ -30,6 +30,10 @@ const END: f64 = 0.1;
 #[path = "common/implosion.rs"]
 mod implosion;
 
+#[path = "common/blast.rs"]
+mod blast;
+use blast::Measured;
+
 /// The named columns of a CSV with a header, row by row.
 fn read(path: &std::path::Path, columns: &[&str]) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -45,37 +49,10 @@ fn read(path: &std::path::Path, columns: &[&str]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// What a blast measured: the shock radius's relative error, the binned peak, the binned
-/// density's mean absolute error within 1.2 R.
-#[derive(Debug)]
-#[allow(dead_code)] // printed
-struct Measured {
-    radius_error: f64,
-    peak: f64,
-    l1_density: f64,
-}
-
+/// The blast measured on 2D particles `x` of densities `rho` at the end time.
 fn measure(x: &[[f64; 2]], rho: &[f64]) -> Measured {
     let exact = Sedov::new(Geometry::of_dimension(2).expect("2D"), GAMMA, 1.0, 1.0).expect("exact");
-    let shock = exact.shock_radius(END);
-    let width = 0.5 * DX;
-    let bins = (1.2 * shock / width).ceil() as usize;
-    let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
-    for (p, r) in x.iter().zip(rho) {
-        let k = (p[0].hypot(p[1]) / width) as usize;
-        if k < bins {
-            sum[k] += r;
-            count[k] += 1;
-        }
-    }
-    let binned: Vec<(f64, f64)> = (0..bins)
-        .filter(|&k| count[k] > 0)
-        .map(|k| ((k as f64 + 0.5) * width, sum[k] / count[k] as f64))
-        .collect();
-    let (r_peak, peak) = binned.iter().fold((0.0, 0.0), |b, &(r, d)| if d > b.1 { (r, d) } else { b });
-    let l1 = binned.iter().map(|&(r, d)| (d - exact.sample(r, END).density).abs()).sum::<f64>()
-        / binned.len() as f64;
-    Measured { radius_error: r_peak / shock - 1.0, peak, l1_density: l1 }
+    blast::measure(&exact, END, DX, x.iter().zip(rho).map(|(p, &r)| (p[0].hypot(p[1]), r)))
 }
 
 /// `sph` with `cases/sedov_2d.toml`'s numerics (and `overrides`) on PySPH's initial particles

@@ -11,6 +11,9 @@ use sph_core::eos::{Eos, IdealGas};
 use sph_core::exact::sedov::{Geometry, Sedov};
 use sph_core::scene;
 
+#[path = "common/blast.rs"]
+mod blast;
+
 /// What one blast measured at its end time.
 #[derive(Debug)]
 struct Blast {
@@ -18,6 +21,9 @@ struct Blast {
     radius_error: f64,
     /// The peak of the binned density.
     peak: f64,
+    /// The binned density's mean absolute error within 1.2 shock radii (printed).
+    #[allow(dead_code)]
+    l1_density: f64,
     /// The similarity solution's peak, `rho0 (gamma + 1) / (gamma - 1)`.
     exact_peak: f64,
     /// The total energy's relative change over the run.
@@ -46,26 +52,13 @@ fn blast(case: &str, overrides: &[&str]) -> Blast {
     let state = solver.state();
     let exact =
         Sedov::new(Geometry::of_dimension(dimension).expect("1 to 3"), gamma, 1.0, 1.0).expect("exact");
-    let width = 0.5 * dx;
-    let bins = (0.5 / width).ceil() as usize;
-    let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
     let (x, rho) = (state.position(), state.density());
-    for i in 0..state.active {
-        let r = (0..dimension).map(|k| x[dimension * i + k].powi(2)).sum::<f64>().sqrt();
-        let k = (r / width) as usize;
-        if k < bins {
-            sum[k] += rho[i];
-            count[k] += 1;
-        }
-    }
-    let binned: Vec<f64> =
-        sum.iter().zip(&count).map(|(s, &n)| if n > 0 { s / n as f64 } else { 0.0 }).collect();
-    let (k, peak) =
-        binned.iter().enumerate().fold((0, 0.0), |best, (k, &b)| if b > best.1 { (k, b) } else { best });
-    let radius = (k as f64 + 0.5) * width;
+    let radius = |i: usize| (0..dimension).map(|k| x[dimension * i + k].powi(2)).sum::<f64>().sqrt();
+    let m = blast::measure(&exact, t, dx, (0..state.active).map(|i| (radius(i), rho[i])));
     Blast {
-        radius_error: radius / exact.shock_radius(t) - 1.0,
-        peak,
+        radius_error: m.radius_error,
+        peak: m.peak,
+        l1_density: m.l1_density,
         exact_peak: exact.peak_density(),
         energy_drift: (e1 - e0) / e0,
         closest_pair,
