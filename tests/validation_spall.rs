@@ -167,3 +167,72 @@ fn grady_kipp_spalls_where_the_cutoff_does() {
     // The pull-back arrested, as the cutoff's.
     assert!(trough > 0.5 * peak, "the spalled plate's free surface falls to {trough}");
 }
+
+/// The free-surface velocity history near the axis (the mean of the target's free-surface
+/// particles within half a spacing of y = 0, every 0.01 us) and where and when a target
+/// particle within 0.1 cm of the axis was first damaged, in a 2D run.
+fn run_2d(case: &Case) -> Spall {
+    let mut s = scene::build(case).expect("builds");
+    let dx = case.simulation.spacing;
+    let st = s.state();
+    let x = |st: &sph_core::fields::State, i: usize| [st.position()[2 * i], st.position()[2 * i + 1]];
+    let axis: Vec<usize> = (0..st.active).filter(|&i| x(&st, i)[1].abs() < 0.5 * dx).collect();
+    let free_surface = axis.iter().map(|&i| x(&st, i)[0]).fold(f64::MIN, f64::max);
+    let surface: Vec<usize> = axis.into_iter().filter(|&i| x(&st, i)[0] == free_surface).collect();
+    assert_eq!(surface.len(), 2, "the two rows either side of the axis");
+    let (mut history, mut plane) = (vec![], None);
+    let mut t = 0.0;
+    while t < case.simulation.end_time - 1e-9 {
+        t += 0.01;
+        s.advance_to(t).expect("stable");
+        let st = s.state();
+        let v = st.velocity();
+        history.push((t, surface.iter().map(|&i| v[2 * i]).sum::<f64>() / surface.len() as f64));
+        let damage = st.damage().expect("a cutoff carries damage");
+        if plane.is_none() {
+            let hit: Vec<usize> =
+                (0..st.active).filter(|&i| damage[i] > 0.0 && x(&st, i)[1].abs() < 0.1).collect();
+            if !hit.is_empty() {
+                let mean = hit.iter().map(|&i| x(&st, i)[0]).sum::<f64>() / hit.len() as f64;
+                plane = Some((mean, t));
+            }
+        }
+    }
+    Spall { history, plane, failed: None, free_surface }
+}
+
+/// `cases/spall_plate_2d.toml`: the plates of the 1D case 20 mm high in plane strain, at a
+/// spacing of 0.005 cm. Near the axis the 2D run is the 1D one until the releases from the free
+/// edges arrive (about 1.5 us; the run ends there), so it is held to the 1D run at the same
+/// spacing: the spall plane at the same depth and time, the free surface's plateau and
+/// pull-back the same. Measured: depth 0.1744 against 0.1745 cm, first damage at 1.14 against
+/// 1.13 us, plateau 0.03999 against 0.04009 cm/us, pull-back to 0.0284 against 0.0280 at 1.42
+/// us. At this spacing both planes are 13% shallower than the acoustic 0.2 cm that the 1D case
+/// meets within 1.5% at 0.002 cm (the first test): a resolution error of the coarse CI run,
+/// shared by 1D and 2D.
+#[test]
+fn the_2d_plate_spalls_like_the_1d_one_near_its_axis() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/spall_plate_2d.toml"))
+        .expect("cases/spall_plate_2d.toml");
+    let end = ["simulation.end_time=1.5".to_string()];
+    let planar = Case::from_toml_str(&text, &end).expect("valid");
+    let dx = planar.simulation.spacing;
+    let two = run_2d(&planar);
+    let one = run(&case(&[format!("simulation.spacing={dx}"), end[0].clone()]));
+    let ((x2, t2), (x1, t1)) = (two.plane.expect("2D spalls"), one.plane.expect("1D spalls"));
+    let (depth2, depth1) = (two.free_surface - x2, one.free_surface - x1);
+    let ((peak2, trough2), (peak1, trough1)) = (two.pull_back(), one.pull_back());
+    println!(
+        "2D near the axis: plane {depth2:.4} cm deep at {t2:.2} us, plateau {peak2:.5}, pull-back to \
+         {trough2:.5} cm/us; 1D at dx = {dx}: {depth1:.4} cm at {t1:.2} us, {peak1:.5}, {trough1:.5}"
+    );
+    // The same plane: within one spacing, and within two samples of 0.01 us.
+    assert!((depth2 - depth1).abs() <= dx, "2D plane {depth2} cm deep against 1D {depth1}");
+    assert!((t2 - t1).abs() <= 0.02 + 1e-9, "2D plane at {t2} us against 1D {t1}");
+    // The same free-surface history: the plateau within 1% (measured 0.25%), the pull-back's
+    // trough within 5% of the plateau (measured 1%).
+    assert!((peak2 / peak1 - 1.0).abs() < 0.01, "plateau {peak2} against {peak1}");
+    assert!((trough2 - trough1).abs() < 0.05 * peak1, "trough {trough2} against {trough1}");
+    // And the spall is arrested as in 1D (more than half the plateau).
+    assert!(trough2 > 0.5 * peak2, "the 2D free surface falls to {trough2}");
+}

@@ -520,7 +520,7 @@ fn total_lagrangian_runs_every_solid_case() {
     ];
     assert_eq!(solids, expected);
     with_artificial_stress.sort();
-    assert_eq!(with_artificial_stress, ["impact3d", "spall_plate"]);
+    assert_eq!(with_artificial_stress, ["impact3d", "spall_plate", "spall_plate_2d"]);
     // Symmetry planes have no total-Lagrangian images yet: refused with exit 2.
     assert_eq!(with_symmetry, ["taylor_bar_quarter"]);
 }

@@ -25,6 +25,7 @@ fn ci_sized(name: &str) -> &'static [&'static str] {
         }
         "impact3d" => &["simulation.spacing=0.15", "simulation.end_time=2"],
         "sphere_plate" => &["simulation.spacing=0.1", "simulation.end_time=3"],
+        "spall_plate_2d" => &["simulation.spacing=0.01"],
         // The implosions at their CI sizes (tests/validation_noh.rs).
         "noh_2d" => &["simulation.spacing=0.02"],
         "noh_3d" => &["simulation.spacing=0.0625"],
