@@ -232,9 +232,53 @@ fn the_case_refuses_rz_outside_2d_and_bodies_at_negative_radius() {
     assert!(error.to_string().contains("domain.axisymmetric"), "{error}");
 }
 
+/// The Taylor bar of cases/taylor_bar.toml in RZ: the bar's (r, z) section, x the radius (0 to
+/// 3.2 mm) and y the axis (0 to 32.4 mm), 8 x 81 = 648 rings at dx = 0.4 mm (the 3D bar: 16,848
+/// particles); the 3D case's material, impact (227 m/s onto the rigid wall y = 0), viscosity
+/// and h = 2 dx, without the kernel-gradient correction (no RZ form yet). Not shipped as
+/// cases/taylor_bar_rz.toml while it goes unstable (below).
+const TAYLOR_BAR_RZ: &str = r#"
+[simulation]
+name = "taylor_bar_rz"
+dimension = 2
+formulation = "conventional"
+kernel = "cubic-spline"
+spacing = 0.04
+smoothing_length_factor = 2.0
+courant = 0.8
+end_time = 80.0
+
+[viscosity]
+model = "von-neumann-richtmyer"
+linear = 0.06
+quadratic = 1.5
+
+[domain]
+axisymmetric = true
+
+[[materials]]
+name = "copper"
+eos = { type = "linear", bulk_modulus = 1.3, reference_density = 8.93 }
+strength = { type = "elastic-plastic", shear_modulus = 0.4333333333333333, yield_stress = 0.004, hardening_modulus = 0.001 }
+
+[[bodies]]
+name = "bar"
+material = "copper"
+shape = { type = "box", min = [0.0, 0.0], max = [0.32, 3.24] }
+density = 8.93
+velocity = [0.0, -0.0227]
+
+[[walls]]
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+
+[output]
+interval = 10.0
+"#;
+
 /// The Taylor bar's length and face radius (mm) at its end time, and the run's wall time (s).
 fn taylor_bar_rz(overrides: &[&str]) -> (f64, f64, f64) {
-    let case = case(&shipped("cases/taylor_bar_rz.toml"), overrides);
+    let case = case(TAYLOR_BAR_RZ, overrides);
     let dx = case.simulation.spacing;
     let mut solver = scene::build(&case).expect("build");
     // The face layer: the particles within dx/2 of the lowest centre; its reach, the largest
@@ -300,4 +344,28 @@ fn a_solid_under_uniform_pressure_stays_at_rest_beside_the_axis() {
         (0..state.active).filter(|&i| inner[i]).map(|i| v[2 * i].hypot(v[2 * i + 1])).fold(0.0, f64::max);
     println!("solid under uniform pressure at rest: fastest inner speed {fastest:.3e} cm/us");
     assert!(fastest < 1e-6, "{fastest:e}");
+}
+
+/// Run times of the Taylor bar's first 2 us (before the RZ bar's instability) as the full 3D
+/// bar, the quarter (two symmetry planes) and the RZ section, at dx = 0.4 mm with the same
+/// numerics (no gradient correction): for docs/performance.md.
+#[test]
+#[ignore = "a timing for docs/performance.md: about a minute"]
+fn taylor_bar_run_times() {
+    let time = |case: Case| {
+        let n = scene::build(&case).expect("build").len();
+        let mut solver = scene::build(&case).expect("build");
+        let clock = std::time::Instant::now();
+        solver.advance_to(2.0).expect("stable");
+        (n, solver.steps(), clock.elapsed().as_secs_f64())
+    };
+    let sets = ["simulation.gradient_correction=none", "simulation.end_time=2.0"];
+    for (name, case) in [
+        ("3D", case(&shipped("cases/taylor_bar.toml"), &sets)),
+        ("quarter", case(&shipped("cases/taylor_bar_quarter.toml"), &sets)),
+        ("RZ", case(TAYLOR_BAR_RZ, &["simulation.end_time=2.0"])),
+    ] {
+        let (n, steps, seconds) = time(case);
+        println!("Taylor bar to 2 us, {name}: {n} particles, {steps} steps, {seconds:.2} s");
+    }
 }

@@ -29,6 +29,7 @@ fn ci_sized(name: &str) -> &'static [&'static str] {
         // The implosions at their CI sizes (tests/validation_noh.rs).
         "noh_2d" => &["simulation.spacing=0.02"],
         "noh_3d" => &["simulation.spacing=0.0625"],
+        "noh_rz" => &["simulation.spacing=0.02"],
         _ => &[],
     }
 }
