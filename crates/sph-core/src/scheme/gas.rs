@@ -241,8 +241,11 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         // With the summation density and adaptive smoothing, the rates loop reads the neighbours'
         // `h^{n+1}` from their summation density: one loop deeper.
         let settings = &self.core.settings;
+        // An axisymmetric run's rates read the neighbours' last continuity rates (their half-step
+        // ring densities): one loop deeper.
         2 + usize::from(settings.xsph.is_some())
             + usize::from(settings.summation_density && settings.adaptive_smoothing.is_some())
+            + usize::from(settings.axisymmetric)
     }
 
     fn drift(&mut self, particles: &Particles<D>, list: &NeighbourList, out: &mut [Vector<D>]) -> bool {
@@ -279,7 +282,13 @@ impl<const D: usize, K: Kernel, F: Discretisation, R: PairTerm<D>, A: PairTerm<D
         };
         let mut ring = std::mem::take(&mut core.ring);
         let input = if core.settings.axisymmetric {
-            // The ring densities at the half step, `rho^n` advanced by the last step's rates.
+            // The ring densities at the half step, `rho^n` advanced by the last step's rates
+            // (with `rho^n` the hoop work's neighbour densities lag the force's by half a step,
+            // and the energy of the hot RZ compression drifted at first order: -7.3e-4 at Courant
+            // number 0.3, against -6.7e-5). The last step's rates carry over from one step to
+            // the next without being a restart field: a resumed RZ run starts from the rates at
+            // its start (`Scheme::rates` at `half_dt = 0`) and so is not the continuous run bit
+            // for bit; a split run counts one loop more ([`Scheme::chained_loops`]).
             let kin = &core.kinematics;
             let predicted = |i: usize| kin.get(i).map_or(0.0, |k| half_dt * k.density_rate);
             let (x, v) = (&particles.position, &particles.velocity);
