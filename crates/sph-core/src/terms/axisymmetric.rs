@@ -199,9 +199,9 @@ pub fn ring_view<const D: usize>(
 }
 
 /// A gas's continuity rate, compatible pressure work and hoop work from [`RingDivergence`]'s
-/// sums `(divergence, work, hoop)` at radius `r` with radial velocity `v_r`: `(rho divergence
-/// - rho v_r / r, work / (2 pi r), hoop / (2 pi r))`, so that `de/dt = (P / rho^2) work +
-/// (P / rho) hoop`.
+/// sums `(divergence, work, hoop)` at radius `r` with radial velocity `v_r`:
+/// `(rho divergence - rho v_r / r, work / (2 pi r), hoop / (2 pi r))`, so that
+/// `de/dt = (P / rho^2) work + (P / rho) hoop`.
 #[inline]
 pub fn finish_gas_rates(
     rho: Real,
