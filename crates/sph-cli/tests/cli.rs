@@ -473,7 +473,6 @@ fn every_case_in_the_repository_checks_and_takes_its_first_steps() {
 #[test]
 fn total_lagrangian_runs_every_solid_case() {
     let (mut solids, mut with_artificial_stress, mut with_symmetry) = (vec![], vec![], vec![]);
-    let mut with_axisymmetric = vec![];
     for entry in std::fs::read_dir(repo().join("cases")).unwrap() {
         let case = entry.unwrap().path();
         if case.extension().is_none_or(|e| e != "toml") {
@@ -496,10 +495,6 @@ fn total_lagrangian_runs_every_solid_case() {
         } else if stderr(&o).contains("remove [artificial_stress]") {
             assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
             with_artificial_stress.push(name);
-        } else if stderr(&o).contains("[domain] axisymmetric") {
-            // The RZ equations are the conventional formulation's only: refused with exit 2.
-            assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
-            with_axisymmetric.push(name);
         } else if stderr(&o).contains("`domain.symmetry`") && stderr(&o).contains("no mirror images yet") {
             assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
             with_symmetry.push(name);
@@ -528,7 +523,6 @@ fn total_lagrangian_runs_every_solid_case() {
     assert_eq!(with_artificial_stress, ["impact3d", "spall_plate", "spall_plate_2d"]);
     // Symmetry planes have no total-Lagrangian images yet: refused with exit 2.
     assert_eq!(with_symmetry, ["taylor_bar_quarter"]);
-    assert_eq!(with_axisymmetric, ["noh_rz"]);
 }
 
 /// Pairing is reported: the bar stretched at 0.02 /us pairs (tests/stability_tension.rs), and the
