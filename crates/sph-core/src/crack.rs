@@ -31,11 +31,17 @@ pub struct Cracks<'a> {
 
 impl<'a> Cracks<'a> {
     /// The coupling of `contact`, with the cracks of particles whose damage sits at `slot` of
-    /// their rows of `width` values (none where `slot` is `None`).
+    /// their rows of `width` values (none where `slot` is `None`). Until a particle has failed
+    /// there is no crack, and the pair loops skip the per-pair test (one pass over the rows
+    /// here against two loads a pair there: it takes 5% off a step of the block impact with a
+    /// pressure cutoff before any particle has failed, docs/performance.md).
     pub fn new(contact: &'a ContactPairs, rows: &'a [Real], width: usize, slot: Option<usize>) -> Self {
+        let none = Self { contact, rows: &[], width: 0, slot: 0 };
         match slot {
-            Some(slot) => Self { contact, rows, width, slot },
-            None => Self { contact, rows: &[], width: 0, slot: 0 },
+            Some(slot) if width > 0 && rows.chunks_exact(width).any(|r| r[slot] >= 1.0) => {
+                Self { contact, rows, width, slot }
+            }
+            _ => none,
         }
     }
 
