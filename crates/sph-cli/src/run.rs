@@ -30,6 +30,25 @@ fn is_snapshot(name: &str) -> bool {
     name.starts_with("snapshot_") && name.ends_with(".h5")
 }
 
+/// Whether a file name is a snapshot's mirrored copies (`output.mirror`, [`sph_io::mirror`]).
+fn is_mirror(name: &str) -> bool {
+    name.starts_with("mirror_") && name.ends_with(".h5")
+}
+
+/// The mirrored copies' file of snapshot `snapshot_NNNN.h5`: `mirror_NNNN.h5`.
+fn mirror_name(snapshot: &str) -> String {
+    snapshot.replacen("snapshot_", "mirror_", 1)
+}
+
+/// The planes the snapshots' mirrored copies reflect across: the case's symmetry planes where
+/// `output.mirror` asks for them, none otherwise.
+fn mirror_planes(case: &Case) -> Vec<(usize, f64)> {
+    if !case.output.mirror {
+        return Vec::new();
+    }
+    case.domain.symmetry.iter().map(|p| (p.axis.index(), p.at)).collect()
+}
+
 /// The snapshots in `dir`, in the order of their numbers.
 pub fn snapshots(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut snapshots: Vec<PathBuf> = fs::read_dir(dir)?
@@ -241,6 +260,7 @@ fn is_run_output(name: &str) -> bool {
         || name == HISTORY_FILE
         || name.ends_with(".xdmf")
         || is_snapshot(name)
+        || is_mirror(name)
         || (name.starts_with('.') && name.ends_with(".tmp"))
 }
 
@@ -338,7 +358,7 @@ fn prepare_output(
     };
     fs::create_dir_all(dir).map_err(io(dir))?;
     fs::write(dir.join(CASE_FILE), case.to_toml()).map_err(io(&dir.join(CASE_FILE)))?;
-    Output::create(dir, &name, dimension)
+    Output::create(dir, &name, dimension, mirror_planes(case))
 }
 
 /// Continues the run in `dir` from its restart file, with the case in its `run.toml` (plus
@@ -376,7 +396,7 @@ pub fn restart_spread(
     let solver = scene::resume(&case, &state)?;
     let name = case.name().to_string();
     let reopened = if spread.writes() {
-        Output::reopen(dir, &name, solver.dimension(), state.time, &grid)
+        Output::reopen(dir, &name, solver.dimension(), state.time, &grid, mirror_planes(&case))
     } else {
         Ok(Output::silent(dir))
     };
@@ -544,13 +564,20 @@ struct Output {
     seconds: f64,
     /// Restart folders written.
     restarts: u64,
+    /// The planes of the snapshots' mirrored copies (empty: none written).
+    planes: Vec<(usize, f64)>,
 }
 
 impl Output {
-    fn create(dir: &Path, name: &str, dimension: usize) -> Result<Self, RunError> {
+    fn create(dir: &Path, name: &str, dimension: usize, planes: Vec<(usize, f64)>) -> Result<Self, RunError> {
         let history = History::create(dir, dimension)
             .map_err(|source| RunError::Io { path: dir.join(HISTORY_FILE), source })?;
-        Ok(Self { xdmf: dir.join(format!("{name}.xdmf")), history: Some(history), ..Self::silent(dir) })
+        Ok(Self {
+            xdmf: dir.join(format!("{name}.xdmf")),
+            history: Some(history),
+            planes,
+            ..Self::silent(dir)
+        })
     }
 
     /// The output of a process that does not write.
@@ -564,13 +591,21 @@ impl Output {
             last: None,
             seconds: 0.0,
             restarts: 0,
+            planes: Vec::new(),
         }
     }
 
     /// The output of an earlier run, cut back to what it had written up to time `t` at the times
     /// of `grid` (the run's output times and 0): what an interruption or a step cap wrote
     /// between them goes, so that the snapshots' numbering goes on as in a run never stopped.
-    fn reopen(dir: &Path, name: &str, dimension: usize, t: f64, grid: &[f64]) -> Result<Self, RunError> {
+    fn reopen(
+        dir: &Path,
+        name: &str,
+        dimension: usize,
+        t: f64,
+        grid: &[f64],
+        planes: Vec<(usize, f64)>,
+    ) -> Result<Self, RunError> {
         let io = |path: &Path| {
             let path = path.to_path_buf();
             move |source| RunError::Io { path, source }
@@ -586,17 +621,27 @@ impl Output {
             let (header, fields) = read_snapshot(&p)?;
             let file_name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
             // Kept only while the numbering has no gap, so that the next one written follows on.
+            let mirror = dir.join(mirror_name(&file_name));
             if keep(header.time) && file_name == format!("snapshot_{:04}.h5", entries.len()) {
                 let borrowed: Vec<Field<'_>> = fields.iter().map(|f| f.as_field()).collect();
-                entries.push(XdmfEntry::from_snapshot(file_name, &header, &borrowed));
+                let mut entry = XdmfEntry::from_snapshot(file_name.clone(), &header, &borrowed);
+                if !planes.is_empty() && mirror.exists() {
+                    let copies = entry.particles * ((1 << planes.len()) - 1);
+                    entry.mirror = Some((mirror_name(&file_name), copies));
+                }
+                entries.push(entry);
             } else {
                 fs::remove_file(&p).map_err(io(&p))?;
+                if mirror.exists() {
+                    fs::remove_file(&mirror).map_err(io(&mirror))?;
+                }
             }
         }
         Ok(Self {
             xdmf: dir.join(format!("{name}.xdmf")),
             history: Some(history),
             entries,
+            planes,
             ..Self::silent(dir)
         })
     }
@@ -631,7 +676,14 @@ impl Output {
         let (mut header, fields) = chosen_contents(solver, &state, section.fields.as_deref());
         header.time = time;
         write_snapshot(&path, &header, &fields, compress)?;
-        self.entries.push(XdmfEntry::from_snapshot(file_name, &header, &fields));
+        let mut entry = XdmfEntry::from_snapshot(file_name.clone(), &header, &fields);
+        if let Some(copies) = sph_io::mirror::mirrored(&fields, header.dimension, &self.planes) {
+            let name = mirror_name(&file_name);
+            let borrowed: Vec<Field<'_>> = copies.iter().map(|f| f.as_field()).collect();
+            write_snapshot(&self.dir.join(&name), &header, &borrowed, compress)?;
+            entry.mirror = Some((name, copies.first().map_or(0, |f| f.shape[0])));
+        }
+        self.entries.push(entry);
         write_xdmf(&self.xdmf, &self.entries)
             .map_err(|source| RunError::Io { path: self.xdmf.clone(), source })?;
         self.written.push(path.clone());

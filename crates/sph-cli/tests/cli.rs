@@ -714,3 +714,69 @@ fn output_fields_choose_the_optional_datasets_and_restart_when_to_write_the_fold
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("output.fields[0]") && stderr(&o).contains("von_mises"), "{}", stderr(&o));
 }
+
+/// `output.mirror`: a half block impact (its symmetry plane at x = 0.5) writes beside each
+/// snapshot the particles' mirror images, which the XDMF index shows with them; each image is
+/// the reflection of its particle (x to 1 - x, the velocity's and the stress's x-parts negated),
+/// and the snapshots are those of the run without the option. Without symmetry planes the key
+/// is refused, naming it.
+#[test]
+fn mirrored_copies_show_the_whole_body() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = |out: &Path, mirror: bool| {
+        let mut args = vec![
+            "cases/block.toml".to_string(),
+            "-o".into(),
+            out.to_str().unwrap().into(),
+            "-q".into(),
+            "--set".into(),
+            "domain.symmetry=[{axis=\"x\", at=0.5}]".into(),
+            "--set".into(),
+            "simulation.max_steps=20".into(),
+        ];
+        if mirror {
+            args.extend(["--set".into(), "output.mirror=true".into()]);
+        }
+        let o = sph(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let (with, without) = (dir.path().join("with"), dir.path().join("without"));
+    run(&with, true);
+    run(&without, false);
+    let last = |d: &Path, name: &str| read_snapshot(&d.join(name)).expect("read").1;
+    let reals = |fields: &[sph_io::snapshot::OwnedField], name: &str| -> Vec<f64> {
+        match &fields.iter().find(|f| f.name == name).expect(name).data {
+            OwnedData::Real(v) => v.clone(),
+            OwnedData::Integer(_) => panic!("{name}: reals"),
+        }
+    };
+    let snapshot = last(&with, "snapshot_0001.h5");
+    assert_eq!(snapshot, last(&without, "snapshot_0001.h5"), "the snapshot changed with the option");
+    let images = last(&with, "mirror_0001.h5");
+    let (x, xm) = (reals(&snapshot, "position"), reals(&images, "position"));
+    let (v, vm) = (reals(&snapshot, "velocity"), reals(&images, "velocity"));
+    let (s, sm) = (reals(&snapshot, "stress"), reals(&images, "stress"));
+    assert_eq!(x.len(), xm.len());
+    assert!(x.chunks(2).all(|p| p[0] > 0.5), "the half keeps the particles above the plane");
+    for i in 0..x.len() / 2 {
+        assert_eq!([xm[2 * i], xm[2 * i + 1]], [1.0 - x[2 * i], x[2 * i + 1]], "position {i}");
+        assert_eq!([vm[2 * i], vm[2 * i + 1]], [-v[2 * i], v[2 * i + 1]], "velocity {i}");
+        let (t, tm) = (&s[4 * i..4 * i + 4], &sm[4 * i..4 * i + 4]);
+        assert_eq!(tm, [t[0], -t[1], -t[2], t[3]], "stress {i}");
+    }
+    let index = std::fs::read_to_string(with.join("block.xdmf")).expect("index");
+    let snapshots = std::fs::read_dir(&with)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("snapshot_"));
+    let mirrors = std::fs::read_dir(&with)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("mirror_"));
+    let (snapshots, mirrors) = (snapshots.count(), mirrors.count());
+    assert!(snapshots >= 2 && mirrors == snapshots, "{snapshots} snapshots, {mirrors} mirrored");
+    assert_eq!(index.matches("CollectionType=\"Spatial\"").count(), snapshots, "{index}");
+    assert!(index.contains("mirror_0001.h5:/particles/position"), "{index}");
+    // A case without planes is refused, naming the key.
+    let o = sph(&["check", "cases/block.toml", "--set", "output.mirror=true"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("`output.mirror`"), "{}", stderr(&o));
+}

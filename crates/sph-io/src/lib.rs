@@ -9,6 +9,7 @@ pub mod contents;
 mod global_heap;
 pub mod history;
 pub mod inputs;
+pub mod mirror;
 pub mod restart;
 pub mod snapshot;
 pub mod table;

@@ -13,7 +13,9 @@
 //! Xdmf Version="3.0"
 //!   Domain
 //!     Grid GridType="Collection" CollectionType="Temporal"
-//!       Grid GridType="Uniform"  (one per snapshot)
+//!       Grid GridType="Uniform"  (one per snapshot; with mirrored copies, a Collection of
+//!                                  CollectionType="Spatial" holding the particles' grid and the
+//!                                  copies', named `particles` and `mirrored`)
 //!         Time Value=t
 //!         Topology TopologyType="Polyvertex" NumberOfElements=N NodesPerElement="1"
 //!         Geometry (see below)
@@ -87,6 +89,9 @@ pub struct XdmfEntry {
     /// Every field of `/particles`: name, shape (starting with `N`) and whether it holds
     /// integers. It must include the position, of shape `[N, D]`.
     pub fields: Vec<(String, Vec<usize>, bool)>,
+    /// The file of the particles' mirrored copies ([`crate::mirror`]) and their number, with
+    /// the same fields: shown beside the particles, the two grids of one spatial collection.
+    pub mirror: Option<(String, usize)>,
 }
 
 impl XdmfEntry {
@@ -105,6 +110,7 @@ impl XdmfEntry {
                     (field.name.to_owned(), field.shape.clone(), is_integer)
                 })
                 .collect(),
+            mirror: None,
         }
     }
 }
@@ -227,14 +233,45 @@ fn validate(entry: &XdmfEntry) -> io::Result<()> {
 
 fn write_grid(xml: &mut String, entry: &XdmfEntry) -> io::Result<()> {
     validate(entry)?;
+    let Some((mirror, m)) = &entry.mirror else {
+        write_uniform(xml, "      ", &entry.file_name, entry, Some(entry.time));
+        return Ok(());
+    };
+    let copies = XdmfEntry {
+        file_name: mirror.clone(),
+        particles: *m,
+        fields: (entry.fields.iter())
+            .map(|(name, shape, integer)| {
+                let mut shape = shape.clone();
+                shape[0] = *m;
+                (name.clone(), shape, *integer)
+            })
+            .collect(),
+        mirror: None,
+        ..entry.clone()
+    };
+    validate(&copies)?;
+    let file = escape(&entry.file_name);
+    let _ = writeln!(xml, "      <Grid Name=\"{file}\" GridType=\"Collection\" CollectionType=\"Spatial\">");
+    let _ = writeln!(xml, "        <Time Value=\"{:?}\"/>", entry.time);
+    write_uniform(xml, "        ", "particles", entry, None);
+    write_uniform(xml, "        ", "mirrored", &copies, None);
+    xml.push_str("      </Grid>\n");
+    Ok(())
+}
+
+/// One uniform grid of `entry`'s particles named `name`, at `indent`, with its time if given.
+fn write_uniform(xml: &mut String, indent: &str, name: &str, entry: &XdmfEntry, time: Option<f64>) {
     let n = entry.particles;
     let file = escape(&entry.file_name);
     // Writing into a `String` cannot fail, so the `fmt::Result`s below are always `Ok`.
-    let _ = writeln!(xml, "      <Grid Name=\"{file}\" GridType=\"Uniform\">");
-    let _ = writeln!(xml, "        <Time Value=\"{:?}\"/>", entry.time);
+    let _ = writeln!(xml, "{indent}<Grid Name=\"{}\" GridType=\"Uniform\">", escape(name));
+    if let Some(time) = time {
+        let _ = writeln!(xml, "{indent}  <Time Value=\"{time:?}\"/>");
+    }
     let _ = writeln!(
         xml,
-        "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" \
+        "{indent}  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" \
          NodesPerElement=\"1\"/>"
     );
     let (geometry_type, geometry_shape, geometry_path) = match entry.dimension {
@@ -242,25 +279,25 @@ fn write_grid(xml: &mut String, entry: &XdmfEntry) -> io::Result<()> {
         2 => ("XY", vec![n, 2], format!("/{PARTICLES_GROUP}/{POSITION_FIELD}")),
         _ => ("XYZ", vec![n, 3], format!("/{PARTICLES_GROUP}/{POSITION_FIELD}")),
     };
-    let _ = writeln!(xml, "        <Geometry GeometryType=\"{geometry_type}\">");
-    write_data_item(xml, "          ", &file, &geometry_shape, false, &geometry_path);
-    xml.push_str("        </Geometry>\n");
+    let inner = format!("{indent}    ");
+    let _ = writeln!(xml, "{indent}  <Geometry GeometryType=\"{geometry_type}\">");
+    write_data_item(xml, &inner, &file, &geometry_shape, false, &geometry_path);
+    let _ = writeln!(xml, "{indent}  </Geometry>");
     for (field, shape, is_integer) in &entry.fields {
         if field == POSITION_FIELD {
             continue;
         }
         let _ = writeln!(
             xml,
-            "        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">",
+            "{indent}  <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">",
             escape(field),
             attribute_type(shape)
         );
         let dataset = escape(&format!("/{PARTICLES_GROUP}/{field}"));
-        write_data_item(xml, "          ", &file, shape, *is_integer, &dataset);
-        xml.push_str("        </Attribute>\n");
+        write_data_item(xml, &inner, &file, shape, *is_integer, &dataset);
+        let _ = writeln!(xml, "{indent}  </Attribute>");
     }
-    xml.push_str("      </Grid>\n");
-    Ok(())
+    let _ = writeln!(xml, "{indent}</Grid>");
 }
 
 /// Writes a `DataItem` pointing at `file:dataset`; both are already escaped.

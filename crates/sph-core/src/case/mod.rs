@@ -534,6 +534,11 @@ pub struct OutputSection {
     /// the last one (and at the end).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restart_interval: Option<Real>,
+    /// With symmetry planes, also write each snapshot's mirrored copies (`mirror_NNNN.h5`,
+    /// `sph_io::mirror`), which the XDMF index shows beside the particles: the whole body in
+    /// ParaView.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub mirror: bool,
 }
 
 /// `output.restart`.

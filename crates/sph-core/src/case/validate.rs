@@ -452,6 +452,21 @@ impl Case {
                 ));
             }
         }
+        if self.output.mirror {
+            let planes = &self.domain.symmetry;
+            if planes.is_empty() {
+                return Err(CaseError::at(
+                    "output.mirror",
+                    "mirrors across symmetry planes: this case has none (`[domain] symmetry`); remove it",
+                ));
+            }
+            if planes.iter().enumerate().any(|(k, p)| planes[..k].iter().any(|q| q.axis == p.axis)) {
+                return Err(CaseError::at(
+                    "output.mirror",
+                    "two planes normal to one axis would mirror the bodies without end: keep one plane an axis, or remove `mirror`",
+                ));
+            }
+        }
         if self.output.times.len() > MAX_OUTPUT_TIMES {
             return Err(CaseError::at(
                 "output.times",
