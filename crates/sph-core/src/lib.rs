@@ -39,6 +39,7 @@ pub mod restart;
 pub mod scene;
 pub mod scheme;
 pub mod settings;
+pub mod simd;
 pub mod simulation;
 pub mod state;
 pub mod strength;
