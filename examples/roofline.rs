@@ -26,7 +26,6 @@ use sph_core::case::Case;
 use sph_core::formulation::Conventional;
 use sph_core::kernel::CubicSpline;
 use sph_core::scene;
-use sph_core::simd::{self, Path};
 
 const N: usize = 1 << 25;
 
@@ -88,64 +87,23 @@ fn case(file: &str, sets: &[&str]) -> Case {
     Case::from_toml_str(&text, &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>()).expect(file)
 }
 
-/// The pair loops' paths the example steps in turn: the portable batches (SSE2) and the AVX2
-/// batches (where the CPU has them).
-const PATHS: [Path; 2] = [Path::Portable, Path::Avx2];
-
-/// Seconds per step on each of [`PATHS`] (median of 5 rounds after 3 steps, one step per path a
-/// round: the paths give the same results, so they step one state in turn), listed pairs and
-/// pairs within the support.
-fn pair_cost<const D: usize>(case: &Case) -> ([f64; 2], usize, usize) {
+/// Seconds per step (median of 5 after 3), listed pairs and pairs within the support.
+fn pair_cost<const D: usize>(case: &Case) -> (f64, usize, usize) {
     let (particles, materials) = scene::particles::<D>(case).expect("particles");
     let mut sim = scene::simulation_of::<D, CubicSpline, Conventional>(case, particles, materials)
         .expect("a physical start");
     for _ in 0..3 {
         sim.step().expect("stable");
     }
-    let mut times = [(); 2].map(|_| Vec::new());
-    for _ in 0..5 {
-        for (k, path) in PATHS.iter().enumerate() {
-            simd::force(*path);
+    let mut times: Vec<f64> = (0..5)
+        .map(|_| {
             let t = Instant::now();
             sim.step().expect("stable");
-            times[k].push(t.elapsed().as_secs_f64());
-        }
-    }
-    simd::force(simd::available());
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
     let (within, listed) = common::pair_counts(&sim);
-    (times.map(|mut t| common::median(&mut t)), listed, within)
-}
-
-/// Flops per second of one thread with AVX2 and FMA: 24 independent fused multiply-add chains
-/// of four lanes (two flops a lane and link); zero where the CPU lacks AVX2 or FMA.
-#[cfg(target_arch = "x86_64")]
-fn avx2_rate(iterations: usize) -> f64 {
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn chains(iterations: usize) -> f64 {
-        use std::arch::x86_64::*;
-        let (m, k) = (_mm256_set1_pd(black_box(0.999_999_9)), _mm256_set1_pd(black_box(1e-9)));
-        let mut x = [_mm256_set1_pd(1.0); 24];
-        let t = Instant::now();
-        for _ in 0..iterations {
-            for v in x.iter_mut() {
-                *v = _mm256_fmadd_pd(*v, m, k);
-            }
-        }
-        let seconds = t.elapsed().as_secs_f64();
-        black_box(x);
-        48.0 * 4.0 * iterations as f64 / seconds
-    }
-    if simd::available() != Path::Avx2 {
-        return 0.0;
-    }
-    // SAFETY: the CPU has AVX2 and FMA (checked above); the intrinsics only touch registers.
-    unsafe { chains(iterations) }
-}
-
-/// The same elsewhere: no AVX2.
-#[cfg(not(target_arch = "x86_64"))]
-fn avx2_rate(_iterations: usize) -> f64 {
-    0.0
+    (common::median(&mut times), listed, within)
 }
 
 /// Flops per second of one thread: 24 independent multiply-then-add chains in registers
@@ -195,33 +153,25 @@ fn main() {
     let taylor =
         case("taylor_bar.toml", &["simulation.spacing=0.0275", "simulation.gradient_correction=none"]);
     let block = case("block.toml", &["simulation.spacing=0.0025"]);
-    let all_avx2: f64 = (0..threads).into_par_iter().map(|_| avx2_rate(50_000_000)).sum();
-    println!("AVX2 FMA f64: {:.2} GFLOP/s on {threads} (0 where the CPU lacks them)", all_avx2 / 1e9);
-    for (name, flops, (steps, listed, within)) in [
+    for (name, flops, (step, listed, within)) in [
         ("Taylor bar 3D, 50,976 particles", FLOPS_PER_PAIR_3D, pair_cost::<3>(&taylor)),
         ("block impact 2D, 128,000 particles", FLOPS_PER_PAIR_2D, pair_cost::<2>(&block)),
     ] {
-        for (path, step) in PATHS.iter().zip(steps) {
-            let per_pair = step * threads as f64 / within as f64;
-            let scalar = flops / (all_scalar / threads as f64);
-            let vector = flops / (all_vector / threads as f64);
-            let avx2 = flops / (all_avx2 / threads as f64);
-            let memory = 2.0 * 4.0 * listed as f64 / bandwidth * threads as f64 / within as f64;
-            println!(
-                "{name}, {} path: {:.1} ms/step, {listed} listed pairs, {within} within the support; {:.1} ns per pair and core; \
-                 floors: scalar arithmetic {:.1} ns ({:.2} of the time), SSE2 packed {:.1} ns ({:.2}), AVX2 FMA {:.1} ns ({:.2}), memory {:.2} ns ({:.3})",
-                path.name(),
-                1e3 * step,
-                1e9 * per_pair,
-                1e9 * scalar,
-                scalar / per_pair,
-                1e9 * vector,
-                vector / per_pair,
-                1e9 * avx2,
-                avx2 / per_pair,
-                1e9 * memory,
-                memory / per_pair
-            );
-        }
+        let per_pair = step * threads as f64 / within as f64;
+        let scalar = flops / (all_scalar / threads as f64);
+        let vector = flops / (all_vector / threads as f64);
+        let memory = 2.0 * 4.0 * listed as f64 / bandwidth * threads as f64 / within as f64;
+        println!(
+            "{name}: {:.1} ms/step, {listed} listed pairs, {within} within the support; {:.1} ns per pair and core; \
+             floors: scalar arithmetic {:.1} ns ({:.2} of the time), vector arithmetic {:.1} ns ({:.2}), memory {:.2} ns ({:.3})",
+            1e3 * step,
+            1e9 * per_pair,
+            1e9 * scalar,
+            scalar / per_pair,
+            1e9 * vector,
+            vector / per_pair,
+            1e9 * memory,
+            memory / per_pair
+        );
     }
 }

@@ -35,11 +35,7 @@ impl RunLog {
             .collect();
         let started = jiff::Timestamp::now().strftime("%Y-%m-%d %H:%M:%S UTC").to_string();
         let pending = vec![
-            format!(
-                "sph {} started {started}, pair loops {}",
-                env!("CARGO_PKG_VERSION"),
-                sph_core::simd::path().name()
-            ),
+            format!("sph {} started {started}", env!("CARGO_PKG_VERSION")),
             format!("command: {}", command.join(" ")),
             what,
         ];

@@ -48,15 +48,6 @@ Docs: README.md (the tour), docs/cases.md (every key of a case file), docs/theor
 const AFTER_HELP: &str =
     "Run `sph --help` for examples, the exit codes and the docs (README.md, docs/cases.md).";
 
-/// `sph --version`: the version and the instruction set the pair loops run on (`avx2+fma`
-/// where the CPU has them, `portable` elsewhere or with `SPH_SIMD=portable`; see `sph_core::simd`).
-fn version() -> &'static str {
-    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    TEXT.get_or_init(|| {
-        format!("{} (pair loops: {})", env!("CARGO_PKG_VERSION"), sph_core::simd::path().name())
-    })
-}
-
 /// A smoothed particle hydrodynamics (SPH) solver for shock and impact physics.
 ///
 /// It has the conventional and the moving-referential-frame (Vignjevic et al. 2009)
@@ -64,7 +55,7 @@ fn version() -> &'static str {
 #[derive(Parser, Debug)]
 #[command(
     name = "sph",
-    version = version(),
+    version,
     override_usage = "sph CASE.toml [OPTIONS]\n       sph <COMMAND> [ARGS]",
     after_help = AFTER_HELP,
     after_long_help = AFTER_LONG_HELP

@@ -363,13 +363,13 @@ impl Coupling for Continuum {
 /// call from [`Input::has_images`]: per entry, the decoding and the two boundary branches were
 /// 6% of a bilinear block's instructions, docs/performance.md).
 ///
-/// The row is visited in batches of [`LANES`] entries (the last one padded): each entry's
-/// neighbour fields are gathered into lane arrays, the separation, support test, distance and
-/// kernel gradient are computed lane-wise ([`geometry`]), and then `f` sees the batch's pairs
-/// within the support one by one, in the row's order, so every sum adds the same terms in the
-/// same order as one pair at a time did and the results do not change. The lane arithmetic runs
-/// on AVX2 where [`crate::simd`] chose it (one small function per dimension and kernel, not per
-/// term list), on the portable target elsewhere: the same operations, bit for bit.
+/// The row is visited in batches of [`LANES`] entries: each entry's neighbour fields are
+/// gathered into lane arrays, the separation, support test, distance and kernel gradient are
+/// computed lane-wise, and then `f` sees the batch's pairs within the support one by one, in the
+/// row's order (so every sum adds the same terms in the same order as one pair at a time would,
+/// and the results do not change); the last `row.len() % LANES` entries go one at a time. The
+/// batches run on AVX2 where [`crate::simd`] chose it, on the portable target elsewhere: the same
+/// arithmetic, bit for bit.
 #[inline(always)]
 pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
     input: &Input<'_, D>,
@@ -377,136 +377,30 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
     i: usize,
     row: &[u32],
     value: bool,
-    mut f: impl FnMut(&Pair<D>),
+    f: impl FnMut(&Pair<D>),
 ) {
-    let h = input.h;
-    let (xi, vi, hi, body_i) = (input.x[i], input.v[i], h[i], input.body[i]);
-    let avx2 = simd::path() == simd::Path::Avx2;
-    let half_dt = input.half_dt;
-    for batch in row.chunks(LANES) {
-        // Gather: each lane's neighbour, its image, velocity and smoothing length (the lanes past
-        // the row's end stay zero and are masked off below).
-        let mut b = Batch::<D>::default();
-        let mut j = [0usize; LANES];
-        let mut mirror = [0u32; LANES];
-        for (l, &e) in batch.iter().enumerate() {
-            let (jl, ml, vj, d) = entry::<D, IMAGES>(input, &xi, e);
-            (j[l], mirror[l], b.h_ij[l]) = (jl, ml, h[jl]);
-            for a in 0..D {
-                b.v_ij[a][l] = vi[a] - vj[a];
-                b.x_ij[a][l] = d[a];
-            }
-        }
-        let mut inside = match avx2 {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `simd::path` is `Avx2` only where the CPU has AVX2 and FMA.
-            true => unsafe { geometry_avx2::<D, K, HALF_STEP>(&mut b, hi, half_dt, value) },
-            _ => geometry::<D, K, HALF_STEP>(&mut b, hi, half_dt, value),
-        } & ((1u32 << batch.len()) - 1);
-        // The batch's pairs within the support, in the row's order.
-        while inside != 0 {
-            let l = inside.trailing_zeros() as usize;
-            inside &= inside - 1;
-            let x_ij = Vector::<D>::from_fn(|a, _| b.x_ij[a][l]);
-            let g = Vector::<D>::from_fn(|a, _| b.g[a][l]);
-            f(&Pair {
-                j: j[l],
-                x_ij,
-                v_ij: Vector::<D>::from_fn(|a, _| b.v_ij[a][l]),
-                r2: b.r2[l],
-                r: b.r[l],
-                h_ij: b.h_ij[l],
-                w: b.w[l],
-                g,
-                coupled: coupling.coupled(i, body_i, input.body, j[l]),
-                mirror: mirror[l],
-            });
-        }
+    #[cfg(target_arch = "x86_64")]
+    if simd::avx2() {
+        // SAFETY: `simd::avx2` is true only where the CPU has AVX2 and FMA.
+        unsafe { visit_row_avx2::<D, K, C, HALF_STEP, IMAGES>(input, coupling, i, row, value, f) };
+        return;
     }
+    visit_row::<D, K, C, HALF_STEP, IMAGES>(input, coupling, i, row, value, f);
 }
 
-/// A batch of [`LANES`] neighbour entries as lane arrays (component `a` of lane `l` at
-/// `[a][l]`): gathered, then completed by [`geometry`].
-#[derive(Clone, Copy)]
-struct Batch<const D: usize> {
-    /// `x_i - x_j` as gathered (the image's), then `x_ij` at the loop's time.
-    x_ij: [[Real; LANES]; D],
-    /// `v_i - v_j`.
-    v_ij: [[Real; LANES]; D],
-    /// `h_j` as gathered, then `h_ij`.
-    h_ij: [Real; LANES],
-    /// `|x_ij|^2`, `|x_ij|`, `W` (where asked for) and `grad_i W_ij`.
-    r2: [Real; LANES],
-    r: [Real; LANES],
-    w: [Real; LANES],
-    g: [[Real; LANES]; D],
-}
-
-impl<const D: usize> Default for Batch<D> {
-    fn default() -> Self {
-        let (lanes, vectors) = ([0.0; LANES], [[0.0; LANES]; D]);
-        Self { x_ij: vectors, v_ij: vectors, h_ij: lanes, r2: lanes, r: lanes, w: lanes, g: vectors }
-    }
-}
-
-/// The lane-wise part of a batch: the pairs' place (at the half step with `HALF_STEP`), mean
-/// smoothing length, distance, kernel gradient and (with `value`) kernel value; returns the
-/// lanes within the support as bits. Each lane computes exactly what one pair at a time did
-/// (the same operations in the same order; a NaN distance counts as inside, as before, so that
-/// it reaches the sums and the instability check).
-#[inline(always)]
-fn geometry<const D: usize, K: Kernel, const HALF_STEP: bool>(
-    b: &mut Batch<D>,
-    hi: Real,
-    half_dt: Real,
-    value: bool,
-) -> u32 {
-    for l in 0..LANES {
-        b.h_ij[l] = 0.5 * (hi + b.h_ij[l]);
-    }
-    for a in 0..D {
-        for l in 0..LANES {
-            if HALF_STEP {
-                b.x_ij[a][l] -= b.v_ij[a][l] * half_dt;
-            }
-            let square = b.x_ij[a][l] * b.x_ij[a][l];
-            b.r2[l] = if a == 0 { square } else { b.r2[l] + square };
-        }
-    }
-    let mut inside = 0u32;
-    let mut factor = [0.0; LANES];
-    for l in 0..LANES {
-        let reach = K::SUPPORT * b.h_ij[l];
-        inside |= u32::from(!(b.r2[l] >= reach * reach)) << l;
-        b.r[l] = b.r2[l].sqrt();
-        let dw = K::derivative::<D>(b.r[l], b.h_ij[l]) / b.r[l];
-        factor[l] = if b.r[l] > 0.0 { dw } else { 0.0 };
-    }
-    for a in 0..D {
-        for l in 0..LANES {
-            // `x_ij * factor`, and zero (not a signed zero) at `r = 0`, as `Kernel::gradient`.
-            b.g[a][l] = if b.r[l] > 0.0 { b.x_ij[a][l] * factor[l] } else { 0.0 };
-        }
-    }
-    if value {
-        for l in 0..LANES {
-            b.w[l] = K::value::<D>(b.r[l], b.h_ij[l]);
-        }
-    }
-    inside
-}
-
-/// [`geometry`] compiled for AVX2 and FMA (it asks for no fused multiply-add, so its results
-/// equal the portable path's).
+/// [`visit_row`] compiled for AVX2 and FMA (the code asks for no fused multiply-add, so the
+/// results equal the portable path's).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn geometry_avx2<const D: usize, K: Kernel, const HALF_STEP: bool>(
-    b: &mut Batch<D>,
-    hi: Real,
-    half_dt: Real,
+unsafe fn visit_row_avx2<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
+    input: &Input<'_, D>,
+    coupling: &C,
+    i: usize,
+    row: &[u32],
     value: bool,
-) -> u32 {
-    geometry::<D, K, HALF_STEP>(b, hi, half_dt, value)
+    f: impl FnMut(&Pair<D>),
+) {
+    visit_row::<D, K, C, HALF_STEP, IMAGES>(input, coupling, i, row, value, f);
 }
 
 /// A neighbour-list entry of `i` decoded: `(j, mirrored axes, v_j, x_i - x_j)`, with `j`'s
@@ -535,6 +429,117 @@ fn entry<const D: usize, const IMAGES: bool>(
     } else {
         let j = entry as usize;
         (j, 0, v[j], xi - x[j])
+    }
+}
+
+/// The body of [`for_each_pair`]: the row in lane batches, then its tail one entry at a time.
+#[inline(always)]
+fn visit_row<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
+    input: &Input<'_, D>,
+    coupling: &C,
+    i: usize,
+    row: &[u32],
+    value: bool,
+    mut f: impl FnMut(&Pair<D>),
+) {
+    let h = input.h;
+    let (xi, vi, hi, body_i) = (input.x[i], input.v[i], h[i], input.body[i]);
+    let half_dt = input.half_dt;
+    let mut batches = row.chunks_exact(LANES);
+    for batch in &mut batches {
+        // Gather: each lane's neighbour, its image, velocity and smoothing length.
+        let mut j = [0usize; LANES];
+        let mut mirror = [0u32; LANES];
+        let mut x_ij = [[0.0; LANES]; D];
+        let mut v_ij = [[0.0; LANES]; D];
+        let mut h_ij = [0.0; LANES];
+        for l in 0..LANES {
+            let (jl, ml, vj, d) = entry::<D, IMAGES>(input, &xi, batch[l]);
+            (j[l], mirror[l], h_ij[l]) = (jl, ml, h[jl]);
+            for a in 0..D {
+                v_ij[a][l] = vi[a] - vj[a];
+                x_ij[a][l] = d[a];
+            }
+        }
+        // Lane-wise: the pair's place, mean smoothing length, distance and support test.
+        let mut r2 = [0.0; LANES];
+        let mut inside = [false; LANES];
+        for l in 0..LANES {
+            h_ij[l] = 0.5 * (hi + h_ij[l]);
+        }
+        for a in 0..D {
+            for l in 0..LANES {
+                if HALF_STEP {
+                    x_ij[a][l] -= v_ij[a][l] * half_dt;
+                }
+                r2[l] = if a == 0 { x_ij[a][l] * x_ij[a][l] } else { r2[l] + x_ij[a][l] * x_ij[a][l] };
+            }
+        }
+        for l in 0..LANES {
+            let reach = K::SUPPORT * h_ij[l];
+            // As the scalar test: a NaN distance counts as inside, so that it reaches the sums.
+            inside[l] = !(r2[l] >= reach * reach);
+        }
+        if !inside.iter().any(|&b| b) {
+            continue;
+        }
+        // Lane-wise: the distance, the kernel gradient's factor `dW/dr / r` and the value.
+        let mut r = [0.0; LANES];
+        let mut factor = [0.0; LANES];
+        let mut w = [0.0; LANES];
+        for l in 0..LANES {
+            r[l] = r2[l].sqrt();
+            factor[l] = if r[l] > 0.0 { K::derivative::<D>(r[l], h_ij[l]) / r[l] } else { 0.0 };
+        }
+        if value {
+            for l in 0..LANES {
+                w[l] = K::value::<D>(r[l], h_ij[l]);
+            }
+        }
+        // The batch's pairs within the support, in the row's order.
+        for l in 0..LANES {
+            if !inside[l] {
+                continue;
+            }
+            let x_l = Vector::<D>::from_fn(|a, _| x_ij[a][l]);
+            let g = if r[l] > 0.0 { x_l * factor[l] } else { Vector::<D>::zeros() };
+            f(&Pair {
+                j: j[l],
+                x_ij: x_l,
+                v_ij: Vector::<D>::from_fn(|a, _| v_ij[a][l]),
+                r2: r2[l],
+                r: r[l],
+                h_ij: h_ij[l],
+                w: w[l],
+                g,
+                coupled: coupling.coupled(i, body_i, input.body, j[l]),
+                mirror: mirror[l],
+            });
+        }
+    }
+    for &e in batches.remainder() {
+        let (j, mirror, vj, d) = entry::<D, IMAGES>(input, &xi, e);
+        let v_ij = vi - vj;
+        let x_ij = if HALF_STEP { d - v_ij * half_dt } else { d };
+        let h_ij = 0.5 * (hi + h[j]);
+        let r2 = x_ij.norm_squared();
+        let reach = K::SUPPORT * h_ij;
+        if r2 >= reach * reach {
+            continue;
+        }
+        let r = r2.sqrt();
+        f(&Pair {
+            j,
+            x_ij,
+            v_ij,
+            r2,
+            r,
+            h_ij,
+            w: if value { K::value::<D>(r, h_ij) } else { 0.0 },
+            g: K::gradient::<D>(&x_ij, r, h_ij),
+            coupled: coupling.coupled(i, body_i, input.body, j),
+            mirror,
+        });
     }
 }
 

@@ -11,9 +11,8 @@
 //! The two paths compute the same arithmetic in the same order: neighbours are processed in
 //! batches of [`LANES`] on both (four f64 lanes: one AVX2 register, two SSE2 ones), and the code
 //! asks for no fused multiply-add (Rust never contracts `a * b + c` by itself), so their results
-//! are identical bit for bit (`tests/simd_paths.rs`), and equal to those of the loop that took
-//! one neighbour at a time before the batches. What AVX2 changes is how many lanes an
-//! instruction carries.
+//! are identical bit for bit and equal to the scalar loop's (`tests/simd_paths.rs`). What AVX2
+//! changes is how many lanes an instruction carries.
 
 use std::sync::atomic::{AtomicU8, Ordering};
 
@@ -53,7 +52,8 @@ pub fn available() -> Path {
     Path::Portable
 }
 
-/// The path the pair loops run on: [`available`], unless `SPH_SIMD=portable` (decided at the first call; [`force`] changes it).
+/// The path the pair loops run on: [`available`], unless `SPH_SIMD=portable` (decided at the
+/// first call; [`force`] changes it).
 #[inline]
 pub fn path() -> Path {
     match CHOSEN.load(Ordering::Relaxed) {
@@ -77,10 +77,12 @@ pub fn path() -> Path {
 /// right.
 pub fn force(path: Path) -> Path {
     let path = if path == Path::Avx2 { available() } else { path };
-    let code = match path {
-        Path::Portable => 1,
-        Path::Avx2 => 2,
-    };
-    CHOSEN.store(code, Ordering::Relaxed);
+    CHOSEN.store(if path == Path::Avx2 { 2 } else { 1 }, Ordering::Relaxed);
     path
+}
+
+/// Whether the AVX2 path is the one chosen (once per particle row of a pair loop).
+#[inline(always)]
+pub(crate) fn avx2() -> bool {
+    CHOSEN.load(Ordering::Relaxed) == 2 || (CHOSEN.load(Ordering::Relaxed) == 0 && path() == Path::Avx2)
 }
