@@ -39,7 +39,6 @@ pub mod restart;
 pub mod scene;
 pub mod scheme;
 pub mod settings;
-pub mod simd;
 pub mod simulation;
 pub mod state;
 pub mod strength;

@@ -27,7 +27,6 @@ use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::parallel;
 use crate::particles::{Particles, Thermo};
-use crate::simd::{self, LANES};
 use crate::types::{Matrix, Real, Vector};
 
 /// One pair `(i, j)` as the terms see it.
@@ -362,14 +361,6 @@ impl Coupling for Continuum {
 /// the loop has no boundary work at all (each loop below is compiled both ways and picks one per
 /// call from [`Input::has_images`]: per entry, the decoding and the two boundary branches were
 /// 6% of a bilinear block's instructions, docs/performance.md).
-///
-/// The row is visited in batches of [`LANES`] entries: each entry's neighbour fields are
-/// gathered into lane arrays, the separation, support test, distance and kernel gradient are
-/// computed lane-wise, and then `f` sees the batch's pairs within the support one by one, in the
-/// row's order (so every sum adds the same terms in the same order as one pair at a time would,
-/// and the results do not change); the last `row.len() % LANES` entries go one at a time. The
-/// batches run on AVX2 where [`crate::simd`] chose it, on the portable target elsewhere: the same
-/// arithmetic, bit for bit.
 #[inline(always)]
 pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
     input: &Input<'_, D>,
@@ -377,150 +368,32 @@ pub fn for_each_pair<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bo
     i: usize,
     row: &[u32],
     value: bool,
-    f: impl FnMut(&Pair<D>),
-) {
-    #[cfg(target_arch = "x86_64")]
-    if simd::avx2() {
-        // SAFETY: `simd::avx2` is true only where the CPU has AVX2 and FMA.
-        unsafe { visit_row_avx2::<D, K, C, HALF_STEP, IMAGES>(input, coupling, i, row, value, f) };
-        return;
-    }
-    visit_row::<D, K, C, HALF_STEP, IMAGES>(input, coupling, i, row, value, f);
-}
-
-/// [`visit_row`] compiled for AVX2 and FMA (the code asks for no fused multiply-add, so the
-/// results equal the portable path's).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn visit_row_avx2<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
-    input: &Input<'_, D>,
-    coupling: &C,
-    i: usize,
-    row: &[u32],
-    value: bool,
-    f: impl FnMut(&Pair<D>),
-) {
-    visit_row::<D, K, C, HALF_STEP, IMAGES>(input, coupling, i, row, value, f);
-}
-
-/// A neighbour-list entry of `i` decoded: `(j, mirrored axes, v_j, x_i - x_j)`, with `j`'s
-/// position and velocity those of its mirror image and the separation the nearest periodic one
-/// (with `IMAGES`).
-#[inline(always)]
-fn entry<const D: usize, const IMAGES: bool>(
-    input: &Input<'_, D>,
-    xi: &Vector<D>,
-    entry: u32,
-) -> (usize, u32, Vector<D>, Vector<D>) {
-    let (x, v) = (input.x, input.v);
-    if IMAGES {
-        let (j, mirror) = ((entry & INDEX_MASK) as usize, entry >> MIRROR_SHIFT);
-        // A mirror image across symmetry planes: `j`'s position and velocity reflected.
-        let (xj, vj) = match (&input.symmetry, mirror) {
-            (Some(m), 1..) => (m.reflect_point(mirror, xi, x[j]), symmetry::reflect_vector(mirror, v[j])),
-            _ => (x[j], v[j]),
-        };
-        // The nearest image across a periodic face.
-        let d = match &input.periodic {
-            None => xi - xj,
-            Some(box_) => box_.image(xi - xj),
-        };
-        (j, mirror, vj, d)
-    } else {
-        let j = entry as usize;
-        (j, 0, v[j], xi - x[j])
-    }
-}
-
-/// The body of [`for_each_pair`]: the row in lane batches, then its tail one entry at a time.
-#[inline(always)]
-fn visit_row<const D: usize, K: Kernel, C: Coupling, const HALF_STEP: bool, const IMAGES: bool>(
-    input: &Input<'_, D>,
-    coupling: &C,
-    i: usize,
-    row: &[u32],
-    value: bool,
     mut f: impl FnMut(&Pair<D>),
 ) {
-    let h = input.h;
-    let (xi, vi, hi, body_i) = (input.x[i], input.v[i], h[i], input.body[i]);
-    let half_dt = input.half_dt;
-    let mut batches = row.chunks_exact(LANES);
-    for batch in &mut batches {
-        // Gather: each lane's neighbour, its image, velocity and smoothing length.
-        let mut j = [0usize; LANES];
-        let mut mirror = [0u32; LANES];
-        let mut x_ij = [[0.0; LANES]; D];
-        let mut v_ij = [[0.0; LANES]; D];
-        let mut h_ij = [0.0; LANES];
-        for l in 0..LANES {
-            let (jl, ml, vj, d) = entry::<D, IMAGES>(input, &xi, batch[l]);
-            (j[l], mirror[l], h_ij[l]) = (jl, ml, h[jl]);
-            for a in 0..D {
-                v_ij[a][l] = vi[a] - vj[a];
-                x_ij[a][l] = d[a];
-            }
-        }
-        // Lane-wise: the pair's place, mean smoothing length, distance and support test.
-        let mut r2 = [0.0; LANES];
-        let mut inside = [false; LANES];
-        for l in 0..LANES {
-            h_ij[l] = 0.5 * (hi + h_ij[l]);
-        }
-        for a in 0..D {
-            for l in 0..LANES {
-                if HALF_STEP {
-                    x_ij[a][l] -= v_ij[a][l] * half_dt;
+    let (x, v, h) = (input.x, input.v, input.h);
+    let (xi, vi, hi, body_i) = (x[i], v[i], h[i], input.body[i]);
+    for &entry in row {
+        let (j, mirror, vj, d) = if IMAGES {
+            let (j, mirror) = ((entry & INDEX_MASK) as usize, entry >> MIRROR_SHIFT);
+            // A mirror image across symmetry planes: `j`'s position and velocity reflected.
+            let (xj, vj) = match (&input.symmetry, mirror) {
+                (Some(m), 1..) => {
+                    (m.reflect_point(mirror, &xi, x[j]), symmetry::reflect_vector(mirror, v[j]))
                 }
-                r2[l] = if a == 0 { x_ij[a][l] * x_ij[a][l] } else { r2[l] + x_ij[a][l] * x_ij[a][l] };
-            }
-        }
-        for l in 0..LANES {
-            let reach = K::SUPPORT * h_ij[l];
-            // As the scalar test: a NaN distance counts as inside, so that it reaches the sums.
-            inside[l] = !(r2[l] >= reach * reach);
-        }
-        if !inside.iter().any(|&b| b) {
-            continue;
-        }
-        // Lane-wise: the distance, the kernel gradient's factor `dW/dr / r` and the value.
-        let mut r = [0.0; LANES];
-        let mut factor = [0.0; LANES];
-        let mut w = [0.0; LANES];
-        for l in 0..LANES {
-            r[l] = r2[l].sqrt();
-            factor[l] = if r[l] > 0.0 { K::derivative::<D>(r[l], h_ij[l]) / r[l] } else { 0.0 };
-        }
-        if value {
-            for l in 0..LANES {
-                w[l] = K::value::<D>(r[l], h_ij[l]);
-            }
-        }
-        // The batch's pairs within the support, in the row's order.
-        for l in 0..LANES {
-            if !inside[l] {
-                continue;
-            }
-            let x_l = Vector::<D>::from_fn(|a, _| x_ij[a][l]);
-            let g = if r[l] > 0.0 { x_l * factor[l] } else { Vector::<D>::zeros() };
-            f(&Pair {
-                j: j[l],
-                x_ij: x_l,
-                v_ij: Vector::<D>::from_fn(|a, _| v_ij[a][l]),
-                r2: r2[l],
-                r: r[l],
-                h_ij: h_ij[l],
-                w: w[l],
-                g,
-                coupled: coupling.coupled(i, body_i, input.body, j[l]),
-                mirror: mirror[l],
-            });
-        }
-    }
-    for &e in batches.remainder() {
-        let (j, mirror, vj, d) = entry::<D, IMAGES>(input, &xi, e);
+                _ => (x[j], v[j]),
+            };
+            // The nearest image across a periodic face.
+            let d = match &input.periodic {
+                None => xi - xj,
+                Some(box_) => box_.image(xi - xj),
+            };
+            (j, mirror, vj, d)
+        } else {
+            let j = entry as usize;
+            (j, 0, v[j], xi - x[j])
+        };
         let v_ij = vi - vj;
-        let x_ij = if HALF_STEP { d - v_ij * half_dt } else { d };
+        let x_ij = if HALF_STEP { d - v_ij * input.half_dt } else { d };
         let h_ij = 0.5 * (hi + h[j]);
         let r2 = x_ij.norm_squared();
         let reach = K::SUPPORT * h_ij;
