@@ -95,3 +95,15 @@ fn a_periodic_box_on_2_and_3_ranks_equals_one_process() {
         assert!(stats.iter().all(|s| s.splits > 1 && s.migrated > 0), "the flow re-splits: {stats:?}");
     }
 }
+
+/// An axisymmetric (RZ) run is refused above one rank, naming its key: its axis is a mirror,
+/// and like the symmetry planes' its images of another rank's particles are not in the halo
+/// (split anyway, the RZ implosion of `cases/noh_rz.toml` took 185 steps on 2 ranks against 184
+/// in one process).
+#[test]
+fn an_axisymmetric_run_is_refused_above_one_rank() {
+    let case = case("cases/noh_rz.toml", &["simulation.spacing=0.02"]);
+    assert!(sph_core::distributed::refuse(&case, 1).is_ok());
+    let error = sph_core::distributed::refuse(&case, 2).expect_err("refused on 2 ranks");
+    assert_eq!(error.key.as_deref(), Some("domain.axisymmetric"), "{error}");
+}

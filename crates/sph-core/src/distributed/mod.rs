@@ -59,6 +59,13 @@ pub fn refuse(case: &Case, size: usize) -> Result<(), CaseError> {
              another rank's particles are not in the halo): run on one rank",
         ));
     }
+    if case.domain.axisymmetric && size > 1 {
+        return Err(CaseError::at(
+            "domain.axisymmetric",
+            "axisymmetric runs do not run on more than one MPI rank yet (the axis is a mirror, and \
+             the mirror images of another rank's particles are not in the halo): run on one rank",
+        ));
+    }
     if case.simulation.formulation == FormulationName::TotalLagrangian && size > 1 {
         return Err(CaseError::at(
             "simulation.formulation",
