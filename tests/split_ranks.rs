@@ -98,8 +98,8 @@ fn a_periodic_box_on_2_and_3_ranks_equals_one_process() {
 
 /// An axisymmetric (RZ) run is refused above one rank, naming its key: its axis is a mirror,
 /// and like the symmetry planes' its images of another rank's particles are not in the halo
-/// (split anyway, the RZ implosion of `cases/noh_rz.toml` took 185 steps on 2 ranks against 184
-/// in one process).
+/// (split anyway, the RZ implosion of `cases/noh_rz.toml`, which has a symmetry plane as well,
+/// took 185 steps on 2 ranks against 184 in one process). It is named before the plane.
 #[test]
 fn an_axisymmetric_run_is_refused_above_one_rank() {
     let case = case("cases/noh_rz.toml", &["simulation.spacing=0.02"]);

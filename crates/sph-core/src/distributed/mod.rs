@@ -52,18 +52,18 @@ const SPLIT_EVERY: u64 = 20;
 
 /// What a split over `size` processes cannot run yet, refused before anything is written.
 pub fn refuse(case: &Case, size: usize) -> Result<(), CaseError> {
-    if !case.domain.symmetry.is_empty() && size > 1 {
-        return Err(CaseError::at(
-            "domain.symmetry",
-            "symmetry planes do not run on more than one MPI rank yet (the mirror images of \
-             another rank's particles are not in the halo): run on one rank",
-        ));
-    }
     if case.domain.axisymmetric && size > 1 {
         return Err(CaseError::at(
             "domain.axisymmetric",
             "axisymmetric runs do not run on more than one MPI rank yet (the axis is a mirror, and \
              the mirror images of another rank's particles are not in the halo): run on one rank",
+        ));
+    }
+    if !case.domain.symmetry.is_empty() && size > 1 {
+        return Err(CaseError::at(
+            "domain.symmetry",
+            "symmetry planes do not run on more than one MPI rank yet (the mirror images of \
+             another rank's particles are not in the halo): run on one rank",
         ));
     }
     if case.simulation.formulation == FormulationName::TotalLagrangian && size > 1 {
