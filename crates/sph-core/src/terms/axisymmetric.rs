@@ -39,7 +39,8 @@
 //!
 //! The terms read `eta` and `2 pi r P` from the pair loop's [`Input::thermo`], which the scheme
 //! fills with [`ring_view`] at the loop's time, and add what the module's equations sum; the
-//! scheme adds the per-particle hoop parts ([`finish_gas_rates`], [`hoop_acceleration`]).
+//! scheme adds the per-particle hoop parts ([`finish_gas_rates`] for a gas; the solid scheme
+//! its hoop stress force).
 //!
 //! # References
 //! - Brookshaw L, A method of calculating radiative heat diffusion in particle simulations,
