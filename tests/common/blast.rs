@@ -5,6 +5,9 @@
 
 use sph_core::exact::sedov::Sedov;
 
+#[path = "binning.rs"]
+mod binning;
+
 /// What a blast measured at time `t`.
 #[derive(Debug)]
 #[allow(dead_code)] // a test reads some of the fields; the comparison prints them all
@@ -23,18 +26,7 @@ pub fn measure(exact: &Sedov, t: f64, dx: f64, particles: impl Iterator<Item = (
     let shock = exact.shock_radius(t);
     let width = 0.5 * dx;
     let bins = (1.2 * shock / width).ceil() as usize;
-    let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
-    for (r, rho) in particles {
-        let k = (r / width) as usize;
-        if k < bins {
-            sum[k] += rho;
-            count[k] += 1;
-        }
-    }
-    let binned: Vec<(f64, f64)> = (0..bins)
-        .filter(|&k| count[k] > 0)
-        .map(|k| ((k as f64 + 0.5) * width, sum[k] / count[k] as f64))
-        .collect();
+    let binned = binning::binned(width, bins, particles);
     let (r_peak, peak) = binned.iter().fold((0.0, 0.0), |b, &(r, d)| if d > b.1 { (r, d) } else { b });
     let l1 = binned.iter().map(|&(r, d)| (d - exact.sample(r, t).density).abs()).sum::<f64>()
         / binned.len().max(1) as f64;

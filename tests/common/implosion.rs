@@ -8,6 +8,9 @@
 
 use sph_core::exact::noh::Noh;
 
+#[path = "binning.rs"]
+mod binning;
+
 /// What the binned density of one implosion measured.
 #[derive(Debug)]
 pub struct Profile {
@@ -29,17 +32,7 @@ pub fn measure(exact: &Noh, t: f64, dx: f64, particles: impl Iterator<Item = (f6
     let shock = exact.shock_radius(t);
     let width = 0.5 * dx;
     let bins = (3.0 * shock / width).ceil() as usize;
-    let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
-    for (r, rho) in particles {
-        let k = (r / width) as usize;
-        if k < bins {
-            sum[k] += rho;
-            count[k] += 1;
-        }
-    }
-    let bin = |k: usize| (k as f64 + 0.5) * width;
-    let binned: Vec<(f64, f64)> =
-        (0..bins).filter(|&k| count[k] > 0).map(|k| (bin(k), sum[k] / count[k] as f64)).collect();
+    let binned = binning::binned(width, bins, particles);
     if std::env::var_os("NOH_PROFILE").is_some() {
         for (r, d) in &binned {
             println!("{r:.4} {d:.4}");
