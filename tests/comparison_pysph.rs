@@ -27,6 +27,8 @@ const GAMMA: f64 = 5.0 / 3.0;
 const DX: f64 = 0.01;
 const END: f64 = 0.1;
 
+#[path = "common/binning.rs"]
+mod binning;
 #[path = "common/implosion.rs"]
 mod implosion;
 

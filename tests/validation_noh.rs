@@ -16,6 +16,8 @@ use sph_core::eos::{Eos, IdealGas};
 use sph_core::exact::noh::Noh;
 use sph_core::scene;
 
+#[path = "common/binning.rs"]
+mod binning;
 #[path = "common/implosion.rs"]
 mod implosion;
 

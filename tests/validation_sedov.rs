@@ -11,6 +11,8 @@ use sph_core::eos::{Eos, IdealGas};
 use sph_core::exact::sedov::{Geometry, Sedov};
 use sph_core::scene;
 
+#[path = "common/binning.rs"]
+mod binning;
 #[path = "common/blast.rs"]
 mod blast;
 

@@ -1,5 +1,6 @@
 //! The density of particles binned by their radius, for the radial problems' measurements
-//! (`implosion.rs`, `blast.rs`).
+//! (`implosion.rs`, `blast.rs`, which reach it as `crate::binning`: a test that includes them
+//! includes this too).
 
 /// The mean density of `particles` (each its radius and density) in bins of `width` out to
 /// `bins` of them: `(the bin's middle radius, its mean)` for every bin that holds a particle.

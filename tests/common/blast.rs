@@ -5,9 +5,6 @@
 
 use sph_core::exact::sedov::Sedov;
 
-#[path = "binning.rs"]
-mod binning;
-
 /// What a blast measured at time `t`.
 #[derive(Debug)]
 #[allow(dead_code)] // a test reads some of the fields; the comparison prints them all
@@ -26,7 +23,7 @@ pub fn measure(exact: &Sedov, t: f64, dx: f64, particles: impl Iterator<Item = (
     let shock = exact.shock_radius(t);
     let width = 0.5 * dx;
     let bins = (1.2 * shock / width).ceil() as usize;
-    let binned = binning::binned(width, bins, particles);
+    let binned = crate::binning::binned(width, bins, particles);
     let (r_peak, peak) = binned.iter().fold((0.0, 0.0), |b, &(r, d)| if d > b.1 { (r, d) } else { b });
     let l1 = binned.iter().map(|&(r, d)| (d - exact.sample(r, t).density).abs()).sum::<f64>()
         / binned.len().max(1) as f64;

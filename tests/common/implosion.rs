@@ -8,9 +8,6 @@
 
 use sph_core::exact::noh::Noh;
 
-#[path = "binning.rs"]
-mod binning;
-
 /// What the binned density of one implosion measured.
 #[derive(Debug)]
 pub struct Profile {
@@ -32,7 +29,7 @@ pub fn measure(exact: &Noh, t: f64, dx: f64, particles: impl Iterator<Item = (f6
     let shock = exact.shock_radius(t);
     let width = 0.5 * dx;
     let bins = (3.0 * shock / width).ceil() as usize;
-    let binned = binning::binned(width, bins, particles);
+    let binned = crate::binning::binned(width, bins, particles);
     if std::env::var_os("NOH_PROFILE").is_some() {
         for (r, d) in &binned {
             println!("{r:.4} {d:.4}");
